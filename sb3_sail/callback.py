@@ -1,0 +1,114 @@
+"""``SAILCallback``: trains the discriminator of a reward wrapper from the agent's rollouts."""
+
+from __future__ import annotations
+
+from typing import Union
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecEnvWrapper
+
+from sb3_sail.vec_wrapper import VecSAILWrapper
+from sb3_sail.wrapper import SAILWrapper
+
+__all__ = ["SAILCallback"]
+
+
+def _contains(venv: VecEnv, wrapper: Union[SAILWrapper, VecSAILWrapper]) -> bool:
+    while isinstance(venv, VecEnvWrapper):
+        if venv is wrapper:
+            return True
+        venv = venv.venv
+    if isinstance(venv, DummyVecEnv):
+        for env in venv.envs:
+            while isinstance(env, gym.Wrapper):
+                if env is wrapper:
+                    return True
+                env = env.env
+    return False
+
+
+class SAILCallback(BaseCallback):
+    """
+    Every ``train_freq`` rollouts (the paper's ``n_G``), train the discriminator on the agent
+    pairs the wrapper rewarded since the last update, against as many expert pairs.
+
+    SB3 computes returns and advantages before ``on_rollout_end``, so the updated
+    discriminator rewards the *next* rollout; OpenAI baselines' GAIL, which the paper used, has
+    the same one-rollout lag.
+
+    Logged under ``sail/`` (written when the algorithm dumps its logs):
+    ``reward_mean`` and ``r_red_mean`` (learned reward and support estimate on the last
+    rollout's pairs), and after each update ``disc_loss``, ``disc_acc_agent``,
+    ``disc_acc_expert``, ``disc_entropy`` and ``disc_updates``.
+
+    :param wrapper: the :class:`~sb3_sail.SAILWrapper` or :class:`~sb3_sail.VecSAILWrapper`
+        whose reward is trained; it must be part of the model's environment
+    :param train_freq: rollouts between discriminator updates (paper: 3; 5 for Humanoid)
+    :param batch_size: agent pairs per gradient step; ``None``: one step per rollout's worth
+    :param epochs: passes over the agent pairs per update
+    :param verbose: 1 prints each update's statistics
+    """
+
+    def __init__(
+        self,
+        wrapper: Union[SAILWrapper, VecSAILWrapper],
+        train_freq: int = 3,
+        batch_size: int | None = None,
+        epochs: int = 1,
+        verbose: int = 0,
+    ) -> None:
+        super().__init__(verbose)
+        if train_freq < 1 or epochs < 1 or (batch_size is not None and batch_size < 1):
+            raise ValueError(f"Need train_freq >= 1, epochs >= 1, batch_size >= 1 or None; got {train_freq}, {epochs}, {batch_size}.")
+        self.wrapper = wrapper
+        self.reward_model = wrapper.reward_model
+        self.train_freq, self.batch_size, self.epochs = train_freq, batch_size, epochs
+        self.n_rollouts = 0
+        self._rollout_size = 0
+
+    def _init_callback(self) -> None:
+        if _contains(self.training_env, self.wrapper):
+            return
+        base = self.training_env
+        while isinstance(base, VecEnvWrapper):
+            base = base.venv
+        if isinstance(base, SubprocVecEnv):
+            raise ValueError(
+                "This SAILWrapper runs inside SubprocVecEnv's worker processes, where its discriminator "
+                "cannot be trained. Wrap the vectorised env instead: VecSAILWrapper(SubprocVecEnv(...), demos)."
+            )
+        raise ValueError(
+            "The callback's wrapper is not part of the model's environment: pass the callback of the "
+            "wrapper the model trains on (model = PPO('MlpPolicy', env); model.learn(..., callback=env.callback()))."
+        )
+
+    def _on_rollout_start(self) -> None:
+        self.wrapper.pairs.mark()
+
+    def _on_step(self) -> bool:
+        return True
+
+    def _on_rollout_end(self) -> None:
+        obs, acts = self.wrapper.pairs.since_mark()
+        if len(obs) == 0:
+            return
+        self.n_rollouts += 1
+        self._rollout_size = len(obs)
+        parts = self.reward_model.components(obs, acts)
+        self.logger.record("sail/reward_mean", float(np.mean(parts["reward"])))
+        if "r_red" in parts:
+            self.logger.record("sail/r_red_mean", float(np.mean(parts["r_red"])))
+        if self.n_rollouts % self.train_freq != 0 or not self.reward_model.uses_discriminator:
+            if not self.reward_model.uses_discriminator:
+                self.wrapper.pairs.clear()
+            return
+        obs, acts = self.wrapper.pairs.take()
+        batch_size = self.batch_size or self._rollout_size
+        stats = self.reward_model.train_discriminator(obs, acts, batch_size=batch_size, epochs=self.epochs)
+        for key, value in stats.items():
+            self.logger.record(f"sail/{key}", value)
+        self.logger.record("sail/disc_updates", self.reward_model.n_disc_updates)
+        if self.verbose >= 1:
+            print(f"sail: discriminator update {self.reward_model.n_disc_updates}: " + ", ".join(f"{k}={v:.3f}" for k, v in stats.items()))

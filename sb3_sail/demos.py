@@ -1,0 +1,305 @@
+"""
+Expert demonstrations: a container of (observation, action) pairs with trajectory boundaries.
+
+The ``.npz`` format (loaded with ``allow_pickle=False``; demonstrations are data, never code):
+
+========== ======================== ===========================================================
+key        shape / dtype            meaning
+========== ======================== ===========================================================
+``obs``    ``(N, *obs_shape)``      observation of each pair, as the environment returned it
+``acts``   ``(N, *act_shape)``      action of each pair, as the environment received it
+``lengths````(n_traj,)`` int        pairs per trajectory, in order; sums to ``N``
+``terminal````(n_traj,)`` bool      optional: trajectory ended in a true terminal state (not a
+                                    time-limit truncation); default all False
+``returns````(n_traj,)`` float      optional: environment return of each (full) trajectory
+``metadata``0-d str                 optional: a JSON object (env id, seed, versions, ...)
+========== ======================== ===========================================================
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Union
+
+import numpy as np
+from gymnasium import spaces
+
+__all__ = ["Demonstrations", "load_demos"]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def _first_bad(values: np.ndarray) -> int | None:
+    bad = ~np.isfinite(values.reshape(len(values), -1)).all(axis=1)
+    return int(np.argmax(bad)) if bad.any() else None
+
+
+@dataclass(frozen=True)
+class Demonstrations:
+    """
+    Expert (observation, action) pairs, grouped into trajectories.
+
+    :param obs: observations, shape ``(N, *obs_shape)``
+    :param acts: actions, shape ``(N, *act_shape)``
+    :param lengths: number of pairs of each trajectory, shape ``(n_traj,)``, summing to ``N``
+    :param terminal: whether each trajectory ended in a true terminal state, shape ``(n_traj,)``
+    :param returns: optional environment return of each trajectory, shape ``(n_traj,)``
+    :param metadata: free-form, JSON-serialisable information (env id, seed, versions, ...)
+    """
+
+    obs: np.ndarray
+    acts: np.ndarray
+    lengths: np.ndarray
+    terminal: np.ndarray | None = None
+    returns: np.ndarray | None = None
+    metadata: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        obs, acts = np.asarray(self.obs), np.asarray(self.acts)
+        if obs.dtype == object or acts.dtype == object:
+            raise ValueError("Demonstrations hold numeric arrays, got an object array.")
+        if len(obs) == 0:
+            raise ValueError("Demonstrations are empty: no (observation, action) pairs.")
+        if len(obs) != len(acts):
+            raise ValueError(f"Demonstrations have {len(obs)} observations but {len(acts)} actions.")
+        lengths = np.asarray(self.lengths)
+        if lengths.ndim != 1 or len(lengths) == 0 or not np.issubdtype(lengths.dtype, np.integer):
+            raise ValueError(f"lengths must be a non-empty 1-d integer array, got shape {lengths.shape} {lengths.dtype}.")
+        if (lengths <= 0).any():
+            raise ValueError(f"Trajectory {int(np.argmax(lengths <= 0))} has length {lengths.min()}; lengths must be > 0.")
+        if lengths.sum() != len(obs):
+            raise ValueError(f"lengths sum to {lengths.sum()} but there are {len(obs)} pairs.")
+        terminal = np.zeros(len(lengths), bool) if self.terminal is None else np.asarray(self.terminal, bool)
+        if terminal.shape != lengths.shape:
+            raise ValueError(f"terminal has shape {terminal.shape}, expected {lengths.shape} (one per trajectory).")
+        returns = None if self.returns is None else np.asarray(self.returns, np.float64)
+        if returns is not None and returns.shape != lengths.shape:
+            raise ValueError(f"returns has shape {returns.shape}, expected {lengths.shape} (one per trajectory).")
+        for name, value in (("obs", obs), ("acts", acts), ("lengths", lengths.astype(np.int64)), ("terminal", terminal), ("returns", returns)):
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "metadata", dict(self.metadata))
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def from_arrays(
+        cls,
+        obs: np.ndarray,
+        acts: np.ndarray,
+        lengths: Sequence[int] | np.ndarray | None = None,
+        **kwargs: Any,
+    ) -> Demonstrations:
+        """
+        :param obs: observations, shape ``(N, *obs_shape)``
+        :param acts: actions, shape ``(N, *act_shape)``
+        :param lengths: pairs per trajectory; default: one trajectory of all ``N`` pairs
+        :param kwargs: ``terminal``, ``returns``, ``metadata``
+        """
+        obs = np.asarray(obs)
+        if lengths is None:
+            lengths = [len(obs)]
+        return cls(obs=obs, acts=np.asarray(acts), lengths=np.asarray(lengths, dtype=np.int64), **kwargs)
+
+    @classmethod
+    def from_imitation(cls, data: Any) -> Demonstrations:
+        """
+        Convert ``imitation`` data: a sequence of ``Trajectory`` or a ``Transitions``.
+
+        A ``Trajectory`` holds ``T + 1`` observations and ``T`` actions; the final observation is
+        dropped. ``Transitions`` are split into trajectories at ``dones``.
+        """
+        if hasattr(data, "dones") and hasattr(data, "acts"):  # Transitions and subclasses
+            dones = np.asarray(data.dones, bool)
+            ends = np.flatnonzero(dones) + 1
+            if len(ends) == 0 or ends[-1] != len(dones):
+                ends = np.append(ends, len(dones))
+            lengths = np.diff(np.concatenate([[0], ends]))
+            return cls.from_arrays(np.asarray(data.obs), np.asarray(data.acts), lengths, metadata={"source": "imitation.Transitions"})
+        trajectories = list(data)
+        if not trajectories or not all(hasattr(t, "obs") and hasattr(t, "acts") for t in trajectories):
+            raise TypeError("Expected imitation's Transitions or a non-empty sequence of Trajectory objects.")
+        obs = np.concatenate([np.asarray(t.obs)[: len(t.acts)] for t in trajectories])
+        acts = np.concatenate([np.asarray(t.acts) for t in trajectories])
+        lengths = [len(t.acts) for t in trajectories]
+        terminal = [bool(getattr(t, "terminal", False)) for t in trajectories]
+        rews = [getattr(t, "rews", None) for t in trajectories]
+        returns = None if any(r is None for r in rews) else [float(np.sum(r)) for r in rews]
+        return cls.from_arrays(obs, acts, lengths, terminal=terminal, returns=returns, metadata={"source": "imitation.Trajectory"})
+
+    # ------------------------------------------------------------------ access
+    def __len__(self) -> int:
+        return len(self.obs)
+
+    @property
+    def n_trajectories(self) -> int:
+        return len(self.lengths)
+
+    @property
+    def starts(self) -> np.ndarray:
+        """:return: index of each trajectory's first pair, shape ``(n_traj,)``"""
+        return np.concatenate([[0], np.cumsum(self.lengths)[:-1]]).astype(np.int64)
+
+    def trajectories(self) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+        """:return: ``(obs, acts)`` of each trajectory, in order"""
+        for start, length in zip(self.starts, self.lengths):
+            yield self.obs[start : start + length], self.acts[start : start + length]
+
+    def _select(self, index: np.ndarray, lengths: np.ndarray, traj: np.ndarray, **metadata: Any) -> Demonstrations:
+        return Demonstrations(
+            obs=self.obs[index],
+            acts=self.acts[index],
+            lengths=lengths,
+            terminal=self.terminal[traj],
+            returns=None if self.returns is None else self.returns[traj],
+            metadata={**self.metadata, **metadata},
+        )
+
+    def take(self, n: int) -> Demonstrations:
+        """
+        :param n: number of trajectories to keep, from the first one
+        :return: the first ``n`` trajectories
+        """
+        if not 1 <= n <= self.n_trajectories:
+            raise ValueError(f"Cannot take {n} trajectories: there are {self.n_trajectories}.")
+        end = int(self.lengths[:n].sum())
+        return self._select(np.arange(end), self.lengths[:n], np.arange(n))
+
+    def subsample(self, every: int = 20, seed: int | None = 0) -> Demonstrations:
+        """
+        Keep every ``every``-th pair of each trajectory from a random offset in ``[0, every)``,
+        drawn per trajectory (the protocol of Ho & Ermon that the paper follows).
+
+        :param every: keep one pair in ``every``; 1 keeps everything
+        :param seed: seed of the offsets
+        """
+        if every < 1:
+            raise ValueError(f"every must be >= 1, got {every}.")
+        rng = np.random.default_rng(seed)
+        index, lengths = [], []
+        for start, length in zip(self.starts, self.lengths):
+            offset = int(rng.integers(0, min(every, length)))
+            kept = np.arange(start + offset, start + length, every)
+            index.append(kept)
+            lengths.append(len(kept))
+        previous = int(self.metadata.get("subsample_every", 1))
+        return self._select(np.concatenate(index), np.asarray(lengths), np.arange(self.n_trajectories), subsample_every=previous * every)
+
+    # ------------------------------------------------------------------ checks
+    def validate(self, observation_space: spaces.Space, action_space: spaces.Space) -> Demonstrations:
+        """
+        Check the pairs against an environment's spaces.
+
+        :raises ValueError: naming the problem: shape, dtype, NaN or inf, Discrete action out of range
+        :return: ``self``, for chaining
+        """
+        obs, acts = self.obs, self.acts
+        if not isinstance(observation_space, spaces.Box):
+            raise TypeError(f"Only Box observation spaces are supported, got {observation_space}.")
+        if obs.shape[1:] != observation_space.shape:
+            raise ValueError(
+                f"Demonstration observations have shape {obs.shape[1:]} per pair, but the environment's "
+                f"observation space has shape {observation_space.shape}."
+            )
+        if not np.issubdtype(obs.dtype, np.number) or np.issubdtype(obs.dtype, np.complexfloating):
+            raise ValueError(f"Demonstration observations must be real numbers, got dtype {obs.dtype}.")
+        bad = _first_bad(obs.astype(np.float64))
+        if bad is not None:
+            raise ValueError(f"Demonstration observations contain NaN or inf at pair {bad} ({self._where(bad)}).")
+        if not np.issubdtype(acts.dtype, np.number) or np.issubdtype(acts.dtype, np.complexfloating):
+            raise ValueError(f"Demonstration actions must be real numbers, got dtype {acts.dtype}.")
+        bad = _first_bad(acts.astype(np.float64))
+        if bad is not None:
+            raise ValueError(f"Demonstration actions contain NaN or inf at pair {bad} ({self._where(bad)}).")
+        if isinstance(action_space, spaces.Discrete):
+            if acts.shape[1:] not in ((), (1,)):
+                raise ValueError(f"Discrete actions must have shape (N,) or (N, 1), got {acts.shape}.")
+            flat = acts.reshape(len(acts))
+            if not np.array_equal(flat, np.round(flat)):
+                bad = int(np.argmax(flat != np.round(flat)))
+                raise ValueError(f"Discrete action {flat[bad]} at pair {bad} ({self._where(bad)}) is not an integer.")
+            low, high = int(action_space.start), int(action_space.start + action_space.n - 1)
+            outside = (flat < low) | (flat > high)
+            if outside.any():
+                bad = int(np.argmax(outside))
+                raise ValueError(
+                    f"Discrete action {flat[bad]:g} at pair {bad} ({self._where(bad)}) is outside the "
+                    f"action space's range [{low}, {high}]."
+                )
+        elif isinstance(action_space, spaces.Box):
+            if acts.shape[1:] != action_space.shape:
+                raise ValueError(
+                    f"Demonstration actions have shape {acts.shape[1:]} per pair, but the environment's "
+                    f"action space has shape {action_space.shape}."
+                )
+        else:
+            raise TypeError(f"Only Box and Discrete action spaces are supported, got {action_space}.")
+        return self
+
+    def _where(self, pair: int) -> str:
+        traj = int(np.searchsorted(np.cumsum(self.lengths), pair, side="right"))
+        return f"trajectory {traj}, step {pair - int(self.starts[traj])}"
+
+    # ------------------------------------------------------------------ files
+    def save(self, path: PathLike) -> None:
+        """Write the ``.npz`` format of this module's docstring, atomically."""
+        arrays: dict[str, np.ndarray] = {
+            "obs": self.obs,
+            "acts": self.acts,
+            "lengths": self.lengths,
+            "terminal": self.terminal,
+            "metadata": np.asarray(json.dumps(self.metadata)),
+        }
+        if self.returns is not None:
+            arrays["returns"] = self.returns
+        path = os.fspath(path)
+        tmp = path + ".tmp.npz"
+        np.savez_compressed(tmp, **arrays)
+        os.replace(tmp, path)
+
+    @classmethod
+    def load(cls, path: PathLike) -> Demonstrations:
+        """Read the ``.npz`` format of this module's docstring (never unpickles)."""
+        try:
+            with np.load(os.fspath(path), allow_pickle=False) as data:
+                arrays = {key: data[key] for key in data.files}
+        except ValueError as error:  # numpy refuses object arrays without pickle
+            raise ValueError(f"{path}: not a demonstrations file of plain arrays ({error}).") from error
+        missing = {"obs", "acts"} - set(arrays)
+        if missing:
+            raise ValueError(f"{path}: missing key(s) {sorted(missing)}; found {sorted(arrays)}.")
+        metadata = json.loads(str(arrays["metadata"])) if "metadata" in arrays else {}
+        return cls.from_arrays(
+            arrays["obs"],
+            arrays["acts"],
+            arrays.get("lengths"),
+            terminal=arrays.get("terminal"),
+            returns=arrays.get("returns"),
+            metadata=metadata,
+        )
+
+
+def load_demos(
+    source: PathLike | Demonstrations | Any,
+    observation_space: spaces.Space | None = None,
+    action_space: spaces.Space | None = None,
+) -> Demonstrations:
+    """
+    Load expert demonstrations.
+
+    :param source: a path to an ``.npz`` file, a :class:`Demonstrations`, or ``imitation``'s
+        ``Transitions`` or sequence of ``Trajectory``
+    :param observation_space: if given with ``action_space``, validate the pairs against them
+    :param action_space: see ``observation_space``
+    :return: the demonstrations
+    """
+    if isinstance(source, Demonstrations):
+        demos = source
+    elif isinstance(source, (str, os.PathLike)):
+        demos = Demonstrations.load(source)
+    else:
+        demos = Demonstrations.from_imitation(source)
+    if observation_space is not None and action_space is not None:
+        demos.validate(observation_space, action_space)
+    return demos

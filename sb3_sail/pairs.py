@@ -1,0 +1,50 @@
+"""The agent (observation, action) pairs a reward wrapper has rewarded, kept for the discriminator."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["PairBuffer"]
+
+
+class PairBuffer:
+    """
+    Pairs in the form the reward model saw them: raw observations and the actions the
+    environment received. A wrapper appends; :class:`~sb3_sail.SAILCallback` reads and clears.
+    """
+
+    def __init__(self) -> None:
+        self._obs: list[np.ndarray] = []
+        self._acts: list[np.ndarray] = []
+        self._mark = 0
+
+    def add(self, obs: np.ndarray, acts: np.ndarray) -> None:
+        """:param obs: shape ``(n, *obs_shape)``; :param acts: shape ``(n, *act_shape)``"""
+        self._obs.append(np.array(obs, copy=True))
+        self._acts.append(np.array(acts, copy=True))
+
+    def __len__(self) -> int:
+        return sum(len(o) for o in self._obs)
+
+    def mark(self) -> None:
+        """Remember the current end, so :meth:`since_mark` returns what comes after it."""
+        self._mark = len(self._obs)
+
+    def since_mark(self) -> tuple[np.ndarray, np.ndarray]:
+        """:return: the pairs added since the last :meth:`mark` (or :meth:`take`)"""
+        return self._stack(self._obs[self._mark :], self._acts[self._mark :])
+
+    def take(self) -> tuple[np.ndarray, np.ndarray]:
+        """:return: all pairs, which are then removed"""
+        out = self._stack(self._obs, self._acts)
+        self.clear()
+        return out
+
+    def clear(self) -> None:
+        self._obs, self._acts, self._mark = [], [], 0
+
+    @staticmethod
+    def _stack(obs: list[np.ndarray], acts: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        if not obs:
+            return np.zeros((0,)), np.zeros((0,))
+        return np.concatenate(obs), np.concatenate(acts)

@@ -1,0 +1,74 @@
+"""
+Turning (observation, action) pairs into the flat float inputs of the reward networks.
+
+Expert pairs and agent pairs go through the same function (invariant 1 of the design notes):
+Box actions are clipped to the space's bounds, because that is what the environment executes
+whatever the policy sampled or the expert recorded; Discrete actions are one-hot encoded.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from gymnasium import spaces
+
+__all__ = ["check_spaces", "obs_dim", "action_dim", "preprocess_obs", "preprocess_actions", "pair_features"]
+
+
+def check_spaces(observation_space: spaces.Space, action_space: spaces.Space) -> None:
+    """
+    Raise a ``TypeError`` for spaces the reward model cannot take.
+
+    :param observation_space: must be a ``Box``
+    :param action_space: must be a ``Box`` or a ``Discrete``
+    """
+    if not isinstance(observation_space, spaces.Box):
+        raise TypeError(f"sb3-sail needs a Box observation space, got {observation_space}.")
+    if not isinstance(action_space, (spaces.Box, spaces.Discrete)):
+        raise TypeError(f"sb3-sail needs a Box or Discrete action space, got {action_space}.")
+
+
+def obs_dim(observation_space: spaces.Box) -> int:
+    """:return: the length of a flattened observation"""
+    return int(np.prod(observation_space.shape))
+
+
+def action_dim(action_space: spaces.Space) -> int:
+    """:return: the length of a preprocessed action (``n`` for ``Discrete(n)``)"""
+    if isinstance(action_space, spaces.Discrete):
+        return int(action_space.n)
+    return int(np.prod(action_space.shape))
+
+
+def preprocess_obs(observation_space: spaces.Box, obs: np.ndarray) -> np.ndarray:
+    """
+    :param observation_space: the environment's observation space
+    :param obs: observations, shape ``(N, *observation_space.shape)``
+    :return: float32 array of shape ``(N, obs_dim)``
+    """
+    obs = np.asarray(obs, dtype=np.float32)
+    return obs.reshape(len(obs), -1)
+
+
+def preprocess_actions(action_space: spaces.Space, acts: np.ndarray) -> np.ndarray:
+    """
+    :param action_space: the environment's action space
+    :param acts: actions, shape ``(N, *action_space.shape)`` (``(N,)`` or ``(N, 1)`` for Discrete)
+    :return: float32 array of shape ``(N, action_dim)``: clipped Box actions or one-hot Discrete ones
+    """
+    acts = np.asarray(acts)
+    if isinstance(action_space, spaces.Discrete):
+        index = acts.reshape(len(acts)).astype(np.int64) - int(action_space.start)
+        one_hot = np.zeros((len(index), int(action_space.n)), dtype=np.float32)
+        one_hot[np.arange(len(index)), index] = 1.0
+        return one_hot
+    clipped = np.clip(acts.astype(np.float32).reshape(len(acts), *action_space.shape), action_space.low, action_space.high)
+    return clipped.reshape(len(acts), -1)
+
+
+def pair_features(
+    observation_space: spaces.Box, action_space: spaces.Space, obs: np.ndarray, acts: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """:return: ``(preprocess_obs(obs), preprocess_actions(acts))``"""
+    if len(obs) != len(acts):
+        raise ValueError(f"Got {len(obs)} observations but {len(acts)} actions.")
+    return preprocess_obs(observation_space, obs), preprocess_actions(action_space, acts)

@@ -1,0 +1,239 @@
+"""
+The learned reward of SAIL and of the methods it is compared with.
+
+Let ``l(s, a)`` be the discriminator's logit, expert is high, so the paper's ``D = sigmoid(-l)``:
+
+=========== ====================== ===========================
+method      reward                 computed as
+=========== ====================== ===========================
+``gail``    ``-log D``             ``softplus(l)``
+``gail-b``  ``1 - D``              ``sigmoid(l)``
+``red``     ``r_red``              ``exp(-sigma * err(s, a))``
+``sail``    ``r_red * (-log D)``   ``r_red * softplus(l)``
+``sail-b``  ``r_red * (1 - D)``    ``r_red * sigmoid(l)``
+=========== ====================== ===========================
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Union
+
+import numpy as np
+import torch as th
+import torch.nn.functional as F
+from gymnasium import spaces
+
+from sb3_sail.demos import Demonstrations
+from sb3_sail.discriminator import Discriminator
+from sb3_sail.preprocessing import action_dim, check_spaces, obs_dim, pair_features
+from sb3_sail.support import SupportEstimator
+
+__all__ = ["METHODS", "SAILReward", "combine"]
+
+METHODS = ("gail", "gail-b", "red", "sail", "sail-b")
+_USES_RED = {"red", "sail", "sail-b"}
+_USES_DISC = {"gail", "gail-b", "sail", "sail-b"}
+_FORMAT = "sb3-sail-reward/1"
+
+
+def combine(method: str, logits: th.Tensor | None, r_red: th.Tensor | None) -> th.Tensor:
+    """
+    The reward of ``method`` from the discriminator's logits (expert is high) and ``r_red``.
+
+    :param method: one of :data:`METHODS`
+    :param logits: shape ``(N,)``; may be ``None`` for ``red``
+    :param r_red: shape ``(N,)``; may be ``None`` for ``gail`` and ``gail-b``
+    """
+    if method == "gail":
+        return F.softplus(logits)
+    if method == "gail-b":
+        return th.sigmoid(logits)
+    if method == "red":
+        return r_red
+    if method == "sail":
+        return r_red * F.softplus(logits)
+    if method == "sail-b":
+        return r_red * th.sigmoid(logits)
+    raise ValueError(f"Unknown method {method!r}; expected one of {', '.join(METHODS)} (bc has no reward).")
+
+
+def _space_to_dict(space: spaces.Space) -> dict[str, Any]:
+    if isinstance(space, spaces.Discrete):
+        return {"type": "Discrete", "n": int(space.n), "start": int(space.start)}
+    return {"type": "Box", "low": th.as_tensor(space.low), "high": th.as_tensor(space.high)}
+
+
+def _space_from_dict(data: dict[str, Any]) -> spaces.Space:
+    if data["type"] == "Discrete":
+        return spaces.Discrete(data["n"], start=data["start"])
+    low, high = data["low"].numpy(), data["high"].numpy()
+    return spaces.Box(low=low, high=high, dtype=low.dtype)
+
+
+class SAILReward:
+    """
+    A learned reward ``r(s, a)``: the support estimate (RED), the discriminator (GAIL), or the
+    product of both (SAIL), on raw observations and the actions the environment received.
+
+    The support estimator is fitted to the expert pairs when the object is made, then frozen;
+    the discriminator is trained by :meth:`train_discriminator`, normally from
+    :class:`~sb3_sail.SAILCallback`.
+
+    :param observation_space: the environment's observation space (``Box``)
+    :param action_space: the environment's action space (``Box`` or ``Discrete``)
+    :param expert_demos: expert demonstrations (validated against the spaces)
+    :param method: one of ``"gail"``, ``"gail-b"``, ``"red"``, ``"sail"``, ``"sail-b"``
+    :param disc_kwargs: keyword arguments of :class:`~sb3_sail.discriminator.Discriminator`
+        (``net_arch``, ``learning_rate`` i.e. the paper's ``l_D``, ``ent_coef``)
+    :param red_kwargs: keyword arguments of :class:`~sb3_sail.support.SupportEstimator`
+        (``sigma``, ``epochs``, ...)
+    :param seed: seed of network initialisation and of every random draw of the reward model
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Space,
+        action_space: spaces.Space,
+        expert_demos: Demonstrations,
+        method: str = "sail-b",
+        disc_kwargs: dict[str, Any] | None = None,
+        red_kwargs: dict[str, Any] | None = None,
+        seed: int | None = None,
+        _fit: bool = True,
+    ) -> None:
+        if method not in METHODS:
+            raise ValueError(f"Unknown method {method!r}; expected one of {', '.join(METHODS)} (bc has no reward).")
+        check_spaces(observation_space, action_space)
+        expert_demos.validate(observation_space, action_space)
+        self.observation_space, self.action_space = observation_space, action_space
+        self.method, self.seed = method, seed
+        self.expert_demos = expert_demos
+        self.disc_kwargs, self.red_kwargs = dict(disc_kwargs or {}), dict(red_kwargs or {})
+        self.rng = np.random.default_rng(seed)
+        self.expert_inputs = self.features(expert_demos.obs, expert_demos.acts)
+        in_obs, in_act = obs_dim(observation_space), action_dim(action_space)
+        # A forked RNG gives reproducible initialisation without touching the user's global seed.
+        with th.random.fork_rng():
+            if seed is not None:
+                th.manual_seed(seed)
+            self.red = SupportEstimator(in_obs + in_act, **self.red_kwargs) if method in _USES_RED else None
+            self.disc = Discriminator(in_obs, in_act, **self.disc_kwargs) if method in _USES_DISC else None
+            if self.red is not None and _fit:
+                self.red.fit(self.expert_inputs, seed=seed)
+        self.n_disc_updates = 0
+
+    @property
+    def uses_discriminator(self) -> bool:
+        return self.disc is not None
+
+    @property
+    def sigma(self) -> float | None:
+        """:return: the support estimator's sigma (calibrated when ``"auto"``), ``None`` without RED"""
+        return None if self.red is None else float(self.red.sigma)
+
+    def features(self, obs: np.ndarray, acts: np.ndarray) -> th.Tensor:
+        """:return: the networks' input for raw pairs, float32 of shape ``(N, obs_dim + act_dim)``"""
+        o, a = pair_features(self.observation_space, self.action_space, obs, acts)
+        return th.from_numpy(np.concatenate([o, a], axis=1))
+
+    @th.no_grad()
+    def components(self, obs: np.ndarray, acts: np.ndarray) -> dict[str, np.ndarray]:
+        """
+        :return: ``reward`` and, where the method has them, ``logits`` (expert is high) and
+            ``r_red``, each of shape ``(N,)``
+        """
+        x = self.features(obs, acts)
+        logits = self.disc(x) if self.disc is not None else None
+        r_red = self.red(x) if self.red is not None else None
+        out = {"reward": combine(self.method, logits, r_red).numpy()}
+        if logits is not None:
+            out["logits"] = logits.numpy()
+        if r_red is not None:
+            out["r_red"] = r_red.numpy()
+        return out
+
+    def __call__(self, obs: np.ndarray, acts: np.ndarray) -> np.ndarray:
+        """
+        :param obs: raw observations, shape ``(N, *obs_shape)``
+        :param acts: actions the environment received, shape ``(N, *act_shape)``
+        :return: the learned reward, float32 of shape ``(N,)``
+        """
+        return self.components(obs, acts)["reward"]
+
+    def train_discriminator(
+        self, obs: np.ndarray, acts: np.ndarray, batch_size: int | None = None, epochs: int = 1
+    ) -> dict[str, float]:
+        """
+        One discriminator update on agent pairs against expert pairs.
+
+        :param obs: raw agent observations, shape ``(N, *obs_shape)``
+        :param acts: actions the environment received, shape ``(N, *act_shape)``
+        :param batch_size: agent pairs per gradient step; ``None``: all in one step
+        :param epochs: passes over the agent pairs
+        :return: statistics: ``disc_loss``, ``disc_acc_agent``, ``disc_acc_expert``, ``disc_entropy``
+        """
+        if self.disc is None:
+            return {}
+        if len(obs) == 0:
+            raise ValueError("train_discriminator needs at least one agent pair.")
+        stats = self.disc.train_on(self.features(obs, acts), self.expert_inputs, self.rng, batch_size, epochs)
+        self.n_disc_updates += 1
+        return stats
+
+    # ------------------------------------------------------------------ persistence
+    def save(self, path: Union[str, os.PathLike]) -> None:
+        """Save everything needed to resume training or inspect the reward (atomically)."""
+        payload = {
+            "format": _FORMAT,
+            "method": self.method,
+            "seed": self.seed,
+            "disc_kwargs": {k: list(v) if isinstance(v, tuple) else v for k, v in self.disc_kwargs.items()},
+            "red_kwargs": {k: list(v) if isinstance(v, tuple) else v for k, v in self.red_kwargs.items()},
+            "observation_space": _space_to_dict(self.observation_space),
+            "action_space": _space_to_dict(self.action_space),
+            "expert": {
+                "obs": th.as_tensor(self.expert_demos.obs),
+                "acts": th.as_tensor(self.expert_demos.acts),
+                "lengths": th.as_tensor(self.expert_demos.lengths),
+                "terminal": th.as_tensor(self.expert_demos.terminal),
+            },
+            "red": None if self.red is None else self.red.state_dict(),
+            "disc": None if self.disc is None else self.disc.state_dict(),
+            "disc_optimizer": None if self.disc is None else self.disc.optimizer.state_dict(),
+            "n_disc_updates": self.n_disc_updates,
+            "rng": self.rng.bit_generator.state,
+        }
+        path = os.fspath(path)
+        tmp = path + ".tmp"
+        th.save(payload, tmp)
+        os.replace(tmp, path)
+
+    @classmethod
+    def load(cls, path: Union[str, os.PathLike]) -> SAILReward:
+        """Load a reward model written by :meth:`save` (with ``weights_only=True``)."""
+        payload = th.load(os.fspath(path), map_location="cpu", weights_only=True)
+        if not isinstance(payload, dict) or payload.get("format") != _FORMAT:
+            raise ValueError(f"{path} is not an sb3-sail reward model (format {_FORMAT}).")
+        expert = payload["expert"]
+        demos = Demonstrations(
+            obs=expert["obs"].numpy(), acts=expert["acts"].numpy(), lengths=expert["lengths"].numpy(), terminal=expert["terminal"].numpy()
+        )
+        model = cls(
+            _space_from_dict(payload["observation_space"]),
+            _space_from_dict(payload["action_space"]),
+            demos,
+            method=payload["method"],
+            disc_kwargs=payload["disc_kwargs"],
+            red_kwargs=payload["red_kwargs"],
+            seed=payload["seed"],
+            _fit=False,
+        )
+        if model.red is not None:
+            model.red.load_state_dict(payload["red"])
+        if model.disc is not None:
+            model.disc.load_state_dict(payload["disc"])
+            model.disc.optimizer.load_state_dict(payload["disc_optimizer"])
+        model.n_disc_updates = payload["n_disc_updates"]
+        model.rng.bit_generator.state = payload["rng"]
+        return model

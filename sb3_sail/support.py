@@ -1,0 +1,154 @@
+"""
+Random Expert Distillation (RED): support estimation of the expert policy.
+
+Wang et al., "Random Expert Distillation: Imitation Learning via Expert Policy Support
+Estimation", ICML 2019 (https://arxiv.org/abs/1905.06750); authors' code
+https://github.com/RuohanW/RED.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Union
+
+import numpy as np
+import torch as th
+from torch import nn
+
+from sb3_sail.networks import mlp
+
+__all__ = ["SupportEstimator"]
+
+
+class SupportEstimator(nn.Module):
+    """
+    ``r_red(s, a) = exp(-sigma * err(s, a))`` where ``err`` is the mean over output units of
+    ``(f_hat(s, a) - f(s, a))^2``, ``f`` a frozen random target network and ``f_hat`` a predictor
+    fitted to it on expert pairs only. Inputs are the concatenated preprocessed ``(s, a)``,
+    standardised with the expert pairs' mean and standard deviation.
+
+    ``sigma="auto"`` calibrates sigma from expert pairs the predictor has *not* seen: a predictor
+    is first fitted on a random 80% of the pairs, and sigma is set so that the
+    ``calibration_quantile`` quantile of the errors on the held-out 20% gets reward
+    ``calibration_reward``. With the defaults, 90% of unseen expert pairs score at least 0.5 and
+    the pairs the final predictor is trained on (all of them) score close to 1: the paper's rule
+    "expert pairs mostly get reward close to 1", without the hand-picked per-task sigma.
+
+    :param input_dim: size of the concatenated preprocessed (observation, action)
+    :param target_arch: hidden sizes of the random target network (authors: 4 x 128)
+    :param predictor_arch: hidden sizes of the predictor (authors: 1 x 128)
+    :param output_dim: size of the random embedding (authors: 128)
+    :param sigma: a positive float, or ``"auto"``
+    :param calibration_quantile: see above
+    :param calibration_reward: see above
+    :param epochs: passes over the expert pairs when fitting (authors: 200)
+    :param batch_size: minibatch size when fitting (authors: 32)
+    :param learning_rate: Adam learning rate (authors: 1e-3)
+    """
+
+    def __init__(
+        self,
+        input_dim: int,
+        target_arch: Sequence[int] = (128, 128, 128, 128),
+        predictor_arch: Sequence[int] = (128,),
+        output_dim: int = 128,
+        sigma: Union[float, str] = "auto",
+        calibration_quantile: float = 0.9,
+        calibration_reward: float = 0.5,
+        epochs: int = 200,
+        batch_size: int = 32,
+        learning_rate: float = 1e-3,
+    ) -> None:
+        super().__init__()
+        if not (sigma == "auto" or (isinstance(sigma, (int, float)) and sigma > 0)):
+            raise ValueError(f"sigma must be a positive number or 'auto', got {sigma!r}.")
+        if not 0 < calibration_quantile <= 1 or not 0 < calibration_reward < 1:
+            raise ValueError(
+                f"Need 0 < calibration_quantile <= 1 and 0 < calibration_reward < 1, got "
+                f"{calibration_quantile} and {calibration_reward}."
+            )
+        self.config = dict(
+            input_dim=input_dim,
+            target_arch=list(target_arch),
+            predictor_arch=list(predictor_arch),
+            output_dim=output_dim,
+            sigma=sigma,
+            calibration_quantile=calibration_quantile,
+            calibration_reward=calibration_reward,
+            epochs=epochs,
+            batch_size=batch_size,
+            learning_rate=learning_rate,
+        )
+        self.target = mlp(input_dim, target_arch, output_dim, nn.LeakyReLU)
+        self.predictor = mlp(input_dim, predictor_arch, output_dim, nn.LeakyReLU)
+        self.target.requires_grad_(False)
+        self.register_buffer("input_mean", th.zeros(input_dim))
+        self.register_buffer("input_std", th.ones(input_dim))
+        self.register_buffer("sigma", th.tensor(float(sigma) if sigma != "auto" else 1.0))
+
+    def _standardise(self, x: th.Tensor) -> th.Tensor:
+        # Clipping keeps err finite for any finite input; clipped points are far off-support anyway.
+        return ((x - self.input_mean) / self.input_std).clamp(-100.0, 100.0)
+
+    def error(self, x: th.Tensor) -> th.Tensor:
+        """:return: ``err(s, a)`` for preprocessed inputs ``x`` of shape ``(N, input_dim)``, shape ``(N,)``"""
+        z = self._standardise(x)
+        return (self.predictor(z) - self.target(z)).pow(2).mean(dim=1)
+
+    def forward(self, x: th.Tensor) -> th.Tensor:
+        """:return: ``r_red`` in ``[0, 1]``, shape ``(N,)``"""
+        return th.exp(-self.sigma * self.error(x))
+
+    def _fit_predictor(self, x: th.Tensor, rng: np.random.Generator) -> None:
+        cfg = self.config
+        optimizer = th.optim.Adam(self.predictor.parameters(), lr=cfg["learning_rate"])
+        z = self._standardise(x)
+        with th.no_grad():
+            target = self.target(z)
+        for _ in range(cfg["epochs"]):
+            order = th.as_tensor(rng.permutation(len(z)))
+            for start in range(0, len(z), cfg["batch_size"]):
+                mb = order[start : start + cfg["batch_size"]]
+                loss = (self.predictor(z[mb]) - target[mb]).pow(2).mean()
+                optimizer.zero_grad()
+                loss.backward()
+                optimizer.step()
+
+    def _reset_predictor(self) -> None:
+        for module in self.predictor.modules():
+            if isinstance(module, nn.Linear):
+                module.reset_parameters()
+
+    def fit(self, expert_inputs: th.Tensor, seed: int | None = None) -> SupportEstimator:
+        """
+        Fit the predictor on expert pairs (and calibrate sigma if ``"auto"``), then freeze it.
+
+        :param expert_inputs: preprocessed expert pairs, shape ``(N, input_dim)``
+        :param seed: seed of the minibatch order and the calibration split
+        """
+        rng = np.random.default_rng(seed)
+        x = expert_inputs.float()
+        self.input_mean.copy_(x.mean(0))
+        # The floor keeps constant features (a one-hot action the expert never takes) finite;
+        # leaving such a value then gives a large error, i.e. off-support, as it should.
+        self.input_std.copy_(x.std(0, unbiased=False).clamp_min(1e-3) if len(x) > 1 else th.ones_like(x[0]))
+        self.predictor.requires_grad_(True)
+        if self.config["sigma"] == "auto":
+            self.sigma.copy_(th.tensor(self._calibrate(x, rng)))
+            self._reset_predictor()
+        self._fit_predictor(x, rng)
+        self.predictor.requires_grad_(False)
+        return self
+
+    def _calibrate(self, x: th.Tensor, rng: np.random.Generator) -> float:
+        n_holdout = max(1, int(round(0.2 * len(x))))
+        if len(x) < 5:
+            raise ValueError(f"sigma='auto' needs at least 5 expert pairs to hold some out, got {len(x)}; pass a sigma.")
+        order = rng.permutation(len(x))
+        held_out, kept = x[order[:n_holdout]], x[order[n_holdout:]]
+        self._fit_predictor(kept, rng)
+        with th.no_grad():
+            errors = self.error(held_out).double().numpy()
+        scale = float(np.quantile(errors, self.config["calibration_quantile"]))
+        return -math.log(self.config["calibration_reward"]) / max(scale, 1e-12)

@@ -1,0 +1,104 @@
+"""``VecSAILWrapper``: the learned reward for a whole ``VecEnv``, computed in the main process."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from stable_baselines3.common.monitor import Monitor
+from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecMonitor, VecNormalize
+from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
+from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs
+
+from sb3_sail.reward import SAILReward
+from sb3_sail.pairs import PairBuffer
+from sb3_sail.wrapper import ENV_REWARD_KEY, DemosLike, build_reward_model
+
+if TYPE_CHECKING:
+    from sb3_sail.callback import SAILCallback
+
+__all__ = ["VecSAILWrapper"]
+
+
+def _find(venv: VecEnv, cls: type) -> VecEnv | None:
+    while isinstance(venv, VecEnvWrapper):
+        if isinstance(venv, cls):
+            return venv
+        venv = venv.venv
+    return None
+
+
+class VecSAILWrapper(VecEnvWrapper):
+    """
+    Replace the rewards of a ``VecEnv`` with a learned one, all environments of a step in one
+    batch. The reward model lives in the main process, so this is correct with
+    ``SubprocVecEnv`` too (per-process copies of a discriminator would silently go stale).
+
+    Put it directly on the vectorised environment and *under* ``VecNormalize``, so the reward
+    sees raw observations, as the expert's were recorded::
+
+        venv = VecSAILWrapper(make_vec_env("Hopper-v4", n_envs=8), demos)
+        venv = VecNormalize(venv, norm_reward=False)
+        model = TRPO("MlpPolicy", venv)
+        model.learn(1_000_000, callback=venv.callback())  # VecNormalize forwards .callback
+
+    The environment's reward is kept in ``infos[i]["env_reward"]``. When the environments
+    have no ``Monitor``, a ``VecMonitor`` is put below this wrapper, so SB3 logs the task's own
+    return.
+
+    :param venv: the vectorised environment (must not be wrapped in ``VecNormalize``)
+    :param expert_demos: a demonstrations file, :class:`~sb3_sail.Demonstrations` or
+        ``imitation`` trajectories; not needed if ``reward_model`` is given
+    :param method: ``"sail-b"`` (default), ``"sail"``, ``"gail"``, ``"gail-b"`` or ``"red"``
+    :param reward_model: an existing reward model to use
+    :param reward_kwargs: passed to :class:`~sb3_sail.SAILReward`
+    """
+
+    def __init__(
+        self,
+        venv: VecEnv,
+        expert_demos: DemosLike | None = None,
+        method: str = "sail-b",
+        reward_model: SAILReward | None = None,
+        **reward_kwargs: Any,
+    ) -> None:
+        if _find(venv, VecNormalize) is not None:
+            raise ValueError(
+                "VecSAILWrapper must sit below VecNormalize, so that the reward sees raw observations "
+                "like the expert's: use VecNormalize(VecSAILWrapper(venv, demos)), not the other way round."
+            )
+        if _find(venv, VecMonitor) is None and not all(venv.env_is_wrapped(Monitor)):
+            venv = VecMonitor(venv)
+        super().__init__(venv)
+        self.reward_model = build_reward_model(venv.observation_space, venv.action_space, expert_demos, method, reward_model, **reward_kwargs)
+        self.pairs = PairBuffer()
+        self._last_obs: np.ndarray | None = None
+        self._actions: np.ndarray | None = None
+
+    def reset(self) -> VecEnvObs:
+        obs = self.venv.reset()
+        self._last_obs = obs
+        return obs
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = np.array(actions, copy=True)
+        self.venv.step_async(actions)
+
+    def step_wait(self) -> VecEnvStepReturn:
+        obs, env_rewards, dones, infos = self.venv.step_wait()
+        if self._last_obs is None or self._actions is None:
+            raise RuntimeError("Call reset() before step().")
+        # Auto-reset returns the next episode's first observation in obs, but the pair that
+        # earned this reward is the previous observation and this action.
+        rewards = self.reward_model(self._last_obs, self._actions).astype(np.float32)
+        self.pairs.add(self._last_obs, self._actions)
+        for info, env_reward in zip(infos, env_rewards):
+            info[ENV_REWARD_KEY] = float(env_reward)
+        self._last_obs = obs
+        return obs, rewards, dones, infos
+
+    def callback(self, **kwargs: Any) -> SAILCallback:
+        """:return: a :class:`~sb3_sail.SAILCallback` that trains this wrapper's discriminator"""
+        from sb3_sail.callback import SAILCallback
+
+        return SAILCallback(self, **kwargs)

@@ -1,0 +1,118 @@
+"""``SAILWrapper``: a gymnasium wrapper whose reward is the learned one."""
+
+from __future__ import annotations
+
+import os
+from typing import TYPE_CHECKING, Any, SupportsFloat, Union
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from stable_baselines3.common.env_util import is_wrapped
+from stable_baselines3.common.monitor import Monitor
+
+from sb3_sail.demos import Demonstrations, load_demos
+from sb3_sail.pairs import PairBuffer
+from sb3_sail.reward import SAILReward
+
+if TYPE_CHECKING:
+    from sb3_sail.callback import SAILCallback
+
+__all__ = ["SAILWrapper", "ENV_REWARD_KEY"]
+
+#: ``info`` key under which the wrappers keep the environment's own reward.
+ENV_REWARD_KEY = "env_reward"
+
+DemosLike = Union[Demonstrations, str, "os.PathLike[str]", Any]
+
+
+def build_reward_model(
+    observation_space: spaces.Space,
+    action_space: spaces.Space,
+    expert_demos: DemosLike | None,
+    method: str,
+    reward_model: SAILReward | None,
+    **reward_kwargs: Any,
+) -> SAILReward:
+    """Use ``reward_model`` if given (it must match the spaces), else build one from the demos."""
+    if reward_model is not None:
+        if reward_model.observation_space.shape != observation_space.shape or reward_model.action_space != action_space:
+            raise ValueError(
+                f"reward_model was made for {reward_model.observation_space} x {reward_model.action_space}, "
+                f"but the environment has {observation_space} x {action_space}."
+            )
+        return reward_model
+    if expert_demos is None:
+        raise ValueError("Pass expert_demos (a path, Demonstrations or imitation trajectories) or a reward_model.")
+    demos = load_demos(expert_demos, observation_space, action_space)
+    return SAILReward(observation_space, action_space, demos, method=method, **reward_kwargs)
+
+
+class SAILWrapper(gym.Wrapper):
+    """
+    Replace an environment's reward with a learned one (Wang et al., "Support-weighted
+    Adversarial Imitation Learning", https://arxiv.org/abs/2002.08803).
+
+    The reward of a step is ``r(s, a)`` for the observation ``s`` the agent acted on and the
+    action ``a`` the environment received. The environment's own reward is kept in
+    ``info["env_reward"]``; a :class:`~stable_baselines3.common.monitor.Monitor` is put *below*
+    this wrapper when the environment has none, so SB3's ``rollout/ep_rew_mean`` and every
+    evaluation report the task's own return.
+
+    Train with the callback this wrapper makes, which updates the discriminator from the pairs
+    rewarded here::
+
+        env = SAILWrapper(gym.make("CartPole-v1"), demos, method="sail-b")
+        model = PPO("MlpPolicy", env)
+        model.learn(100_000, callback=env.callback())
+
+    .. warning::
+        Inside a ``SubprocVecEnv`` each worker would hold its own copy of the discriminator,
+        which the callback cannot train: the callback refuses it. Use
+        :class:`~sb3_sail.VecSAILWrapper` around the vectorised environment instead.
+
+    :param env: the environment
+    :param expert_demos: a demonstrations file, :class:`~sb3_sail.Demonstrations` or
+        ``imitation`` trajectories; not needed if ``reward_model`` is given
+    :param method: ``"sail-b"`` (default), ``"sail"``, ``"gail"``, ``"gail-b"`` or ``"red"``
+    :param reward_model: an existing reward model to use (e.g. loaded to resume training)
+    :param reward_kwargs: passed to :class:`~sb3_sail.SAILReward`: ``disc_kwargs``,
+        ``red_kwargs``, ``seed``
+    """
+
+    def __init__(
+        self,
+        env: gym.Env,
+        expert_demos: DemosLike | None = None,
+        method: str = "sail-b",
+        reward_model: SAILReward | None = None,
+        **reward_kwargs: Any,
+    ) -> None:
+        if not is_wrapped(env, Monitor):
+            env = Monitor(env)
+        super().__init__(env)
+        self.reward_model = build_reward_model(env.observation_space, env.action_space, expert_demos, method, reward_model, **reward_kwargs)
+        self.pairs = PairBuffer()
+        self._last_obs: np.ndarray | None = None
+
+    def reset(self, **kwargs: Any) -> tuple[Any, dict[str, Any]]:
+        obs, info = self.env.reset(**kwargs)
+        self._last_obs = obs
+        return obs, info
+
+    def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict[str, Any]]:
+        if self._last_obs is None:
+            raise gym.error.ResetNeeded("Call reset() before step().")
+        obs, env_reward, terminated, truncated, info = self.env.step(action)
+        prev_obs, act = np.asarray(self._last_obs)[None], np.asarray(action)[None]
+        reward = float(self.reward_model(prev_obs, act)[0])
+        self.pairs.add(prev_obs, act)
+        info[ENV_REWARD_KEY] = env_reward
+        self._last_obs = obs
+        return obs, reward, terminated, truncated, info
+
+    def callback(self, **kwargs: Any) -> SAILCallback:
+        """:return: a :class:`~sb3_sail.SAILCallback` that trains this wrapper's discriminator"""
+        from sb3_sail.callback import SAILCallback
+
+        return SAILCallback(self, **kwargs)

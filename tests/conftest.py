@@ -1,0 +1,42 @@
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from sb3_sail import Demonstrations, lunar_lander_id
+from sb3_sail.rollouts import collect_demos, lunar_lander_heuristic
+
+# Small networks and short fits keep the suite fast; the behaviour under test does not depend on size.
+FAST_RED = {"epochs": 30, "target_arch": (64, 64), "predictor_arch": (64,), "output_dim": 32}
+
+
+def cartpole_expert(obs: np.ndarray) -> int:
+    """A scripted controller that balances CartPole for the full 500 steps."""
+    x, v, theta, omega = obs
+    return int(theta + 0.5 * omega + 0.01 * x + 0.1 * v > 0)
+
+
+@pytest.fixture(scope="session")
+def cartpole_demos() -> Demonstrations:
+    return collect_demos(gym.make("CartPole-v1"), cartpole_expert, n_episodes=6, seed=0)
+
+
+@pytest.fixture(scope="session")
+def lunar_demos() -> Demonstrations:
+    pytest.importorskip("Box2D")
+    env = gym.make(lunar_lander_id())
+    return collect_demos(env, lunar_lander_heuristic(env), n_episodes=8, seed=0)
+
+
+@pytest.fixture
+def pendulum_env() -> gym.Env:
+    return gym.make("Pendulum-v1")
+
+
+@pytest.fixture
+def random_box_demos() -> Demonstrations:
+    rng = np.random.default_rng(0)
+    obs = rng.normal(size=(120, 3)).astype(np.float32)
+    acts = rng.uniform(-2, 2, size=(120, 1)).astype(np.float32)
+    return Demonstrations.from_arrays(obs, acts, [40, 40, 40])

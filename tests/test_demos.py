@@ -1,0 +1,148 @@
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from sb3_sail import Demonstrations, load_demos
+
+
+@pytest.fixture
+def demos() -> Demonstrations:
+    obs = np.arange(60 * 4, dtype=np.float32).reshape(60, 4)
+    acts = (np.arange(60) % 2).astype(np.int64)
+    return Demonstrations.from_arrays(obs, acts, [25, 20, 15], terminal=[True, False, True], returns=[1.0, 2.0, 3.0], metadata={"env_id": "CartPole-v1"})
+
+
+def test_npz_round_trip_keeps_boundaries_and_metadata(demos, tmp_path):
+    path = tmp_path / "d.npz"
+    demos.save(path)
+    loaded = load_demos(path)
+    np.testing.assert_array_equal(loaded.obs, demos.obs)
+    np.testing.assert_array_equal(loaded.acts, demos.acts)
+    np.testing.assert_array_equal(loaded.lengths, [25, 20, 15])
+    np.testing.assert_array_equal(loaded.terminal, [True, False, True])
+    np.testing.assert_array_equal(loaded.returns, [1.0, 2.0, 3.0])
+    assert loaded.metadata == {"env_id": "CartPole-v1"}
+
+
+def test_npz_with_object_array_is_refused(tmp_path):
+    path = tmp_path / "evil.npz"
+    np.savez(path, obs=np.array([object()], dtype=object), acts=np.zeros(1))
+    with pytest.raises(ValueError, match="plain arrays"):
+        load_demos(path)
+
+
+def test_npz_missing_key(tmp_path):
+    path = tmp_path / "d.npz"
+    np.savez(path, obs=np.zeros((3, 2)))
+    with pytest.raises(ValueError, match="acts"):
+        load_demos(path)
+
+
+def test_take_first_trajectories(demos):
+    first = demos.take(2)
+    assert first.n_trajectories == 2 and len(first) == 45
+    np.testing.assert_array_equal(first.obs, demos.obs[:45])
+    np.testing.assert_array_equal(first.terminal, [True, False])
+    with pytest.raises(ValueError, match="there are 3"):
+        demos.take(4)
+
+
+def test_subsample_every_k_from_random_offset_per_trajectory(demos):
+    sub = demos.subsample(every=4, seed=3)
+    assert sub.metadata["subsample_every"] == 4
+    for (obs, _), (full_obs, _) in zip(sub.trajectories(), demos.trajectories()):
+        rows = [int(np.flatnonzero((full_obs == o).all(axis=1))[0]) for o in obs]
+        offset = rows[0]
+        assert 0 <= offset < 4
+        assert rows == list(range(offset, len(full_obs), 4))
+    offsets = {tuple(demos.subsample(every=4, seed=s).obs[0]) for s in range(20)}
+    assert len(offsets) > 1  # the offset is random, not always 0
+    np.testing.assert_array_equal(demos.subsample(4, seed=3).obs, sub.obs)  # and seeded
+
+
+def test_from_imitation_trajectories():
+    types = pytest.importorskip("imitation.data.types")
+    trajs = [
+        types.TrajectoryWithRew(obs=np.zeros((6, 2)), acts=np.ones((5, 1)), infos=None, terminal=True, rews=np.ones(5)),
+        types.TrajectoryWithRew(obs=np.ones((4, 2)), acts=np.zeros((3, 1)), infos=None, terminal=False, rews=np.ones(3)),
+    ]
+    demos = load_demos(trajs)
+    np.testing.assert_array_equal(demos.lengths, [5, 3])
+    np.testing.assert_array_equal(demos.terminal, [True, False])
+    np.testing.assert_array_equal(demos.returns, [5.0, 3.0])
+    assert demos.obs.shape == (8, 2)
+
+    from imitation.data import rollout
+
+    transitions = rollout.flatten_trajectories(trajs)
+    flat = load_demos(transitions)
+    np.testing.assert_array_equal(flat.lengths, [5, 3])
+    np.testing.assert_array_equal(flat.acts, demos.acts)
+
+
+def test_validate_accepts_matching_spaces(demos):
+    env = gym.make("CartPole-v1")
+    demos.validate(env.observation_space, env.action_space)
+
+
+# One test per way demonstrations can be wrong.
+def test_empty():
+    with pytest.raises(ValueError, match="empty"):
+        Demonstrations.from_arrays(np.zeros((0, 4)), np.zeros(0))
+
+
+def test_lengths_do_not_add_up():
+    with pytest.raises(ValueError, match="lengths sum to 5 but there are 6 pairs"):
+        Demonstrations.from_arrays(np.zeros((6, 4)), np.zeros(6), [2, 3])
+
+
+def test_wrong_observation_shape():
+    env = gym.make("CartPole-v1")
+    bad = Demonstrations.from_arrays(np.zeros((5, 3)), np.zeros(5, dtype=int))
+    with pytest.raises(ValueError, match=r"shape \(3,\).*shape \(4,\)"):
+        bad.validate(env.observation_space, env.action_space)
+
+
+def test_wrong_action_shape():
+    env = gym.make("Pendulum-v1")
+    bad = Demonstrations.from_arrays(np.zeros((5, 3)), np.zeros((5, 2)))
+    with pytest.raises(ValueError, match="actions have shape"):
+        bad.validate(env.observation_space, env.action_space)
+
+
+def test_non_numeric_dtype():
+    env = gym.make("CartPole-v1")
+    bad = Demonstrations.from_arrays(np.full((5, 4), "a"), np.zeros(5, dtype=int))
+    with pytest.raises(ValueError, match="real numbers"):
+        bad.validate(env.observation_space, env.action_space)
+
+
+def test_nan_observation_names_its_place():
+    env = gym.make("CartPole-v1")
+    obs = np.zeros((10, 4))
+    obs[7, 2] = np.nan
+    bad = Demonstrations.from_arrays(obs, np.zeros(10, dtype=int), [5, 5])
+    with pytest.raises(ValueError, match=r"NaN or inf at pair 7 \(trajectory 1, step 2\)"):
+        bad.validate(env.observation_space, env.action_space)
+
+
+def test_inf_action():
+    env = gym.make("Pendulum-v1")
+    acts = np.zeros((5, 1))
+    acts[3] = np.inf
+    with pytest.raises(ValueError, match="actions contain NaN or inf at pair 3"):
+        Demonstrations.from_arrays(np.zeros((5, 3)), acts).validate(env.observation_space, env.action_space)
+
+
+def test_discrete_action_out_of_range():
+    env = gym.make("CartPole-v1")
+    bad = Demonstrations.from_arrays(np.zeros((5, 4)), np.array([0, 1, 2, 0, 1]))
+    with pytest.raises(ValueError, match=r"action 2 at pair 2 .* outside the action space's range \[0, 1\]"):
+        bad.validate(env.observation_space, env.action_space)
+
+
+def test_discrete_action_not_integer():
+    env = gym.make("CartPole-v1")
+    bad = Demonstrations.from_arrays(np.zeros((5, 4)), np.array([0, 1, 0.5, 0, 1]))
+    with pytest.raises(ValueError, match="not an integer"):
+        bad.validate(env.observation_space, env.action_space)
