@@ -166,6 +166,18 @@ class Demonstrations:
         end = int(self.lengths[:n].sum())
         return self._select(np.arange(end), self.lengths[:n], np.arange(n))
 
+    def select(self, trajectories: Sequence[int] | np.ndarray) -> Demonstrations:
+        """
+        :param trajectories: indices of the trajectories to keep, in the order given
+        :return: those trajectories
+        """
+        traj = np.asarray(trajectories, dtype=np.int64).reshape(-1)
+        if len(traj) == 0 or traj.min() < -self.n_trajectories or traj.max() >= self.n_trajectories:
+            raise ValueError(f"Trajectory indices {traj.tolist()} are empty or out of range for {self.n_trajectories} trajectories.")
+        starts = self.starts
+        index = np.concatenate([np.arange(starts[t], starts[t] + self.lengths[t]) for t in traj])
+        return self._select(index, self.lengths[traj], traj)
+
     def subsample(self, every: int = 20, seed: int | None = 0) -> Demonstrations:
         """
         Keep every ``every``-th pair of each trajectory from a random offset in ``[0, every)``,

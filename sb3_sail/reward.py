@@ -120,7 +120,7 @@ class SAILReward:
             self.red = SupportEstimator(in_obs + in_act, **self.red_kwargs) if method in _USES_RED else None
             self.disc = Discriminator(in_obs, in_act, **self.disc_kwargs) if method in _USES_DISC else None
             if self.red is not None and _fit:
-                self.red.fit(self.expert_inputs, seed=seed)
+                self.red.fit(self.expert_inputs, seed=seed, lengths=expert_demos.lengths)
         self.n_disc_updates = 0
 
     @property

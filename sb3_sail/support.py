@@ -31,9 +31,12 @@ class SupportEstimator(nn.Module):
     ``sigma="auto"`` calibrates sigma from expert pairs the predictor has *not* seen: a predictor
     is first fitted on a random 80% of the pairs, and sigma is set so that the
     ``calibration_quantile`` quantile of the errors on the held-out 20% gets reward
-    ``calibration_reward``. With the defaults, 90% of unseen expert pairs score at least 0.5 and
-    the pairs the final predictor is trained on (all of them) score close to 1: the paper's rule
-    "expert pairs mostly get reward close to 1", without the hand-picked per-task sigma.
+    ``calibration_reward``. With the defaults, half of the unseen expert pairs score at least 0.8
+    and the pairs the final predictor is trained on (all of them) score higher still: the
+    paper's rule "expert pairs mostly get reward close to 1", without a hand-picked sigma per
+    task. Unseen pairs stand for the agent's pairs that are on the expert's support but not in
+    the demonstrations; calibrating on the fitted pairs instead would make sigma explode when
+    the predictor memorises a few hundred subsampled pairs.
 
     :param input_dim: size of the concatenated preprocessed (observation, action)
     :param target_arch: hidden sizes of the random target network (authors: 4 x 128)
@@ -54,8 +57,8 @@ class SupportEstimator(nn.Module):
         predictor_arch: Sequence[int] = (128,),
         output_dim: int = 128,
         sigma: Union[float, str] = "auto",
-        calibration_quantile: float = 0.9,
-        calibration_reward: float = 0.5,
+        calibration_quantile: float = 0.5,
+        calibration_reward: float = 0.8,
         epochs: int = 200,
         batch_size: int = 32,
         learning_rate: float = 1e-3,
@@ -120,12 +123,15 @@ class SupportEstimator(nn.Module):
             if isinstance(module, nn.Linear):
                 module.reset_parameters()
 
-    def fit(self, expert_inputs: th.Tensor, seed: int | None = None) -> SupportEstimator:
+    def fit(self, expert_inputs: th.Tensor, seed: int | None = None, lengths: Sequence[int] | None = None) -> SupportEstimator:
         """
         Fit the predictor on expert pairs (and calibrate sigma if ``"auto"``), then freeze it.
 
         :param expert_inputs: preprocessed expert pairs, shape ``(N, input_dim)``
         :param seed: seed of the minibatch order and the calibration split
+        :param lengths: pairs per trajectory; with 3 or more trajectories, calibration holds out
+            whole trajectories (pairs of one trajectory are correlated, so a random split of
+            pairs would flatter the predictor)
         """
         rng = np.random.default_rng(seed)
         x = expert_inputs.float()
@@ -135,18 +141,23 @@ class SupportEstimator(nn.Module):
         self.input_std.copy_(x.std(0, unbiased=False).clamp_min(1e-3) if len(x) > 1 else th.ones_like(x[0]))
         self.predictor.requires_grad_(True)
         if self.config["sigma"] == "auto":
-            self.sigma.copy_(th.tensor(self._calibrate(x, rng)))
+            self.sigma.copy_(th.tensor(self._calibrate(x, rng, lengths)))
             self._reset_predictor()
         self._fit_predictor(x, rng)
         self.predictor.requires_grad_(False)
         return self
 
-    def _calibrate(self, x: th.Tensor, rng: np.random.Generator) -> float:
-        n_holdout = max(1, int(round(0.2 * len(x))))
+    def _calibrate(self, x: th.Tensor, rng: np.random.Generator, lengths: Sequence[int] | None) -> float:
         if len(x) < 5:
             raise ValueError(f"sigma='auto' needs at least 5 expert pairs to hold some out, got {len(x)}; pass a sigma.")
-        order = rng.permutation(len(x))
-        held_out, kept = x[order[:n_holdout]], x[order[n_holdout:]]
+        if lengths is not None and len(lengths) >= 3:
+            group = np.repeat(np.arange(len(lengths)), lengths)
+            out_groups = rng.permutation(len(lengths))[: max(1, int(round(0.2 * len(lengths))))]
+            mask = np.isin(group, out_groups)
+        else:
+            mask = np.zeros(len(x), bool)
+            mask[rng.permutation(len(x))[: max(1, int(round(0.2 * len(x))))]] = True
+        held_out, kept = x[th.as_tensor(mask)], x[th.as_tensor(~mask)]
         self._fit_predictor(kept, rng)
         with th.no_grad():
             errors = self.error(held_out).double().numpy()

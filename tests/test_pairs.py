@@ -1,0 +1,17 @@
+import numpy as np
+
+from sb3_sail.pairs import PairBuffer
+
+
+def test_mark_take_and_copies():
+    buf = PairBuffer()
+    obs = np.zeros((2, 3))
+    buf.add(obs, np.array([0, 1]))
+    obs[:] = 5  # the buffer keeps what it was given, not a view
+    buf.mark()
+    buf.add(np.ones((3, 3)), np.array([1, 1, 0]))
+    recent_obs, recent_acts = buf.since_mark()
+    assert recent_obs.shape == (3, 3) and recent_acts.tolist() == [1, 1, 0]
+    all_obs, _ = buf.take()
+    assert len(all_obs) == 5 and all_obs[:2].sum() == 0
+    assert len(buf) == 0 and len(buf.since_mark()[0]) == 0

@@ -1,0 +1,110 @@
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch as th
+
+from conftest import FAST_RED
+from sb3_sail import METHODS, SAILReward
+from sb3_sail.reward import combine
+
+
+@pytest.fixture(params=METHODS)
+def method(request):
+    return request.param
+
+
+def make(method, demos, env, seed=0):
+    return SAILReward(env.observation_space, env.action_space, demos, method=method, red_kwargs=FAST_RED, seed=seed)
+
+
+def test_each_method_equals_its_formula():
+    rng = np.random.default_rng(0)
+    logits = th.as_tensor(rng.normal(0, 3, size=1000))
+    r_red = th.as_tensor(rng.uniform(size=1000))
+    d_agent = 1.0 / (1.0 + np.exp(logits.numpy()))  # the paper's D: probability of the agent
+    expected = {
+        "gail": -np.log(d_agent),
+        "gail-b": 1.0 - d_agent,
+        "red": r_red.numpy(),
+        "sail": r_red.numpy() * -np.log(d_agent),
+        "sail-b": r_red.numpy() * (1.0 - d_agent),
+    }
+    for name in METHODS:
+        np.testing.assert_allclose(combine(name, logits, r_red).numpy(), expected[name], rtol=1e-6, atol=1e-9)
+
+
+def test_bounded_methods_stay_in_unit_interval_and_all_are_finite():
+    logits = th.tensor([-1e4, -100.0, -1.0, 0.0, 1.0, 100.0, 1e4, -3e38, 3e38])
+    r_red = th.linspace(0, 1, len(logits))
+    for name in METHODS:
+        out = combine(name, logits, r_red)
+        assert th.isfinite(out).all(), name
+        assert (out >= 0).all(), name
+        if name in ("gail-b", "red", "sail-b"):
+            assert (out <= 1).all(), name
+
+
+def test_unknown_method():
+    with pytest.raises(ValueError, match="expected one of gail, gail-b, red, sail, sail-b"):
+        combine("bc", None, None)
+
+
+def test_model_reward_matches_its_components(method, random_box_demos, pendulum_env):
+    model = make(method, random_box_demos, pendulum_env)
+    rng = np.random.default_rng(1)
+    obs, acts = rng.normal(size=(50, 3)), rng.uniform(-2, 2, size=(50, 1))
+    model.train_discriminator(obs, acts)
+    parts = model.components(obs, acts)
+    expected = combine(method, th.as_tensor(parts.get("logits")) if "logits" in parts else None, th.as_tensor(parts.get("r_red")) if "r_red" in parts else None)
+    np.testing.assert_allclose(parts["reward"], expected.numpy(), rtol=1e-6)
+    assert parts["reward"].shape == (50,) and parts["reward"].dtype == np.float32
+
+
+def test_finite_for_extreme_inputs(method, random_box_demos, pendulum_env):
+    model = make(method, random_box_demos, pendulum_env)
+    obs = np.array([[3e38, -3e38, 1e30], [0, 0, 0], [-1e20, 5, 1e-30]], dtype=np.float32)
+    acts = np.array([[1e30], [-3e38], [0]], dtype=np.float32)
+    out = model(obs, acts)
+    assert np.isfinite(out).all()
+
+
+def test_save_load_round_trip_gives_identical_rewards_and_training(method, random_box_demos, pendulum_env, tmp_path):
+    model = make(method, random_box_demos, pendulum_env)
+    rng = np.random.default_rng(2)
+    obs, acts = rng.normal(size=(64, 3)), rng.uniform(-2, 2, size=(64, 1))
+    model.train_discriminator(obs, acts, batch_size=16)
+    model.save(tmp_path / "reward.pt")
+    loaded = SAILReward.load(tmp_path / "reward.pt")
+    np.testing.assert_array_equal(loaded(obs, acts), model(obs, acts))
+    assert loaded.sigma == model.sigma and loaded.method == method
+    # Resuming continues exactly where the saved model was (optimizer and RNG state included).
+    model.train_discriminator(obs, acts, batch_size=16)
+    loaded.train_discriminator(obs, acts, batch_size=16)
+    np.testing.assert_array_equal(loaded(obs, acts), model(obs, acts))
+
+
+def test_load_refuses_other_files(tmp_path):
+    th.save({"weights": th.zeros(2)}, tmp_path / "other.pt")
+    with pytest.raises(ValueError, match="not an sb3-sail reward model"):
+        SAILReward.load(tmp_path / "other.pt")
+
+
+def test_seed_makes_models_identical(random_box_demos, pendulum_env):
+    a, b = make("sail-b", random_box_demos, pendulum_env, seed=3), make("sail-b", random_box_demos, pendulum_env, seed=3)
+    obs, acts = random_box_demos.obs, random_box_demos.acts
+    np.testing.assert_array_equal(a(obs, acts), b(obs, acts))
+
+
+def test_discrete_actions_and_validation(cartpole_demos):
+    env = gym.make("CartPole-v1")
+    model = SAILReward(env.observation_space, env.action_space, cartpole_demos.take(2), red_kwargs=FAST_RED, seed=0)
+    assert model(cartpole_demos.obs[:5], cartpole_demos.acts[:5]).shape == (5,)
+    with pytest.raises(ValueError, match="observation space has shape"):
+        SAILReward(gym.make("Pendulum-v1").observation_space, env.action_space, cartpole_demos)
+
+
+def test_gail_has_no_support_estimator(random_box_demos, pendulum_env):
+    model = make("gail", random_box_demos, pendulum_env)
+    assert model.red is None and model.sigma is None and model.uses_discriminator
+    red = make("red", random_box_demos, pendulum_env)
+    assert red.disc is None and red.train_discriminator(random_box_demos.obs, random_box_demos.acts) == {}

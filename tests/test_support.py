@@ -1,0 +1,71 @@
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch as th
+
+from conftest import FAST_RED
+from sb3_sail import SupportEstimator, lunar_lander_id
+from sb3_sail.preprocessing import pair_features
+from sb3_sail.rollouts import collect_demos
+
+
+def auc(positive: np.ndarray, negative: np.ndarray) -> float:
+    """Probability that a positive scores above a negative (ties count half)."""
+    diff = positive[:, None] - negative[None, :]
+    return float((diff > 0).mean() + 0.5 * (diff == 0).mean())
+
+
+def features(env, demos):
+    o, a = pair_features(env.observation_space, env.action_space, demos.obs, demos.acts)
+    return th.from_numpy(np.concatenate([o, a], 1))
+
+
+def test_expert_scores_high_and_random_policy_low_on_lunar_lander(lunar_demos):
+    env = gym.make(lunar_lander_id())
+    train, held_out = lunar_demos.take(6), lunar_demos.select([6, 7])
+    th.manual_seed(0)
+    red = SupportEstimator(8 + 4, **FAST_RED).fit(features(env, train), seed=0, lengths=train.lengths)
+    random_demos = collect_demos(env, lambda obs: env.action_space.sample(), n_episodes=6, seed=1)
+    with th.no_grad():
+        r_train = red(features(env, train)).numpy()
+        r_expert = red(features(env, held_out)).numpy()
+        r_random = red(features(env, random_demos)).numpy()
+    assert np.median(r_train) > 0.85  # the pairs it was fitted on are "close to 1"
+    assert np.median(r_expert) > 0.5  # and so are most expert pairs of unseen episodes
+    assert auc(r_train, r_random) > 0.95
+    assert auc(r_expert, r_random) > 0.85
+    assert r_random.mean() < 0.5 * r_expert.mean()
+
+
+def test_explicit_sigma_is_kept_and_auto_is_positive(random_box_demos, pendulum_env):
+    x = features(pendulum_env, random_box_demos)
+    fixed = SupportEstimator(4, sigma=2500.0, **FAST_RED).fit(x, seed=0)
+    assert float(fixed.sigma) == 2500.0
+    auto = SupportEstimator(4, **FAST_RED).fit(x, seed=0)
+    assert float(auto.sigma) > 0
+
+
+def test_predictor_is_frozen_after_fit(random_box_demos, pendulum_env):
+    red = SupportEstimator(4, **FAST_RED).fit(features(pendulum_env, random_box_demos), seed=0)
+    assert not any(p.requires_grad for p in red.parameters())
+
+
+def test_fit_is_reproducible(random_box_demos, pendulum_env):
+    x = features(pendulum_env, random_box_demos)
+    outs = []
+    for _ in range(2):
+        th.manual_seed(1)
+        outs.append(SupportEstimator(4, **FAST_RED).fit(x, seed=0)(x))
+    th.testing.assert_close(outs[0], outs[1])
+
+
+def test_finite_for_extreme_inputs(random_box_demos, pendulum_env):
+    red = SupportEstimator(4, **FAST_RED).fit(features(pendulum_env, random_box_demos), seed=0)
+    extreme = th.tensor([[3e38, -3e38, 3e38, 1e30], [0.0, 0.0, 0.0, 0.0]])
+    out = red(extreme)
+    assert th.isfinite(out).all() and (out >= 0).all() and (out <= 1).all()
+
+
+def test_bad_sigma():
+    with pytest.raises(ValueError, match="sigma must be a positive number"):
+        SupportEstimator(4, sigma=-1.0)
