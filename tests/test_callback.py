@@ -1,0 +1,88 @@
+import csv
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from sb3_contrib import TRPO
+from stable_baselines3 import PPO
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.evaluation import evaluate_policy
+from stable_baselines3.common.logger import configure
+from stable_baselines3.common.monitor import Monitor
+from stable_baselines3.common.vec_env import SubprocVecEnv
+
+from conftest import FAST_RED
+from sb3_sail import SAILCallback, SAILWrapper, VecSAILWrapper
+from sb3_sail.rollouts import collect_demos
+
+TINY = {"net_arch": [8]}
+
+
+@pytest.mark.parametrize("algo", [PPO, TRPO])
+def test_trains_discriminator_every_n_rollouts_and_logs(algo, cartpole_demos, tmp_path):
+    venv = VecSAILWrapper(make_vec_env("CartPole-v1", n_envs=2, seed=0), cartpole_demos.take(2), red_kwargs=FAST_RED, seed=0)
+    model = algo("MlpPolicy", venv, n_steps=32, policy_kwargs=TINY, seed=0)
+    model.set_logger(configure(str(tmp_path), ["csv"]))
+    calls = []
+    original = venv.reward_model.train_discriminator
+    venv.reward_model.train_discriminator = lambda obs, acts, **kw: calls.append(len(obs)) or original(obs, acts, **kw)
+    callback = venv.callback(train_freq=3)
+    model.learn(32 * 2 * 7, callback=callback)
+    assert calls == [3 * 64, 3 * 64]  # rollouts 3 and 6, each on the 3 rollouts since the last update
+    assert venv.reward_model.n_disc_updates == 2
+    with open(tmp_path / "progress.csv") as f:
+        rows = list(csv.DictReader(f))
+    for key in ("sail/disc_loss", "sail/disc_acc_agent", "sail/disc_acc_expert", "sail/r_red_mean", "sail/reward_mean"):
+        assert key in rows[0], key
+    assert any(row["sail/disc_loss"] for row in rows)
+
+
+def test_episode_returns_reported_by_sb3_are_the_env_ones(cartpole_demos):
+    env = SAILWrapper(gym.make("CartPole-v1"), cartpole_demos.take(1), red_kwargs=FAST_RED, seed=0)
+    model = PPO("MlpPolicy", env, n_steps=256, policy_kwargs=TINY, seed=0)
+    model.learn(512, callback=env.callback())
+    episodes = list(model.ep_info_buffer)
+    assert episodes and all(ep["r"] == ep["l"] for ep in episodes)  # CartPole: return == length
+
+
+def test_refuses_single_env_wrapper_inside_subprocvecenv(cartpole_demos):
+    demos = cartpole_demos.take(1)
+    outer = SAILWrapper(gym.make("CartPole-v1"), demos, red_kwargs=FAST_RED)
+    venv = make_vec_env(lambda: SAILWrapper(gym.make("CartPole-v1"), demos, red_kwargs=FAST_RED), n_envs=2, vec_env_cls=SubprocVecEnv)
+    try:
+        model = PPO("MlpPolicy", venv, n_steps=16, policy_kwargs=TINY)
+        with pytest.raises(ValueError, match="VecSAILWrapper"):
+            model.learn(32, callback=outer.callback())
+    finally:
+        venv.close()
+
+
+def test_refuses_a_wrapper_the_model_does_not_train_on(cartpole_demos):
+    demos = cartpole_demos.take(1)
+    used = SAILWrapper(gym.make("CartPole-v1"), demos, red_kwargs=FAST_RED)
+    other = SAILWrapper(gym.make("CartPole-v1"), demos, red_kwargs=FAST_RED)
+    model = PPO("MlpPolicy", used, n_steps=16, policy_kwargs=TINY)
+    with pytest.raises(ValueError, match="not part of the model's environment"):
+        model.learn(32, callback=other.callback())
+
+
+def test_bad_arguments(cartpole_demos):
+    env = SAILWrapper(gym.make("CartPole-v1"), cartpole_demos.take(1), method="gail")
+    with pytest.raises(ValueError, match="train_freq >= 1"):
+        SAILCallback(env, train_freq=0)
+
+
+def test_sail_b_with_trpo_learns_to_imitate_a_scripted_expert(cartpole_demos):
+    """The paper's setting in small: 4 expert trajectories subsampled every 20, TRPO, SAIL-b."""
+    demos = cartpole_demos.take(4).subsample(every=20, seed=0)
+    assert len(demos) == 100
+    venv = VecSAILWrapper(make_vec_env("CartPole-v1", n_envs=8, seed=0), demos, method="sail-b", seed=0)
+    model = TRPO("MlpPolicy", venv, n_steps=128, seed=0)
+    eval_env = Monitor(gym.make("CartPole-v1"))  # the environment's own reward
+    random_return = np.mean(collect_demos(eval_env, lambda obs: eval_env.action_space.sample(), 20, seed=0).returns)
+    model.learn(60_000, callback=venv.callback(train_freq=1))
+    expert_return = float(np.mean(cartpole_demos.returns))
+    learned_return, _ = evaluate_policy(model, eval_env, n_eval_episodes=20, deterministic=True)
+    assert expert_return == 500.0
+    assert random_return < 100
+    assert learned_return > 0.9 * expert_return

@@ -1,0 +1,93 @@
+import gymnasium as gym
+import numpy as np
+import pytest
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor, VecNormalize
+
+from conftest import FAST_RED
+from sb3_sail import SAILReward, SAILWrapper, VecSAILWrapper
+
+
+@pytest.fixture
+def reward_model(random_box_demos, pendulum_env):
+    model = SAILReward(pendulum_env.observation_space, pendulum_env.action_space, random_box_demos, red_kwargs=FAST_RED, seed=0)
+    rng = np.random.default_rng(0)
+    model.train_discriminator(rng.normal(size=(64, 3)), rng.uniform(-2, 2, size=(64, 1)))
+    return model
+
+
+def run(venv, n_steps=60, seed=0):
+    rng = np.random.default_rng(seed)
+    venv.seed(seed)
+    venv.reset()
+    rewards, infos = [], []
+    for _ in range(n_steps):
+        _, r, _, i = venv.step(rng.uniform(-3, 3, size=(venv.num_envs, 1)).astype(np.float32))
+        rewards.append(r)
+        infos.append(i)
+    return np.array(rewards), infos
+
+
+def test_same_rewards_as_single_env_wrapper(reward_model):
+    single = DummyVecEnv([lambda: SAILWrapper(gym.make("Pendulum-v1"), reward_model=reward_model) for _ in range(3)])
+    vec = VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=3), reward_model=reward_model)
+    r_single, _ = run(single)
+    r_vec, infos = run(vec)
+    np.testing.assert_allclose(r_vec, r_single, rtol=1e-5, atol=1e-7)
+    assert r_vec.dtype == np.float32
+    assert all("env_reward" in info for step in infos for info in step)
+
+
+def test_works_under_subprocvecenv(reward_model):
+    dummy = VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=2), reward_model=reward_model)
+    sub = VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=2, vec_env_cls=SubprocVecEnv), reward_model=reward_model)
+    try:
+        r_dummy, _ = run(dummy, 20)
+        r_sub, infos = run(sub, 20)
+    finally:
+        sub.close()
+    np.testing.assert_allclose(r_sub, r_dummy, rtol=1e-5, atol=1e-7)
+    assert len(sub.pairs) == 40  # the pairs were kept in the main process
+
+
+def test_env_reward_kept_and_true_episode_return_logged(reward_model):
+    vec = VecSAILWrapper(DummyVecEnv([lambda: gym.make("Pendulum-v1")]), reward_model=reward_model)
+    assert isinstance(vec.venv, VecMonitor)  # no Monitor below: one was added
+    vec.reset()
+    true_total, learned_total = 0.0, 0.0
+    for _ in range(200):  # Pendulum's time limit
+        _, r, done, info = vec.step(np.zeros((1, 1), dtype=np.float32))
+        true_total += info[0]["env_reward"]
+        learned_total += r[0]
+    assert done[0]
+    assert info[0]["episode"]["r"] == pytest.approx(true_total, rel=1e-5)
+    assert not np.isclose(true_total, learned_total)
+
+
+def test_raw_observations_reach_the_reward_under_vecnormalize(reward_model):
+    vec = VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=2), reward_model=reward_model)
+    norm = VecNormalize(vec, norm_obs=True, norm_reward=False)
+    norm.seed(0)
+    policy_obs = [norm.reset()]
+    raw_obs = [norm.get_original_obs()]
+    for _ in range(30):
+        policy_obs.append(norm.step(np.full((2, 1), 2.0, dtype=np.float32))[0])
+        raw_obs.append(norm.get_original_obs())
+    seen_obs, _ = vec.pairs.take()
+    np.testing.assert_allclose(seen_obs, np.concatenate(raw_obs[:-1]), rtol=1e-6)
+    assert not np.allclose(seen_obs, np.concatenate(policy_obs[:-1]), atol=0.1)
+
+
+def test_refuses_to_sit_above_vecnormalize(reward_model):
+    with pytest.raises(ValueError, match="below VecNormalize"):
+        VecSAILWrapper(VecNormalize(make_vec_env("Pendulum-v1", n_envs=1)), reward_model=reward_model)
+
+
+def test_pairs_are_the_previous_obs_and_the_actions(reward_model):
+    vec = VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=2), reward_model=reward_model)
+    obs = vec.reset()
+    actions = np.array([[0.5], [-1.0]], dtype=np.float32)
+    vec.step(actions)
+    seen_obs, seen_acts = vec.pairs.take()
+    np.testing.assert_array_equal(seen_obs, obs)
+    np.testing.assert_array_equal(seen_acts, actions)
