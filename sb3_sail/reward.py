@@ -26,15 +26,27 @@ from gymnasium import spaces
 
 from sb3_sail.demos import Demonstrations
 from sb3_sail.discriminator import Discriminator
+from sb3_sail.inference import NumpyReward
 from sb3_sail.preprocessing import action_dim, check_spaces, obs_dim, pair_features
 from sb3_sail.support import SupportEstimator
 
-__all__ = ["METHODS", "SAILReward", "combine"]
+__all__ = ["METHODS", "SAILReward", "combine", "combine_numpy"]
 
 METHODS = ("gail", "gail-b", "red", "sail", "sail-b")
 _USES_RED = {"red", "sail", "sail-b"}
 _USES_DISC = {"gail", "gail-b", "sail", "sail-b"}
 _FORMAT = "sb3-sail-reward/1"
+
+
+def combine_numpy(method: str, logits: np.ndarray | None, r_red: np.ndarray | None) -> np.ndarray:
+    """:func:`combine` in numpy, with the same stable forms."""
+    if method in ("gail", "sail"):
+        adversarial = np.logaddexp(0.0, logits)  # softplus
+    elif method in ("gail-b", "sail-b"):
+        adversarial = 0.5 * (1.0 + np.tanh(0.5 * logits))  # sigmoid, no overflow in exp
+    else:
+        return r_red
+    return adversarial if method.startswith("gail") else r_red * adversarial
 
 
 def combine(method: str, logits: th.Tensor | None, r_red: th.Tensor | None) -> th.Tensor:
@@ -122,6 +134,7 @@ class SAILReward:
             if self.red is not None and _fit:
                 self.red.fit(self.expert_inputs, seed=seed, lengths=expert_demos.lengths)
         self.n_disc_updates = 0
+        self._numpy: NumpyReward | None = None
 
     @property
     def uses_discriminator(self) -> bool:
@@ -155,11 +168,20 @@ class SAILReward:
 
     def __call__(self, obs: np.ndarray, acts: np.ndarray) -> np.ndarray:
         """
+        The reward of a few pairs, as the wrappers ask for it each step (computed with a numpy
+        copy of the networks, which is faster than torch for small batches).
+
         :param obs: raw observations, shape ``(N, *obs_shape)``
         :param acts: actions the environment received, shape ``(N, *act_shape)``
         :return: the learned reward, float32 of shape ``(N,)``
         """
-        return self.components(obs, acts)["reward"]
+        if self._numpy is None:
+            self._numpy = NumpyReward(self.disc, self.red)
+        o, a = pair_features(self.observation_space, self.action_space, obs, acts)
+        x = np.concatenate([o, a], axis=1)
+        logits = self._numpy.logits(x) if self.disc is not None else None
+        r_red = self._numpy.r_red(x) if self.red is not None else None
+        return combine_numpy(self.method, logits, r_red).astype(np.float32, copy=False)
 
     def train_discriminator(
         self, obs: np.ndarray, acts: np.ndarray, batch_size: int | None = None, epochs: int = 1
@@ -179,6 +201,7 @@ class SAILReward:
             raise ValueError("train_discriminator needs at least one agent pair.")
         stats = self.disc.train_on(self.features(obs, acts), self.expert_inputs, self.rng, batch_size, epochs)
         self.n_disc_updates += 1
+        self._numpy = None  # the weights changed
         return stats
 
     # ------------------------------------------------------------------ persistence
@@ -235,5 +258,6 @@ class SAILReward:
             model.disc.load_state_dict(payload["disc"])
             model.disc.optimizer.load_state_dict(payload["disc_optimizer"])
         model.n_disc_updates = payload["n_disc_updates"]
+        model._numpy = None
         model.rng.bit_generator.state = payload["rng"]
         return model

@@ -1,0 +1,82 @@
+"""
+Wall-time cost of the SAIL-b reward against plain TRPO, in one process.
+
+Trains sb3-contrib TRPO with the paper's settings for the same number of steps on the
+environment's own reward and with SAIL-b, with 1 environment and with 8 vectorised ones, and
+prints steps per second for each and the ratio. The reward's cost (support-estimator fit,
+per-step inference, discriminator updates) is all inside the timed ``learn`` calls; the
+demonstrations only need the right shapes, so when no demonstrations file is given they are
+4 x 1000 pairs recorded from a random policy (the paper's amount, subsampled every 20).
+
+    python benchmarks/overhead.py --env Hopper-v4 --steps 30000
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import gymnasium as gym
+import torch as th
+from sb3_contrib import TRPO
+from stable_baselines3.common.env_util import make_vec_env
+
+from sb3_sail import Demonstrations, VecSAILWrapper, load_demos, resolve_env_id
+from sb3_sail.rollouts import collect_demos
+
+PAPER_TRPO = dict(target_kl=0.01, cg_max_steps=10, cg_damping=0.1, gae_lambda=0.97, n_critic_updates=5, learning_rate=1e-3, gamma=0.99)
+POLICY = dict(net_arch=dict(pi=[100, 100], vf=[100, 100]), activation_fn=th.nn.Tanh)
+
+
+def timed_run(env_id: str, n_envs: int, steps: int, demos, sail: bool, seed: int) -> tuple[float, float]:
+    """:return: seconds to set the reward up (the support estimator's one-off fit), seconds of ``learn``"""
+    venv = make_vec_env(env_id, n_envs=n_envs, seed=seed)
+    callback = None
+    start = time.perf_counter()
+    if sail:
+        venv = VecSAILWrapper(venv, demos, method="sail-b", seed=seed)
+        callback = venv.callback()
+    setup = time.perf_counter() - start
+    model = TRPO("MlpPolicy", venv, n_steps=1024 // n_envs, policy_kwargs=POLICY, seed=seed, **PAPER_TRPO)
+    start = time.perf_counter()
+    model.learn(steps, callback=callback)
+    learn = time.perf_counter() - start
+    venv.close()
+    return setup, learn
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--env", default="Hopper-v4")
+    parser.add_argument("--steps", type=int, default=30_000)
+    parser.add_argument("--demos", default=None, help="demonstrations .npz (default: 4 random-policy trajectories)")
+    parser.add_argument("--repeats", type=int, default=1, help="alternate the runs this many times, report the best")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    env_id = resolve_env_id(args.env)
+    env = gym.make(env_id)
+    if args.demos:
+        demos = load_demos(args.demos)
+        demos = demos.take(min(4, demos.n_trajectories))
+    else:
+        episodes = collect_demos(env, lambda obs: env.action_space.sample(), 400, seed=args.seed)
+        n = min(4000, len(episodes)) // 4 * 4
+        demos = Demonstrations.from_arrays(episodes.obs[:n], episodes.acts[:n], [n // 4] * 4)
+    demos = demos.subsample(every=20, seed=args.seed)
+    th.set_num_threads(1)  # both runs alike; small networks gain nothing from more threads
+    print(f"{env_id}: TRPO, {args.steps} steps per run, {len(demos)} expert pairs, torch threads=1")
+    print(f"{'n_envs':>6} {'env reward steps/s':>19} {'SAIL-b steps/s':>15} {'learn ratio':>12} {'RED fit (s, once)':>18} {'ratio incl. fit':>16}")
+    for n_envs in (1, 8):
+        base, sail, setup = float("inf"), float("inf"), float("inf")
+        for _ in range(args.repeats):  # alternate, so drifts of the machine hit both alike
+            base = min(base, timed_run(env_id, n_envs, args.steps, demos, False, args.seed)[1])
+            fit, learn = timed_run(env_id, n_envs, args.steps, demos, True, args.seed)
+            sail, setup = min(sail, learn), min(setup, fit)
+        print(
+            f"{n_envs:>6} {args.steps / base:>19.0f} {args.steps / sail:>15.0f} {sail / base:>11.3f}x"
+            f" {setup:>18.2f} {(sail + setup) / base:>15.3f}x"
+        )
+
+
+if __name__ == "__main__":
+    main()
