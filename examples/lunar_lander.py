@@ -1,0 +1,102 @@
+"""
+Imitate gymnasium's LunarLander heuristic controller with SAIL-b and TRPO.
+
+1. Record 10 demonstration episodes of the built-in heuristic (the paper used 10 human landings).
+2. Train sb3-contrib's TRPO, unchanged, on the learned SAIL-b reward (the environment's reward
+   is never shown to the agent).
+3. Evaluate the policy for 50 deterministic episodes on the environment's own reward, next to
+   the expert's return.
+
+    python examples/lunar_lander.py                # about 10 minutes on a 2-core CPU
+    python examples/lunar_lander.py --steps 2000000 --save runs/lunar
+
+Needs the box2d extra: ``pip install "sb3-sail[box2d]"``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import torch as th
+from sb3_contrib import TRPO
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.evaluation import evaluate_policy
+from stable_baselines3.common.monitor import Monitor
+
+from sb3_sail import METHODS, VecSAILWrapper, load_demos, lunar_lander_id
+from sb3_sail.rollouts import collect_demos, lunar_lander_heuristic
+
+
+def parse_args() -> argparse.Namespace:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--steps", type=int, default=600_000, help="environment steps of TRPO (default: %(default)s)")
+    parser.add_argument("--method", default="sail-b", choices=METHODS)
+    parser.add_argument("--n-envs", type=int, default=8)
+    parser.add_argument("--episodes", type=int, default=10, help="expert demonstration episodes")
+    parser.add_argument("--demos", type=Path, default=None, help="use this .npz instead of recording the heuristic")
+    parser.add_argument("--eval-episodes", type=int, default=50)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--save", type=Path, default=None, help="folder for the policy, reward model and demos")
+    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    return parser.parse_args()
+
+
+def main() -> None:
+    args = parse_args()
+    env_id = lunar_lander_id()
+    th.set_num_threads(1)  # small networks: threads cost more than they give
+
+    if args.demos is not None:
+        demos = load_demos(args.demos)
+    else:
+        expert_env = gym.make(env_id)
+        demos = collect_demos(expert_env, lunar_lander_heuristic(expert_env), args.episodes, seed=args.seed + 10_000)
+    expert_mean, expert_std = float(np.mean(demos.returns)), float(np.std(demos.returns))
+    print(f"{env_id}: {demos.n_trajectories} expert episodes, {len(demos)} pairs, return {expert_mean:.1f} ± {expert_std:.1f}")
+
+    venv = VecSAILWrapper(make_vec_env(env_id, n_envs=args.n_envs, seed=args.seed), demos, method=args.method, seed=args.seed)
+    if venv.reward_model.sigma is not None:
+        print(f"support estimator fitted, sigma = {venv.reward_model.sigma:.4g}")
+    # The paper's TRPO (OpenAI baselines' defaults): 1024 steps per batch, max KL 0.01, ...
+    model = TRPO(
+        "MlpPolicy",
+        venv,
+        n_steps=1024 // args.n_envs,
+        gamma=0.99,
+        gae_lambda=0.97,
+        target_kl=0.01,
+        cg_max_steps=10,
+        cg_damping=0.1,
+        n_critic_updates=5,
+        learning_rate=1e-3,
+        policy_kwargs=dict(net_arch=dict(pi=[100, 100], vf=[100, 100]), activation_fn=th.nn.Tanh),
+        seed=args.seed,
+        verbose=0,
+    )
+    start = time.time()
+    model.learn(args.steps, callback=venv.callback(train_freq=3), progress_bar=not args.no_progress)
+    print(f"trained {args.steps} steps in {time.time() - start:.0f} s")
+
+    eval_env = Monitor(gym.make(env_id))  # the environment's own reward and termination
+    eval_env.reset(seed=args.seed + 1)
+    returns, _ = evaluate_policy(model, eval_env, n_eval_episodes=args.eval_episodes, deterministic=True, return_episode_rewards=True)
+    print(f"\n{'':>8} {'return over ' + str(args.eval_episodes) + ' episodes':>28}")
+    print(f"{args.method:>8} {np.mean(returns):>20.1f} ± {np.std(returns):.1f}")
+    print(f"{'expert':>8} {expert_mean:>20.1f} ± {expert_std:.1f}   ({demos.n_trajectories} demonstrations)")
+    print(f"landed (return >= 200): {np.mean(np.asarray(returns) >= 200):.0%} of episodes")
+
+    if args.save is not None:
+        args.save.mkdir(parents=True, exist_ok=True)
+        model.save(args.save / "policy.zip")
+        venv.reward_model.save(args.save / "reward.pt")
+        demos.save(args.save / "demos.npz")
+        np.save(args.save / "eval_returns.npy", np.asarray(returns))
+        print(f"saved to {args.save}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,48 @@
+import json
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from stable_baselines3.common.callbacks import BaseCallback
+
+from sb3_sail.experts import EXPERT_HYPERPARAMS, load_expert, train_expert
+
+pytest.importorskip("mujoco")
+
+
+class StopAt(BaseCallback):
+    """Stands for a session stopped once training passed ``steps`` (after a checkpoint there)."""
+
+    def __init__(self, steps: int) -> None:
+        super().__init__()
+        self.steps = steps
+
+    def _on_step(self) -> bool:
+        return self.num_timesteps < self.steps
+
+
+def test_resume_continues_from_the_checkpoint_step_count(tmp_path):
+    first = train_expert("Hopper-v4", tmp_path, total_steps=8192, checkpoint_every_steps=4096, callback=StopAt(4096))
+    saved = json.loads((tmp_path / "checkpoint" / "state.json").read_text())["num_timesteps"]
+    assert saved == first.num_timesteps and 4096 <= saved < 8192
+
+    second = train_expert("Hopper-v4", tmp_path, total_steps=8192, checkpoint_every_steps=4096)
+    assert second.num_timesteps == 8192
+    assert json.loads((tmp_path / "checkpoint" / "state.json").read_text())["num_timesteps"] == 8192
+
+    policy = load_expert(tmp_path, "Hopper-v4")
+    env = gym.make("Hopper-v4")
+    obs, _ = env.reset(seed=0)
+    action = policy(obs)
+    assert env.action_space.contains(np.asarray(action, dtype=np.float32))
+
+
+def test_every_mujoco_task_has_zoo_hyperparameters():
+    assert set(EXPERT_HYPERPARAMS) == {"Hopper-v4", "Reacher-v4", "HalfCheetah-v4", "Walker2d-v4", "Ant-v4", "Humanoid-v4"}
+    for spec in EXPERT_HYPERPARAMS.values():
+        assert spec["batch"] == 2048 and spec["kwargs"]["n_critic_updates"] == 20
+
+
+def test_unknown_task():
+    with pytest.raises(ValueError, match="No expert hyperparameters"):
+        train_expert("CartPole-v1", "unused")
