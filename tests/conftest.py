@@ -3,9 +3,13 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 import pytest
+import torch as th
 
 from sb3_sail import Demonstrations, lunar_lander_id
 from sb3_sail.rollouts import collect_demos, lunar_lander_heuristic
+
+# One thread: the networks are small, and two test processes (CI's stages, xdist) would oversubscribe.
+th.set_num_threads(1)
 
 # Small networks and short fits keep the suite fast; the behaviour under test does not depend on size.
 FAST_RED = {"epochs": 30, "target_arch": (64, 64), "predictor_arch": (64,), "output_dim": 32}
