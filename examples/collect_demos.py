@@ -1,0 +1,69 @@
+"""
+Record expert demonstrations in sb3-sail's ``.npz`` format, with metadata.
+
+    python examples/collect_demos.py --env LunarLander --out examples/demos/LunarLander.npz
+    python examples/collect_demos.py --env Hopper-v4 --expert experts/Hopper-v4 --out examples/demos/Hopper-v4.npz
+
+LunarLander uses gymnasium's built-in heuristic controller; MuJoCo tasks use an expert trained
+by ``examples/train_expert.py``. The expert is first evaluated over ``--eval-episodes``
+deterministic episodes (their mean and std go into the metadata), then ``--episodes``
+episodes are recorded with another seed.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+from sb3_sail import resolve_env_id
+from sb3_sail.rollouts import collect_demos, lunar_lander_heuristic
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--env", required=True)
+    parser.add_argument("--expert", type=Path, default=None, help="folder of examples/train_expert.py (MuJoCo tasks)")
+    parser.add_argument("--out", type=Path, required=True)
+    parser.add_argument("--episodes", type=int, default=20)
+    parser.add_argument("--eval-episodes", type=int, default=50)
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+
+    env_id = resolve_env_id(args.env)
+    env = gym.make(env_id)
+    if env_id.startswith("LunarLander"):
+        policy, source = lunar_lander_heuristic(env), "gymnasium.envs.box2d.lunar_lander.heuristic"
+    elif args.expert is not None:
+        from sb3_sail.experts import load_expert
+
+        policy, source = load_expert(args.expert, env_id), f"TRPO expert trained by examples/train_expert.py ({args.expert.name})"
+    else:
+        parser.error(f"{env_id} needs --expert")
+
+    evaluation = collect_demos(env, policy, args.eval_episodes, seed=args.seed + 1000)
+    demos = collect_demos(
+        env,
+        policy,
+        args.episodes,
+        seed=args.seed,
+        metadata={
+            "expert": source,
+            "expert_eval_episodes": args.eval_episodes,
+            "expert_return_mean": float(np.mean(evaluation.returns)),
+            "expert_return_std": float(np.std(evaluation.returns)),
+        },
+    )
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    demos.save(args.out)
+    print(
+        f"{env_id}: {demos.n_trajectories} episodes, {len(demos)} pairs -> {args.out}\n"
+        f"expert return over {args.eval_episodes} episodes: {np.mean(evaluation.returns):.1f} ± {np.std(evaluation.returns):.1f}; "
+        f"recorded episodes: {np.mean(demos.returns):.1f} ± {np.std(demos.returns):.1f}"
+    )
+
+
+if __name__ == "__main__":
+    main()
