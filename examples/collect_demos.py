@@ -13,6 +13,7 @@ episodes are recorded with another seed.
 from __future__ import annotations
 
 import argparse
+import json
 from pathlib import Path
 
 import gymnasium as gym
@@ -34,12 +35,15 @@ def main() -> None:
 
     env_id = resolve_env_id(args.env)
     env = gym.make(env_id)
+    extra: dict[str, str] = {}
     if env_id.startswith("LunarLander"):
         policy, source = lunar_lander_heuristic(env), "gymnasium.envs.box2d.lunar_lander.heuristic"
     elif args.expert is not None:
         from sb3_sail.experts import load_expert
 
-        policy, source = load_expert(args.expert, env_id), f"TRPO expert trained by examples/train_expert.py ({args.expert.name})"
+        policy, source = load_expert(args.expert, env_id), "TRPO (rl-baselines3-zoo hyperparameters), examples/train_expert.py"
+        state = json.loads((args.expert / "checkpoint" / "state.json").read_text())
+        extra["expert_budget"] = f"{state['num_timesteps']:,} steps"
     else:
         parser.error(f"{env_id} needs --expert")
 
@@ -54,6 +58,7 @@ def main() -> None:
             "expert_eval_episodes": args.eval_episodes,
             "expert_return_mean": float(np.mean(evaluation.returns)),
             "expert_return_std": float(np.std(evaluation.returns)),
+            **extra,
         },
     )
     args.out.parent.mkdir(parents=True, exist_ok=True)

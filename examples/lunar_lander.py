@@ -26,6 +26,7 @@ from sb3_contrib import TRPO
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.monitor import Monitor
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
 from sb3_sail import METHODS, VecSAILWrapper, load_demos, lunar_lander_id
 from sb3_sail.rollouts import collect_demos, lunar_lander_heuristic
@@ -33,9 +34,10 @@ from sb3_sail.rollouts import collect_demos, lunar_lander_heuristic
 
 def parse_args() -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--steps", type=int, default=600_000, help="environment steps of TRPO (default: %(default)s)")
+    parser.add_argument("--steps", type=int, default=400_000, help="environment steps of TRPO (default: %(default)s)")
     parser.add_argument("--method", default="sail-b", choices=METHODS)
     parser.add_argument("--n-envs", type=int, default=8)
+    parser.add_argument("--dummy", action="store_true", help="step the environments in this process (default: SubprocVecEnv)")
     parser.add_argument("--episodes", type=int, default=10, help="expert demonstration episodes")
     parser.add_argument("--demos", type=Path, default=None, help="use this .npz instead of recording the heuristic")
     parser.add_argument("--eval-episodes", type=int, default=50)
@@ -47,6 +49,7 @@ def parse_args() -> argparse.Namespace:
 
 def main() -> None:
     args = parse_args()
+    start_all = time.time()
     env_id = lunar_lander_id()
     th.set_num_threads(1)  # small networks: threads cost more than they give
 
@@ -58,7 +61,11 @@ def main() -> None:
     expert_mean, expert_std = float(np.mean(demos.returns)), float(np.std(demos.returns))
     print(f"{env_id}: {demos.n_trajectories} expert episodes, {len(demos)} pairs, return {expert_mean:.1f} ± {expert_std:.1f}")
 
-    venv = VecSAILWrapper(make_vec_env(env_id, n_envs=args.n_envs, seed=args.seed), demos, method=args.method, seed=args.seed)
+    # Box2D stepping dominates here: worker processes use every core. The reward is still
+    # computed in this process, for all environments at once (VecSAILWrapper).
+    vec_env_cls = DummyVecEnv if args.dummy else SubprocVecEnv
+    venv = make_vec_env(env_id, n_envs=args.n_envs, seed=args.seed, vec_env_cls=vec_env_cls)
+    venv = VecSAILWrapper(venv, demos, method=args.method, seed=args.seed)
     if venv.reward_model.sigma is not None:
         print(f"support estimator fitted, sigma = {venv.reward_model.sigma:.4g}")
     # The paper's TRPO (OpenAI baselines' defaults): 1024 steps per batch, max KL 0.01, ...
@@ -79,7 +86,9 @@ def main() -> None:
     )
     start = time.time()
     model.learn(args.steps, callback=venv.callback(train_freq=3), progress_bar=not args.no_progress)
-    print(f"trained {args.steps} steps in {time.time() - start:.0f} s")
+    elapsed = time.time() - start
+    print(f"trained {args.steps} steps in {elapsed:.0f} s ({args.steps / elapsed:.0f} steps/s)")
+    venv.close()
 
     eval_env = Monitor(gym.make(env_id))  # the environment's own reward and termination
     eval_env.reset(seed=args.seed + 1)
@@ -89,6 +98,7 @@ def main() -> None:
     print(f"{'expert':>8} {expert_mean:>20.1f} ± {expert_std:.1f}   ({demos.n_trajectories} demonstrations)")
     print(f"landed (return >= 200): {np.mean(np.asarray(returns) >= 200):.0%} of episodes")
 
+    print(f"total time {time.time() - start_all:.0f} s")
     if args.save is not None:
         args.save.mkdir(parents=True, exist_ok=True)
         model.save(args.save / "policy.zip")

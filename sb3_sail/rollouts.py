@@ -24,6 +24,18 @@ def _act(policy: Policy, obs: np.ndarray, deterministic: bool) -> Any:
     return policy(obs)
 
 
+def _versions() -> dict[str, str]:
+    from importlib import metadata
+
+    versions = {"sb3_sail": __version__, "python": platform.python_version()}
+    for package in ("gymnasium", "numpy", "stable-baselines3", "torch", "mujoco", "box2d"):
+        try:
+            versions[package] = metadata.version(package)
+        except metadata.PackageNotFoundError:
+            pass
+    return versions
+
+
 def collect_demos(
     env: gym.Env,
     policy: Policy,
@@ -66,7 +78,7 @@ def collect_demos(
         "deterministic": deterministic,
         "return_mean": float(np.mean(returns)),
         "return_std": float(np.std(returns)),
-        "versions": {"sb3_sail": __version__, "gymnasium": gym.__version__, "numpy": np.__version__, "python": platform.python_version()},
+        "versions": _versions(),
         **(metadata or {}),
     }
     return Demonstrations.from_arrays(np.stack(obs_list), np.stack(act_list), lengths, terminal=terminal, returns=returns, metadata=info)

@@ -1,0 +1,39 @@
+"""The demonstrations shipped in examples/demos: loadable, valid, documented."""
+
+from pathlib import Path
+
+import gymnasium as gym
+import pytest
+
+from sb3_sail import load_demos, resolve_env_id
+
+DEMOS = sorted((Path(__file__).parent.parent / "examples" / "demos").glob("*.npz"))
+REQUIRED = {"env_id", "expert", "expert_return_mean", "expert_return_std", "expert_eval_episodes", "n_episodes", "seed", "versions"}
+
+
+def make_env(env_id: str) -> gym.Env:
+    try:
+        return gym.make(resolve_env_id(env_id))
+    except (gym.error.DependencyNotInstalled, ImportError) as error:
+        pytest.skip(f"{env_id} needs an extra: {error}")
+
+
+def test_there_are_shipped_demonstrations():
+    assert any(p.stem.startswith("LunarLander") for p in DEMOS)
+
+
+@pytest.mark.parametrize("path", DEMOS, ids=[p.stem for p in DEMOS])
+def test_loads_validates_and_has_complete_metadata(path):
+    demos = load_demos(path)
+    missing = REQUIRED - set(demos.metadata)
+    assert not missing, f"{path.name} lacks metadata {sorted(missing)}"
+    assert {"gymnasium", "sb3_sail", "numpy"} <= set(demos.metadata["versions"])
+    assert demos.n_trajectories == demos.metadata["n_episodes"]
+    env = make_env(demos.metadata["env_id"])
+    demos.validate(env.observation_space, env.action_space)
+
+
+def test_lunar_lander_heuristic_demos_land():
+    demos = load_demos(next(p for p in DEMOS if p.stem.startswith("LunarLander")))
+    assert demos.metadata["expert_return_mean"] > 200
+    assert demos.n_trajectories >= 10
