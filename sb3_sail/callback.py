@@ -70,6 +70,7 @@ class SAILCallback(BaseCallback):
 
     def _init_callback(self) -> None:
         if _contains(self.training_env, self.wrapper):
+            self.wrapper.pairs.enabled = True
             return
         base = self.training_env
         while isinstance(base, VecEnvWrapper):
@@ -89,6 +90,9 @@ class SAILCallback(BaseCallback):
 
     def _on_step(self) -> bool:
         return True
+
+    def _on_training_end(self) -> None:
+        self.wrapper.pairs.enabled = False
 
     def _on_rollout_end(self) -> None:
         obs, acts = self.wrapper.pairs.since_mark()

@@ -11,15 +11,21 @@ class PairBuffer:
     """
     Pairs in the form the reward model saw them: raw observations and the actions the
     environment received. A wrapper appends; :class:`~sb3_sail.SAILCallback` reads and clears.
+
+    Recording is off until a callback turns it on for its training run, so a wrapper used
+    without one (to evaluate, or to inspect a learned reward) does not accumulate memory.
     """
 
     def __init__(self) -> None:
+        self.enabled = False
         self._obs: list[np.ndarray] = []
         self._acts: list[np.ndarray] = []
         self._mark = 0
 
     def add(self, obs: np.ndarray, acts: np.ndarray) -> None:
         """:param obs: shape ``(n, *obs_shape)``; :param acts: shape ``(n, *act_shape)``"""
+        if not self.enabled:
+            return
         self._obs.append(np.array(obs, copy=True))
         self._acts.append(np.array(acts, copy=True))
 

@@ -5,6 +5,7 @@ from sb3_sail.pairs import PairBuffer
 
 def test_mark_take_and_copies():
     buf = PairBuffer()
+    buf.enabled = True
     obs = np.zeros((2, 3))
     buf.add(obs, np.array([0, 1]))
     obs[:] = 5  # the buffer keeps what it was given, not a view
@@ -15,3 +16,9 @@ def test_mark_take_and_copies():
     all_obs, _ = buf.take()
     assert len(all_obs) == 5 and all_obs[:2].sum() == 0
     assert len(buf) == 0 and len(buf.since_mark()[0]) == 0
+
+
+def test_nothing_is_kept_until_enabled():
+    buf = PairBuffer()
+    buf.add(np.zeros((2, 3)), np.zeros(2))
+    assert len(buf) == 0

@@ -42,6 +42,15 @@ def test_existing_monitor_is_reused(cartpole_demos):
     assert env.env is inner
 
 
+def test_pairs_are_recorded_only_while_a_callback_trains(env):
+    model = PPO("MlpPolicy", env, n_steps=64, policy_kwargs={"net_arch": [8]})
+    env.reset(seed=0)
+    env.step(0)
+    assert len(env.pairs) == 0  # no callback: nothing accumulates
+    model.learn(64, callback=env.callback(train_freq=10))
+    assert len(env.pairs) == 64 and not env.pairs.enabled
+
+
 def test_sb3_does_not_add_a_monitor_above(env):
     model = PPO("MlpPolicy", env, n_steps=64, policy_kwargs={"net_arch": [8]})
     chain, inner = [], model.get_env().envs[0]
@@ -53,6 +62,7 @@ def test_sb3_does_not_add_a_monitor_above(env):
 
 
 def test_pairs_are_recorded_as_the_env_saw_them(env):
+    env.pairs.enabled = True  # as the callback does when training starts
     obs, _ = env.reset(seed=1)
     seen = []
     for _ in range(4):
