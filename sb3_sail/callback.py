@@ -7,7 +7,12 @@ from typing import Union
 import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
-from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecEnvWrapper
+from stable_baselines3.common.vec_env import (
+    DummyVecEnv,
+    SubprocVecEnv,
+    VecEnv,
+    VecEnvWrapper,
+)
 
 from sb3_sail.vec_wrapper import VecSAILWrapper
 from sb3_sail.wrapper import SAILWrapper
@@ -104,9 +109,10 @@ class SAILCallback(BaseCallback):
         self.logger.record("sail/reward_mean", float(np.mean(parts["reward"])))
         if "r_red" in parts:
             self.logger.record("sail/r_red_mean", float(np.mean(parts["r_red"])))
-        if self.n_rollouts % self.train_freq != 0 or not self.reward_model.uses_discriminator:
-            if not self.reward_model.uses_discriminator:
-                self.wrapper.pairs.clear()
+        if not self.reward_model.uses_discriminator:  # red: nothing to train
+            self.wrapper.pairs.clear()
+            return
+        if self.n_rollouts % self.train_freq != 0:
             return
         obs, acts = self.wrapper.pairs.take()
         batch_size = self.batch_size or self._rollout_size

@@ -3,6 +3,7 @@ import csv
 import gymnasium as gym
 import numpy as np
 import pytest
+from conftest import FAST_RED
 from sb3_contrib import TRPO
 from stable_baselines3 import PPO
 from stable_baselines3.common.env_util import make_vec_env
@@ -11,7 +12,6 @@ from stable_baselines3.common.logger import configure
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import SubprocVecEnv
 
-from conftest import FAST_RED
 from sb3_sail import SAILCallback, SAILWrapper, VecSAILWrapper
 from sb3_sail.rollouts import collect_demos
 

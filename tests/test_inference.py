@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 import torch as th
-
 from conftest import FAST_RED
+
 from sb3_sail import METHODS, SAILReward
 from sb3_sail.reward import combine, combine_numpy
 

@@ -2,7 +2,12 @@ import numpy as np
 import pytest
 from gymnasium import spaces
 
-from sb3_sail.preprocessing import action_dim, check_spaces, pair_features, preprocess_actions
+from sb3_sail.preprocessing import (
+    action_dim,
+    check_spaces,
+    pair_features,
+    preprocess_actions,
+)
 
 
 def test_box_actions_are_clipped_to_bounds():

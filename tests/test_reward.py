@@ -2,8 +2,8 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
-
 from conftest import FAST_RED
+
 from sb3_sail import METHODS, SAILReward
 from sb3_sail.reward import combine
 

@@ -1,8 +1,8 @@
 import gymnasium as gym
 import numpy as np
 import pytest
-
 from conftest import cartpole_expert
+
 from sb3_sail.rollouts import collect_demos
 
 

@@ -2,8 +2,8 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
-
 from conftest import FAST_RED
+
 from sb3_sail import SupportEstimator, lunar_lander_id
 from sb3_sail.preprocessing import pair_features
 from sb3_sail.rollouts import collect_demos

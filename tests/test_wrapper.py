@@ -1,11 +1,11 @@
 import gymnasium as gym
 import numpy as np
 import pytest
+from conftest import FAST_RED
 from stable_baselines3 import PPO
 from stable_baselines3.common.env_util import is_wrapped
 from stable_baselines3.common.monitor import Monitor
 
-from conftest import FAST_RED
 from sb3_sail import SAILReward, SAILWrapper
 
 
