@@ -37,7 +37,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--demos", type=Path, default=Path(__file__).parent / "demos")
     args = parser.parse_args()
-    print("| task | expert | source, budget | expert return (ours) | paper's expert | zoo TRPO (published) | trajectories, pairs |")
+    print("| task | expert | training budget | expert return (ours, deterministic) | paper's expert | zoo TRPO (published) | trajectories, pairs shipped |")
     print("|---|---|---|---|---|---|---|")
     for path in sorted(args.demos.glob("*.npz")):
         meta = load_demos(path).metadata
