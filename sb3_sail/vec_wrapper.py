@@ -11,6 +11,7 @@ from stable_baselines3.common.vec_env import (
     VecEnvWrapper,
     VecMonitor,
     VecNormalize,
+    unwrap_vec_wrapper,
 )
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
 
@@ -22,14 +23,6 @@ if TYPE_CHECKING:
     from sb3_sail.callback import SAILCallback
 
 __all__ = ["VecSAILWrapper"]
-
-
-def _find(venv: VecEnv, cls: type) -> VecEnv | None:
-    while isinstance(venv, VecEnvWrapper):
-        if isinstance(venv, cls):
-            return venv
-        venv = venv.venv
-    return None
 
 
 class VecSAILWrapper(VecEnvWrapper):
@@ -66,12 +59,12 @@ class VecSAILWrapper(VecEnvWrapper):
         reward_model: SAILReward | None = None,
         **reward_kwargs: Any,
     ) -> None:
-        if _find(venv, VecNormalize) is not None:
+        if unwrap_vec_wrapper(venv, VecNormalize) is not None:
             raise ValueError(
                 "VecSAILWrapper must sit below VecNormalize, so that the reward sees raw observations "
                 "like the expert's: use VecNormalize(VecSAILWrapper(venv, demos)), not the other way round."
             )
-        if _find(venv, VecMonitor) is None and not all(venv.env_is_wrapped(Monitor)):
+        if unwrap_vec_wrapper(venv, VecMonitor) is None and not all(venv.env_is_wrapped(Monitor)):
             venv = VecMonitor(venv)
         super().__init__(venv)
         self.reward_model = build_reward_model(venv.observation_space, venv.action_space, expert_demos, method, reward_model, **reward_kwargs)

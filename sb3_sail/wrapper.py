@@ -44,8 +44,8 @@ def build_reward_model(
         return reward_model
     if expert_demos is None:
         raise ValueError("Pass expert_demos (a path, Demonstrations or imitation trajectories) or a reward_model.")
-    demos = load_demos(expert_demos, observation_space, action_space)
-    return SAILReward(observation_space, action_space, demos, method=method, **reward_kwargs)
+    # SAILReward validates the demonstrations against the spaces.
+    return SAILReward(observation_space, action_space, load_demos(expert_demos), method=method, **reward_kwargs)
 
 
 class SAILWrapper(gym.Wrapper):
