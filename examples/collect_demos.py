@@ -39,11 +39,12 @@ def main() -> None:
     if env_id.startswith("LunarLander"):
         policy, source = lunar_lander_heuristic(env), "gymnasium.envs.box2d.lunar_lander.heuristic"
     elif args.expert is not None:
-        from sb3_sail.experts import load_expert
+        from sb3_sail.experts import expert_folder, load_expert
 
         policy, source = load_expert(args.expert, env_id), "TRPO (rl-baselines3-zoo hyperparameters), examples/train_expert.py"
-        state = json.loads((args.expert / "checkpoint" / "state.json").read_text())
-        extra["expert_budget"] = f"{state['num_timesteps']:,} steps"
+        folder = expert_folder(args.expert)
+        state = json.loads((folder / "state.json").read_text())
+        extra["expert_budget"] = f"{state['num_timesteps']:,} steps" + (" (best evaluation)" if folder.name == "best" else "")
     else:
         parser.error(f"{env_id} needs --expert")
 

@@ -10,21 +10,21 @@ give the same batch of 2048 with more throughput on a multi-core machine.
 
 from __future__ import annotations
 
-import json
 import os
-import time
 from pathlib import Path
 from typing import Any, Callable
 
+import gymnasium as gym
 import numpy as np
 from sb3_contrib import TRPO
-from stable_baselines3.common.callbacks import BaseCallback, CallbackList
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalCallback
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import VecNormalize
 
+from sb3_sail.checkpoint import CheckpointCallback, load_policy, read_state, restore_normalizer, save_checkpoint
 from sb3_sail.compat import resolve_env_id
 
-__all__ = ["EXPERT_HYPERPARAMS", "CheckpointCallback", "train_expert", "load_expert", "normalizer_stats"]
+__all__ = ["EXPERT_HYPERPARAMS", "SaveBest", "train_expert", "expert_folder", "load_expert"]
 
 _ZOO_TRPO_MUJOCO: dict[str, Any] = dict(
     batch_size=128, gamma=0.99, gae_lambda=0.95, sub_sampling_factor=1, cg_max_steps=25, cg_damping=0.1, n_critic_updates=20, learning_rate=1e-3
@@ -41,78 +41,24 @@ EXPERT_HYPERPARAMS: dict[str, dict[str, Any]] = {
 }
 
 CHECKPOINT = "checkpoint"
+BEST = "best"
 
 
-def normalizer_stats(venv: VecNormalize) -> dict[str, np.ndarray]:
-    """:return: ``VecNormalize``'s observation statistics as plain arrays (saved without pickle)"""
-    return {
-        "obs_mean": venv.obs_rms.mean,
-        "obs_var": venv.obs_rms.var,
-        "obs_count": np.asarray(venv.obs_rms.count),
-        "ret_mean": venv.ret_rms.mean,
-        "ret_var": venv.ret_rms.var,
-        "ret_count": np.asarray(venv.ret_rms.count),
-        "clip_obs": np.asarray(venv.clip_obs),
-        "epsilon": np.asarray(venv.epsilon),
-    }
-
-
-def _restore_stats(venv: VecNormalize, stats: dict[str, np.ndarray]) -> None:
-    venv.obs_rms.mean, venv.obs_rms.var, venv.obs_rms.count = stats["obs_mean"], stats["obs_var"], float(stats["obs_count"])
-    venv.ret_rms.mean, venv.ret_rms.var, venv.ret_rms.count = stats["ret_mean"], stats["ret_var"], float(stats["ret_count"])
-
-
-def _atomic_json(path: Path, data: dict[str, Any]) -> None:
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(data, indent=2))
-    os.replace(tmp, path)
-
-
-class CheckpointCallback(BaseCallback):
+class SaveBest(BaseCallback):
     """
-    Save the model, its ``VecNormalize`` statistics and the step count every ``every_s``
-    seconds (and at the end), each file written atomically, the step count last.
-
-    :param folder: where the ``checkpoint`` folder is written
-    :param every_s: seconds between checkpoints
-    :param every_steps: or, if given, environment steps between checkpoints
+    For ``EvalCallback(callback_on_new_best=...)``: save the policy that just set a new best
+    evaluation return into ``folder/best``, with that return in its ``state.json``.
+    TRPO's last policy is often not its best (a Hopper that walked at 1.8M steps fell at 3M).
     """
 
-    def __init__(self, folder: Path, every_s: float = 600.0, every_steps: int | None = None, verbose: int = 0) -> None:
-        super().__init__(verbose)
-        self.folder, self.every_s, self.every_steps = Path(folder) / CHECKPOINT, every_s, every_steps
-        self._last_time, self._last_steps = time.monotonic(), 0
-        self.n_saved = 0
-
-    def _on_training_start(self) -> None:
-        self._last_steps = self.num_timesteps
+    def __init__(self, folder: Path) -> None:
+        super().__init__()
+        self.folder = Path(folder) / BEST
 
     def _on_step(self) -> bool:
-        due = (
-            self.num_timesteps - self._last_steps >= self.every_steps
-            if self.every_steps is not None
-            else time.monotonic() - self._last_time >= self.every_s
-        )
-        if due:
-            self.save()
+        assert isinstance(self.parent, EvalCallback)
+        save_checkpoint(self.model, self.folder, eval_return_mean=float(self.parent.best_mean_reward), eval_episodes=self.parent.n_eval_episodes)
         return True
-
-    def _on_training_end(self) -> None:
-        self.save()
-
-    def save(self) -> None:
-        self.folder.mkdir(parents=True, exist_ok=True)
-        self.model.save(self.folder / "model.tmp.zip")
-        os.replace(self.folder / "model.tmp.zip", self.folder / "model.zip")
-        venv = self.model.get_env()
-        if isinstance(venv, VecNormalize):
-            np.savez(self.folder / "vecnormalize.tmp.npz", **normalizer_stats(venv))
-            os.replace(self.folder / "vecnormalize.tmp.npz", self.folder / "vecnormalize.npz")
-        _atomic_json(self.folder / "state.json", {"num_timesteps": int(self.num_timesteps)})
-        self._last_time, self._last_steps = time.monotonic(), self.num_timesteps
-        self.n_saved += 1
-        if self.verbose:
-            print(f"checkpoint at {self.num_timesteps} steps in {self.folder}")
 
 
 def _make_env(env_id: str, n_envs: int, seed: int) -> VecNormalize:
@@ -129,13 +75,18 @@ def train_expert(
     checkpoint_every_steps: int | None = None,
     progress_bar: bool = False,
     callback: BaseCallback | None = None,
+    eval_every: int | None = 50_000,
+    eval_episodes: int = 5,
 ) -> TRPO:
     """
     Train (or resume training) a TRPO expert with the zoo's hyperparameters.
 
     A run resumes from ``folder/checkpoint`` when it exists, continuing the step count, so a
     stopped job started again with the same arguments ends where an unstopped one would have.
-    The final policy is ``folder/checkpoint/model.zip`` with ``vecnormalize.npz``.
+    The last policy is ``folder/checkpoint/model.zip`` with ``vecnormalize.npz``; every
+    ``eval_every`` steps the policy is evaluated over ``eval_episodes`` deterministic episodes
+    (environment return, on a separate environment) and the best so far is kept in ``folder/best``,
+    which :func:`load_expert` prefers.
 
     :param env_id: a task of :data:`EXPERT_HYPERPARAMS`
     :param folder: output folder
@@ -146,6 +97,8 @@ def train_expert(
     :param checkpoint_every_steps: steps between checkpoints instead, if given
     :param progress_bar: show SB3's progress bar
     :param callback: another callback to run (returning False stops training, after a checkpoint)
+    :param eval_every: steps between evaluations (``None``: no evaluation, no ``best``)
+    :param eval_episodes: episodes per evaluation
     """
     env_id = resolve_env_id(env_id)
     if env_id not in EXPERT_HYPERPARAMS:
@@ -156,44 +109,48 @@ def train_expert(
         raise ValueError(f"n_envs={n_envs} must divide the batch of {spec['batch']} steps.")
     folder = Path(folder)
     venv = _make_env(env_id, n_envs, seed)
-    state_file = folder / CHECKPOINT / "state.json"
-    if state_file.exists():
-        done = json.loads(state_file.read_text())["num_timesteps"]
-        stats_file = folder / CHECKPOINT / "vecnormalize.npz"
-        if stats_file.exists():
-            with np.load(stats_file, allow_pickle=False) as stats:
-                _restore_stats(venv, dict(stats))
+    state = read_state(folder / CHECKPOINT)
+    if state is not None:
+        done = state["num_timesteps"]
+        restore_normalizer(venv, folder / CHECKPOINT)
         model = TRPO.load(folder / CHECKPOINT / "model.zip", env=venv, device="cpu")
         model.num_timesteps = done
         print(f"resuming {env_id} from {done} steps")
     else:
         model = TRPO("MlpPolicy", venv, n_steps=spec["batch"] // n_envs, seed=seed, device="cpu", **spec["kwargs"])
-    checkpoints = CheckpointCallback(folder, checkpoint_every_s, checkpoint_every_steps)
+    checkpoints = CheckpointCallback(folder / CHECKPOINT, checkpoint_every_s, checkpoint_every_steps)
     remaining = total_steps - model.num_timesteps
     if remaining > 0:
-        callbacks = CallbackList([checkpoints] + ([callback] if callback is not None else []))
+        callbacks: list[BaseCallback] = [checkpoints]
+        if eval_every:
+            callbacks.append(_best_keeper(env_id, folder, seed, eval_every // n_envs, eval_episodes))
+        callbacks += [callback] if callback is not None else []
+        callbacks = CallbackList(callbacks)
         model.learn(remaining, callback=callbacks, reset_num_timesteps=False, progress_bar=progress_bar)
     return model
 
 
+def _best_keeper(env_id: str, folder: Path, seed: int, eval_freq: int, episodes: int) -> EvalCallback:
+    eval_env = _make_env(env_id, 1, seed + 10_000)
+    eval_env.training, eval_env.norm_reward = False, False
+    keeper = EvalCallback(eval_env, callback_on_new_best=SaveBest(folder), n_eval_episodes=episodes, eval_freq=max(eval_freq, 1), verbose=0)
+    best = read_state(folder / BEST)
+    if best is not None:  # a resumed run must beat the best of the run before it
+        keeper.best_mean_reward = best["eval_return_mean"]
+    return keeper
+
+
+def expert_folder(folder: str | os.PathLike) -> Path:
+    """:return: ``folder/best`` if :func:`train_expert` kept one, else ``folder/checkpoint``"""
+    best = Path(folder) / BEST
+    return best if read_state(best) is not None else Path(folder) / CHECKPOINT
+
+
 def load_expert(folder: str | os.PathLike, env_id: str) -> Callable[[np.ndarray], np.ndarray]:
     """
-    :param folder: the folder of :func:`train_expert`
+    :param folder: the folder of :func:`train_expert` (its best policy is used if it kept one)
     :param env_id: the task, to rebuild the normaliser's shapes
     :return: a deterministic policy on *raw* observations (it normalises them itself)
     """
-    folder = Path(folder) / CHECKPOINT
-    model = TRPO.load(folder / "model.zip", device="cpu")
-    venv = _make_env(resolve_env_id(env_id), 1, 0)
-    stats_file = folder / "vecnormalize.npz"
-    if stats_file.exists():
-        with np.load(stats_file, allow_pickle=False) as stats:
-            _restore_stats(venv, dict(stats))
-    venv.training = False
-    venv.close()
-
-    def policy(obs: np.ndarray) -> np.ndarray:
-        action, _ = model.predict(venv.normalize_obs(obs), deterministic=True)
-        return action
-
-    return policy
+    env_id = resolve_env_id(env_id)
+    return load_policy(expert_folder(folder), TRPO, lambda: gym.make(env_id))

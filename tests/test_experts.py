@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from stable_baselines3.common.callbacks import BaseCallback
 
-from sb3_sail.experts import EXPERT_HYPERPARAMS, load_expert, train_expert
+from sb3_sail.experts import EXPERT_HYPERPARAMS, expert_folder, load_expert, train_expert
 
 pytest.importorskip("mujoco")
 
@@ -22,11 +22,11 @@ class StopAt(BaseCallback):
 
 
 def test_resume_continues_from_the_checkpoint_step_count(tmp_path):
-    first = train_expert("Hopper-v4", tmp_path, total_steps=8192, checkpoint_every_steps=4096, callback=StopAt(4096))
+    first = train_expert("Hopper-v4", tmp_path, total_steps=8192, checkpoint_every_steps=4096, callback=StopAt(4096), eval_every=None)
     saved = json.loads((tmp_path / "checkpoint" / "state.json").read_text())["num_timesteps"]
     assert saved == first.num_timesteps and 4096 <= saved < 8192
 
-    second = train_expert("Hopper-v4", tmp_path, total_steps=8192, checkpoint_every_steps=4096)
+    second = train_expert("Hopper-v4", tmp_path, total_steps=8192, checkpoint_every_steps=4096, eval_every=None)
     assert second.num_timesteps == 8192
     assert json.loads((tmp_path / "checkpoint" / "state.json").read_text())["num_timesteps"] == 8192
 
@@ -46,3 +46,15 @@ def test_every_mujoco_task_has_zoo_hyperparameters():
 def test_unknown_task():
     with pytest.raises(ValueError, match="No expert hyperparameters"):
         train_expert("CartPole-v1", "unused")
+
+
+def test_best_policy_is_kept_and_preferred(tmp_path):
+    train_expert("Hopper-v4", tmp_path, total_steps=6144, eval_every=2048, eval_episodes=2)
+    best = json.loads((tmp_path / "best" / "state.json").read_text())
+    assert best["num_timesteps"] in (2048, 4096, 6144) and best["eval_episodes"] == 2
+    assert np.isfinite(best["eval_return_mean"])
+    assert expert_folder(tmp_path) == tmp_path / "best"
+    # a resumed run keeps the earlier best unless it beats it
+    train_expert("Hopper-v4", tmp_path, total_steps=8192, eval_every=2048, eval_episodes=2)
+    assert json.loads((tmp_path / "best" / "state.json").read_text())["eval_return_mean"] >= best["eval_return_mean"]
+    assert expert_folder(tmp_path / "nothing") == tmp_path / "nothing" / "checkpoint"

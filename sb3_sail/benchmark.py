@@ -1,0 +1,133 @@
+"""
+A grid of runs (tasks x methods x seeds) executed by worker processes on this machine.
+
+Each run is a :class:`~sb3_sail.spec.RunSpec` in its own folder ``ROOT/task/method/seed_N``
+(see :mod:`sb3_sail.runner`). A finished run has written ``result.json`` atomically; starting
+the benchmark again skips finished runs and resumes unfinished ones from their checkpoints,
+so it can be stopped at any moment. A run that fails leaves ``error.txt`` in its folder and
+does not stop the others.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing
+import time
+import traceback
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Sequence
+
+from tqdm.auto import tqdm
+
+from sb3_sail.checkpoint import atomic_json
+from sb3_sail.runner import read_result
+from sb3_sail.spec import RunSpec
+
+__all__ = ["RunOutcome", "grid", "run_benchmark"]
+
+
+def grid(tasks: Sequence[str], methods: Sequence[str], seeds: Sequence[int], **overrides: Any) -> list[RunSpec]:
+    """
+    :return: one spec per task, method and seed, with the paper's defaults per task and
+        ``overrides``; seed-major, so a grid stopped half way has every method on the first seeds
+    """
+    return [RunSpec.for_task(task, method, seed, **overrides) for seed in seeds for task in tasks for method in methods]
+
+
+@dataclass(frozen=True)
+class RunOutcome:
+    """What became of one run: ``status`` is ``"done"``, ``"finished before"`` or ``"failed"``."""
+
+    name: str
+    status: str
+    wall_s: float
+    message: str = ""
+
+
+def _run_one(spec_dict: dict[str, Any], folder: str, checkpoint_every_s: float) -> RunOutcome:
+    """One run in a worker: output to ``folder/log.txt``, a failure to ``folder/error.txt``."""
+    import torch as th
+
+    from sb3_sail.runner import train
+
+    th.set_num_threads(1)  # one core per worker: the networks are small
+    spec = RunSpec.from_dict(spec_dict)
+    path = Path(folder)
+    path.mkdir(parents=True, exist_ok=True)
+    (path / "error.txt").unlink(missing_ok=True)
+    start = time.monotonic()
+    with open(path / "log.txt", "a") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
+        try:
+            result = train(spec, path, checkpoint_every_s=checkpoint_every_s)
+        except Exception as error:  # noqa: BLE001 - a failed run is reported, the grid goes on
+            (path / "error.txt").write_text(traceback.format_exc())
+            return RunOutcome(spec.name, "failed", time.monotonic() - start, f"{type(error).__name__}: {error}")
+    if result is None:
+        return RunOutcome(spec.name, "failed", time.monotonic() - start, "stopped before the end")
+    return RunOutcome(spec.name, "done", time.monotonic() - start)
+
+
+def run_benchmark(
+    specs: Sequence[RunSpec],
+    root: str | Path,
+    workers: int = 2,
+    checkpoint_every_s: float = 600.0,
+    progress: bool = True,
+) -> list[RunOutcome]:
+    """
+    Run every spec not finished yet, ``workers`` at a time.
+
+    :param specs: the runs (e.g. from :func:`grid`)
+    :param root: the benchmark folder; each run goes to ``root / spec.name``
+    :param workers: worker processes (one core each); 1 runs in this process
+    :param checkpoint_every_s: seconds between each run's checkpoints
+    :param progress: show a progress bar over runs
+    :return: one outcome per spec, in the order of ``specs``
+    """
+    root = Path(root)
+    root.mkdir(parents=True, exist_ok=True)
+    names = [spec.name for spec in specs]
+    if len(set(names)) != len(names):
+        raise ValueError("Two specs of the grid share a task, method and seed.")
+    grid_file = root / "grid.json"
+    known = {s["task"] + "/" + s["method"] + "/seed_" + str(s["seed"]): s for s in _read_grid(grid_file)}
+    known.update({spec.name: spec.to_dict() for spec in specs})
+    atomic_json(grid_file, list(known.values()))
+
+    outcomes: dict[str, RunOutcome] = {}
+    todo = []
+    for spec in specs:
+        if read_result(root / spec.name) is not None:
+            outcomes[spec.name] = RunOutcome(spec.name, "finished before", 0.0)
+        else:
+            todo.append(spec)
+    bar = tqdm(total=len(specs), initial=len(specs) - len(todo), desc="runs", unit="run", disable=not progress)
+    jobs = [(spec.to_dict(), str(root / spec.name), checkpoint_every_s) for spec in todo]
+    if workers <= 1:
+        for job in jobs:
+            outcome = _run_one(*job)
+            outcomes[outcome.name] = outcome
+            _report(bar, outcome)
+    else:
+        # spawn: fresh interpreters, no forked torch thread pools
+        with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+            for future in as_completed([pool.submit(_run_one, *job) for job in jobs]):
+                outcome = future.result()
+                outcomes[outcome.name] = outcome
+                _report(bar, outcome)
+    bar.close()
+    return [outcomes[name] for name in names]
+
+
+def _report(bar: tqdm, outcome: RunOutcome) -> None:
+    bar.update(1)
+    detail = f"{outcome.wall_s / 60:.1f} min" if outcome.status == "done" else outcome.message
+    bar.write(f"{outcome.name}: {outcome.status} ({detail})")
+
+
+def _read_grid(path: Path) -> list[dict[str, Any]]:
+    import json
+
+    return json.loads(path.read_text()) if path.exists() else []

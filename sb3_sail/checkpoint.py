@@ -1,0 +1,169 @@
+"""
+Atomic checkpoints of SB3 models, their ``VecNormalize`` statistics and anything else a run
+needs to resume, so a job stopped at any moment loses at most the time since the last one.
+
+A checkpoint folder holds ``model.zip``, ``vecnormalize.npz`` (plain arrays, no pickle) and
+``state.json``. Each file is written to a temporary name and renamed; ``state.json`` is written
+last, so a folder with a ``state.json`` always holds a complete checkpoint.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.vec_env import VecNormalize, unwrap_vec_wrapper
+
+__all__ = ["CheckpointCallback", "atomic_json", "load_policy", "normalizer_stats", "read_state", "restore_normalizer", "save_checkpoint"]
+
+STATE = "state.json"
+MODEL = "model.zip"
+NORMALIZER = "vecnormalize.npz"
+
+
+def atomic_json(path: Path, data: Any) -> None:
+    """Write ``data`` as JSON to ``path`` through a temporary file and a rename."""
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(data, indent=2))
+    os.replace(tmp, path)
+
+
+def read_state(folder: Path) -> dict[str, Any] | None:
+    """:return: the ``state.json`` of a checkpoint folder, ``None`` if there is no complete checkpoint"""
+    path = Path(folder) / STATE
+    return json.loads(path.read_text()) if path.exists() else None
+
+
+def normalizer_stats(venv: VecNormalize) -> dict[str, np.ndarray]:
+    """:return: ``VecNormalize``'s statistics as plain arrays (saved without pickle)"""
+    return {
+        "obs_mean": venv.obs_rms.mean,
+        "obs_var": venv.obs_rms.var,
+        "obs_count": np.asarray(venv.obs_rms.count),
+        "ret_mean": venv.ret_rms.mean,
+        "ret_var": venv.ret_rms.var,
+        "ret_count": np.asarray(venv.ret_rms.count),
+        "clip_obs": np.asarray(venv.clip_obs),
+        "epsilon": np.asarray(venv.epsilon),
+    }
+
+
+def restore_normalizer(venv: VecNormalize, folder: Path) -> bool:
+    """
+    Load ``folder/vecnormalize.npz`` into ``venv``.
+
+    :return: whether the file existed
+    """
+    path = Path(folder) / NORMALIZER
+    if not path.exists():
+        return False
+    with np.load(path, allow_pickle=False) as stats:
+        venv.obs_rms.mean, venv.obs_rms.var, venv.obs_rms.count = stats["obs_mean"], stats["obs_var"], float(stats["obs_count"])
+        venv.ret_rms.mean, venv.ret_rms.var, venv.ret_rms.count = stats["ret_mean"], stats["ret_var"], float(stats["ret_count"])
+    return True
+
+
+def save_checkpoint(model: BaseAlgorithm, folder: Path, extra: Callable[[Path], None] | None = None, **state: Any) -> None:
+    """
+    Save ``model``, its ``VecNormalize`` statistics (if any), whatever ``extra(folder)`` writes,
+    and finally ``state.json`` with the step count and ``state``.
+
+    :param model: the algorithm
+    :param folder: the checkpoint folder (created)
+    :param extra: writes more files into the folder (atomically), before ``state.json``
+    :param state: JSON-serialisable values stored in ``state.json``
+    """
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    model.save(folder / "model.tmp.zip")
+    os.replace(folder / "model.tmp.zip", folder / MODEL)
+    venv = model.get_env()
+    normalizer = unwrap_vec_wrapper(venv, VecNormalize) if venv is not None else None
+    if normalizer is not None:
+        np.savez(folder / "vecnormalize.tmp.npz", **normalizer_stats(normalizer))
+        os.replace(folder / "vecnormalize.tmp.npz", folder / NORMALIZER)
+    if extra is not None:
+        extra(folder)
+    atomic_json(folder / STATE, {"num_timesteps": int(model.num_timesteps), **state})
+
+
+class CheckpointCallback(BaseCallback):
+    """
+    Save a checkpoint every ``every_s`` seconds (or ``every_steps`` steps) and at the end.
+
+    :param folder: the checkpoint folder
+    :param every_s: seconds between checkpoints
+    :param every_steps: or, if given, environment steps between checkpoints
+    :param extra: passed to :func:`save_checkpoint`
+    :param state: returns more values for ``state.json`` at each checkpoint
+    """
+
+    def __init__(
+        self,
+        folder: Path,
+        every_s: float = 600.0,
+        every_steps: int | None = None,
+        extra: Callable[[Path], None] | None = None,
+        state: Callable[[], dict[str, Any]] | None = None,
+        verbose: int = 0,
+    ) -> None:
+        super().__init__(verbose)
+        self.folder, self.every_s, self.every_steps = Path(folder), every_s, every_steps
+        self.extra, self.state = extra, state
+        self._last_time, self._last_steps = time.monotonic(), 0
+        self.n_saved = 0
+
+    def _on_training_start(self) -> None:
+        self._last_steps = self.num_timesteps
+
+    def _on_step(self) -> bool:
+        due = (
+            self.num_timesteps - self._last_steps >= self.every_steps
+            if self.every_steps is not None
+            else time.monotonic() - self._last_time >= self.every_s
+        )
+        if due:
+            self.save()
+        return True
+
+    def _on_training_end(self) -> None:
+        self.save()
+
+    def save(self) -> None:
+        save_checkpoint(self.model, self.folder, self.extra, **(self.state() if self.state is not None else {}))
+        self._last_time, self._last_steps = time.monotonic(), self.num_timesteps
+        self.n_saved += 1
+        if self.verbose:
+            print(f"checkpoint at {self.num_timesteps} steps in {self.folder}")
+
+
+def load_policy(folder: Path, algo_cls: type[BaseAlgorithm], make_env: Callable[[], Any]) -> Callable[[np.ndarray], Any]:
+    """
+    :param folder: a checkpoint folder of :func:`save_checkpoint`
+    :param algo_cls: the algorithm class that saved it (``TRPO``, ``PPO``)
+    :param make_env: builds one environment of the task (to give the normaliser its shapes)
+    :return: the deterministic policy on *raw* observations (normalised first if the run was)
+    """
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    folder = Path(folder)
+    if read_state(folder) is None:
+        raise FileNotFoundError(f"No complete checkpoint in {folder} (no {STATE}).")
+    model = algo_cls.load(folder / MODEL, device="cpu")
+    normalizer: VecNormalize | None = None
+    if (folder / NORMALIZER).exists():
+        normalizer = VecNormalize(DummyVecEnv([make_env]), training=False)
+        restore_normalizer(normalizer, folder)
+        normalizer.close()
+
+    def policy(obs: np.ndarray) -> Any:
+        action, _ = model.predict(normalizer.normalize_obs(obs) if normalizer is not None else obs, deterministic=True)
+        return action
+
+    return policy

@@ -1,0 +1,157 @@
+"""
+The ``sb3-sail`` command (also ``python -m sb3_sail``)::
+
+    sb3-sail train --task Hopper-v4 --method sail-b --seed 0 --out runs/hopper-sail-b
+    sb3-sail evaluate runs/hopper-sail-b --episodes 50
+    sb3-sail benchmark --tasks Hopper-v4 LunarLander --seeds 0 1 2 --out runs/bench --workers 2
+    sb3-sail report runs/bench --out docs/results/bench
+
+Settings: the paper's defaults per task (``sb3_sail.hyperparams``), then a YAML file
+(``--config``), then the explicit options, then ``--set key=value`` (any ``RunSpec`` field).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from sb3_sail.spec import ALL_METHODS, RunSpec, load_yaml, parse_overrides
+
+__all__ = ["main"]
+
+_GRID_KEYS = ("tasks", "methods", "seeds")
+
+
+def _settings(args: argparse.Namespace) -> dict[str, Any]:
+    settings: dict[str, Any] = load_yaml(args.config) if args.config else {}
+    settings = {k: v for k, v in settings.items() if k not in _GRID_KEYS}
+    if getattr(args, "demos", None):
+        settings["demos"] = str(args.demos)
+    if args.steps is not None:
+        settings["total_steps"] = args.steps
+    settings.update(parse_overrides(args.set))
+    return settings
+
+
+def _add_settings(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", type=Path, help="YAML file of settings (RunSpec fields)")
+    parser.add_argument("--steps", type=int, help="environment steps per run (default: the paper's for the task)")
+    parser.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE", help="any RunSpec field, e.g. n_envs=4 disc_lr=1e-4")
+    parser.add_argument("--checkpoint-every", type=float, default=600.0, help="seconds between checkpoints (default: %(default)s)")
+
+
+def _train(args: argparse.Namespace) -> int:
+    from sb3_sail.runner import train
+
+    spec = RunSpec.for_task(args.task, args.method, args.seed, **_settings(args))
+    out = args.out or Path("runs") / spec.name
+    print(f"{spec.name} -> {out}")
+    result = train(spec, out, progress_bar=not args.no_progress, checkpoint_every_s=args.checkpoint_every)
+    if result is None:
+        print("stopped before the end; run the same command again to resume")
+        return 1
+    print(_result_line(result))
+    return 0
+
+
+def _result_line(result: dict[str, Any]) -> str:
+    episodes = len(result["best"]["returns"])
+    return (
+        f"{result['spec']['task']} {result['spec']['method']} seed {result['spec']['seed']}: "
+        f"best policy {result['best']['mean']:.1f} ± {result['best']['std']:.1f}, "
+        f"final policy {result['final']['mean']:.1f} ± {result['final']['std']:.1f} ({episodes} episodes); "
+        f"expert {result['expert']['mean']:.1f} ± {result['expert']['std']:.1f}"
+    )
+
+
+def _evaluate(args: argparse.Namespace) -> int:
+    from sb3_sail.evaluation import evaluate
+    from sb3_sail.runner import env_maker, load_run_policy
+
+    spec = RunSpec.from_dict(json.loads((args.run / "spec.json").read_text()))
+    returns = evaluate(env_maker(spec), load_run_policy(args.run, args.which), args.episodes, args.seed)
+    out = args.out or args.run / f"evaluation_{args.which}.json"
+    out.write_text(json.dumps({"which": args.which, "episodes": args.episodes, "seed": args.seed, "returns": returns.tolist()}, indent=2))
+    print(f"{spec.name} ({args.which} policy): {np.mean(returns):.1f} ± {np.std(returns):.1f} over {args.episodes} episodes -> {out}")
+    return 0
+
+
+def _benchmark(args: argparse.Namespace) -> int:
+    from sb3_sail.benchmark import grid, run_benchmark
+
+    config = load_yaml(args.config) if args.config else {}
+    tasks = args.tasks or config.get("tasks")
+    if not tasks:
+        raise SystemExit("benchmark: give --tasks (or tasks: in --config)")
+    methods = args.methods or config.get("methods") or list(ALL_METHODS)
+    seeds = args.seeds or config.get("seeds") or [0, 1, 2]
+    specs = grid(tasks, methods, seeds, **_settings(args))
+    print(f"{len(specs)} runs ({len(tasks)} tasks x {len(methods)} methods x {len(seeds)} seeds) in {args.out}, {args.workers} workers")
+    outcomes = run_benchmark(specs, args.out, workers=args.workers, checkpoint_every_s=args.checkpoint_every, progress=not args.no_progress)
+    failed = [o for o in outcomes if o.status == "failed"]
+    for outcome in failed:
+        print(f"FAILED {outcome.name}: {outcome.message} (see {args.out / outcome.name / 'error.txt'})")
+    print(f"{len(outcomes) - len(failed)} of {len(outcomes)} runs finished; report: sb3-sail report {args.out}")
+    return 1 if failed else 0
+
+
+def _report(args: argparse.Namespace) -> int:
+    from sb3_sail.report import write_report
+
+    path = write_report(args.root, args.out or args.root / "report", title=args.title)
+    print(f"report written to {path}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="sb3-sail", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    train = commands.add_parser("train", help="one run of one method on one task")
+    train.add_argument("--task", required=True, help="environment id, e.g. Hopper-v4 or LunarLander")
+    train.add_argument("--method", default="sail-b", choices=ALL_METHODS)
+    train.add_argument("--seed", type=int, default=0)
+    train.add_argument("--demos", type=Path, help="demonstrations .npz (default: examples/demos/<task>.npz)")
+    train.add_argument("--out", type=Path, help="run folder (default: runs/<task>/<method>/seed_<seed>)")
+    train.add_argument("--no-progress", action="store_true")
+    _add_settings(train)
+    train.set_defaults(func=_train)
+
+    evaluate = commands.add_parser("evaluate", help="deterministic episodes of a trained run's policy")
+    evaluate.add_argument("run", type=Path, help="run folder of `train`")
+    evaluate.add_argument("--episodes", type=int, default=50)
+    evaluate.add_argument("--which", choices=("best", "final"), default="best")
+    evaluate.add_argument("--seed", type=int, default=0)
+    evaluate.add_argument("--out", type=Path, help="JSON file of the returns (default: RUN/evaluation_<which>.json)")
+    evaluate.set_defaults(func=_evaluate)
+
+    bench = commands.add_parser("benchmark", help="a grid of tasks x methods x seeds in worker processes (resumable)")
+    bench.add_argument("--tasks", nargs="+")
+    bench.add_argument("--methods", nargs="+", choices=ALL_METHODS)
+    bench.add_argument("--seeds", nargs="+", type=int)
+    bench.add_argument("--out", type=Path, required=True, help="benchmark folder")
+    bench.add_argument("--workers", type=int, default=2, help="worker processes, one core each (default: %(default)s)")
+    bench.add_argument("--no-progress", action="store_true")
+    _add_settings(bench)
+    bench.set_defaults(func=_benchmark)
+
+    report = commands.add_parser("report", help="tables and figures from a benchmark's results")
+    report.add_argument("root", type=Path, help="benchmark folder")
+    report.add_argument("--out", type=Path, help="output folder (default: ROOT/report)")
+    report.add_argument("--title", default="Benchmark")
+    report.set_defaults(func=_report)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (ValueError, FileNotFoundError) as error:
+        print(f"sb3-sail {args.command}: error: {error}", file=sys.stderr)
+        return 2

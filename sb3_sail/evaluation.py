@@ -1,0 +1,127 @@
+"""
+Evaluation on the environment's own reward: deterministic episodes on a separate environment,
+and the periodic evaluation that makes a run's training curve and keeps its best policy.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.vec_env import VecNormalize, unwrap_vec_wrapper
+
+__all__ = ["EvalCurveCallback", "evaluate", "model_policy", "random_policy"]
+
+Policy = Callable[[np.ndarray], Any]
+
+
+def evaluate(make_env: Callable[[], gym.Env], policy: Policy, episodes: int, seed: int) -> np.ndarray:
+    """
+    Roll ``policy`` out for ``episodes`` episodes and return the environment's returns.
+
+    :param make_env: builds the evaluation environment (the task's own reward and termination)
+    :param policy: maps one raw observation to an action
+    :param episodes: number of episodes
+    :param seed: seed of the first reset (the following resets continue its RNG)
+    :return: returns, float array of shape ``(episodes,)``
+    """
+    env = make_env()
+    returns = np.zeros(episodes)
+    try:
+        for episode in range(episodes):
+            obs, _ = env.reset(seed=seed if episode == 0 else None)
+            done = False
+            while not done:
+                obs, reward, terminated, truncated, _ = env.step(policy(obs))
+                returns[episode] += float(reward)
+                done = terminated or truncated
+    finally:
+        env.close()
+    return returns
+
+
+def random_policy(space: gym.Space, seed: int) -> Policy:
+    """:return: a policy sampling uniformly from ``space`` (the score of 0 in normalised results)"""
+    space.seed(seed)
+    return lambda obs: space.sample()
+
+
+def model_policy(model: Any, normalizer: VecNormalize | None = None) -> Policy:
+    """:return: ``model``'s deterministic policy on raw observations (normalised first when ``normalizer`` is given)"""
+
+    def policy(obs: np.ndarray) -> Any:
+        if normalizer is not None:
+            obs = normalizer.normalize_obs(obs)
+        action, _ = model.predict(obs, deterministic=True)
+        return action
+
+    return policy
+
+
+class EvalCurveCallback(BaseCallback):
+    """
+    Every ``every`` environment steps, evaluate the current policy over ``episodes``
+    deterministic episodes on ``make_env()`` and append ``(steps, mean, std)`` to
+    :attr:`curve`; when the mean beats the best so far, call ``on_best(mean)`` (which saves
+    a snapshot). Logged as ``eval/mean_reward`` and ``eval/best_mean_reward``.
+
+    :param make_env: builds the evaluation environment
+    :param every: environment steps between evaluations
+    :param episodes: episodes per evaluation
+    :param seed: seed of the evaluation episodes (the same every time, so evaluations compare)
+    :param on_best: called with the new best mean
+    :param curve: the curve so far (on resume)
+    :param best: the best mean so far (on resume)
+    :param verbose: 1 prints each evaluation
+    """
+
+    def __init__(
+        self,
+        make_env: Callable[[], gym.Env],
+        every: int,
+        episodes: int,
+        seed: int,
+        on_best: Callable[[float], None] | None = None,
+        curve: list[list[float]] | None = None,
+        best: float = -np.inf,
+        verbose: int = 0,
+    ) -> None:
+        super().__init__(verbose)
+        self.make_env, self.every, self.episodes, self.seed = make_env, every, episodes, seed
+        self.on_best = on_best
+        self.curve: list[list[float]] = list(curve or [])
+        self.best = best
+        self._next = 0
+
+    def _on_training_start(self) -> None:
+        done = self.curve[-1][0] if self.curve else 0
+        self._next = (int(done) // self.every + 1) * self.every
+
+    def _on_step(self) -> bool:
+        if self.num_timesteps >= self._next:
+            self.evaluate_now()
+            self._next = (self.num_timesteps // self.every + 1) * self.every
+        return True
+
+    def _on_training_end(self) -> None:
+        # The curve ends where training did, and a short run still gets a best policy.
+        if not self.curve or self.curve[-1][0] < self.num_timesteps:
+            self.evaluate_now()
+
+    def evaluate_now(self) -> float:
+        normalizer = unwrap_vec_wrapper(self.training_env, VecNormalize)
+        returns = evaluate(self.make_env, model_policy(self.model, normalizer), self.episodes, self.seed)
+        mean = float(np.mean(returns))
+        self.curve.append([int(self.num_timesteps), mean, float(np.std(returns))])
+        self.logger.record("eval/mean_reward", mean)
+        if mean > self.best:
+            self.best = mean
+            if self.on_best is not None:
+                self.on_best(mean)
+        self.logger.record("eval/best_mean_reward", self.best)
+        if self.verbose:
+            print(f"{self.num_timesteps} steps: eval return {mean:.1f} ± {self.curve[-1][2]:.1f} (best {self.best:.1f})", flush=True)
+        return mean
+

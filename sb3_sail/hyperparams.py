@@ -1,0 +1,81 @@
+"""
+The paper's experimental settings per task: its appendix tables (environment steps, expert
+trajectories, ``gamma``, ``l_D``, ``n_G``) and OpenAI baselines' TRPO, which it used.
+
+The paper ran gym's ``-v2`` MuJoCo tasks; these are the ``-v4`` ones gymnasium ships.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["PAPER_TRPO", "TASKS", "TaskDefaults", "task_defaults"]
+
+#: OpenAI baselines' TRPO defaults in sb3-contrib's terms (``n_steps * n_envs = 1024``).
+PAPER_TRPO: dict[str, Any] = dict(
+    target_kl=0.01,
+    cg_max_steps=10,
+    cg_damping=0.1,
+    gae_lambda=0.97,
+    n_critic_updates=5,
+    learning_rate=1e-3,
+)
+PAPER_BATCH = 1024
+#: Policy and value networks: 2 x 100 tanh (baselines' MlpPolicy).
+PAPER_NET_ARCH = [100, 100]
+
+
+@dataclass(frozen=True)
+class TaskDefaults:
+    """
+    The paper's settings for one task.
+
+    :param total_steps: environment steps of the learner (appendix table "Env Steps")
+    :param n_trajectories: expert trajectories used (1000 pairs each; Reacher's episodes are 50
+        steps long, so its 4 x 1000 pairs are 80 episodes)
+    :param subsample: keep every ``subsample``-th pair of each trajectory (1: all)
+    :param gamma: discount factor
+    :param disc_lr: the discriminator's learning rate ``l_D``
+    :param n_g: policy iterations per discriminator update ``n_G``
+    :param normalize: normalise the policy's observations (baselines' MlpPolicy does)
+    :param demos: the demonstrations shipped in ``examples/demos/``
+    """
+
+    total_steps: int
+    n_trajectories: int
+    subsample: int = 20
+    gamma: float = 0.99
+    disc_lr: float = 3e-4
+    n_g: int = 3
+    normalize: bool = True
+    demos: str = ""
+
+    def as_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+TASKS: dict[str, TaskDefaults] = {
+    "Hopper-v4": TaskDefaults(3_000_000, 4, demos="examples/demos/Hopper-v4.npz"),
+    "Reacher-v4": TaskDefaults(1_000_000, 80, demos="examples/demos/Reacher-v4.npz"),
+    "HalfCheetah-v4": TaskDefaults(3_000_000, 4, demos="examples/demos/HalfCheetah-v4.npz"),
+    "Walker2d-v4": TaskDefaults(3_000_000, 4, demos="examples/demos/Walker2d-v4.npz"),
+    "Ant-v4": TaskDefaults(5_000_000, 4, disc_lr=1e-4, demos="examples/demos/Ant-v4.npz"),
+    "Humanoid-v4": TaskDefaults(30_000_000, 80, disc_lr=1e-4, n_g=5, demos="examples/demos/Humanoid-v4.npz"),
+    # The paper gives no LunarLander budget or subsampling; 10 full episodes and 400k steps
+    # (what examples/lunar_lander.py measured to land) are ours.
+    "LunarLander": TaskDefaults(400_000, 10, subsample=1, normalize=False, demos="examples/demos/LunarLander.npz"),
+}
+
+
+def task_defaults(task: str) -> TaskDefaults:
+    """
+    :param task: a key of :data:`TASKS` (``"LunarLander"`` for any of its versions)
+    :return: the paper's settings, or the generic MuJoCo ones (3M steps, 4 trajectories) for another task
+    """
+    if task.startswith("LunarLander"):
+        return TASKS["LunarLander"]
+    if task in TASKS:
+        return TASKS[task]
+    return TaskDefaults(3_000_000, 4)

@@ -1,0 +1,252 @@
+"""
+A benchmark's report: tables in the paper's form, training curves (its Fig. 2) and return
+histograms (its Fig. 3a), from the ``result.json`` files of :mod:`sb3_sail.runner`.
+
+Every number is the environment's own return. Per task and method the table gives:
+
+- best seed: the seed whose best-checkpoint policy scored highest over its final evaluation
+  episodes (the paper's "best policy of the seeds", 50 deterministic runs), mean ± std over
+  those episodes; the same seed's final policy beside it, labelled;
+- mean over seeds: the mean ± std across seeds of each seed's evaluation mean, since the best
+  of several seeds flatters;
+- normalised: ``(R - R_random) / (R_expert - R_random)`` of the best-seed score, with the
+  expert's return from the demonstrations' metadata and a uniform random policy's.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from sb3_sail.checkpoint import atomic_json
+from sb3_sail.spec import ALL_METHODS
+
+__all__ = ["PAPER_RESULTS", "MethodSummary", "load_results", "markdown_table", "plot_curves", "plot_histograms", "summarize", "write_report"]
+
+#: The paper's Table 1 and Table 2 (default LunarLander): best of 5 seeds, 50 deterministic runs.
+PAPER_RESULTS: dict[str, dict[str, tuple[float, float]]] = {
+    "Hopper": {"bc": (312.3, 34.5), "red": (1056.5, 0.5), "gail": (3826.5, 3.2), "gail-b": (3810.5, 8.1), "sail": (3824.7, 6.6), "sail-b": (3811.6, 3.8), "expert": (3777.8, 3.8)},
+    "Reacher": {"bc": (-8.8, 3.3), "red": (-9.1, 4.1), "gail": (-9.1, 4.4), "gail-b": (-8.3, 2.5), "sail": (-7.5, 2.7), "sail-b": (-7.4, 2.5), "expert": (-3.7, 1.4)},
+    "HalfCheetah": {"bc": (1892.0, 206.9), "red": (-0.2, 0.7), "gail": (4604.7, 77.6), "gail-b": (4510.0, 68.0), "sail": (4747.5, 43.4), "sail-b": (4632.2, 59.1), "expert": (4159.8, 93.1)},
+    "Walker2d": {"bc": (248.2, 117.8), "red": (2372.8, 8.8), "gail": (5295.4, 44.1), "gail-b": (5388.1, 161.2), "sail": (5293.0, 590.9), "sail-b": (5438.6, 18.4), "expert": (5505.8, 81.4)},
+    "Ant": {"bc": (1752.0, 434.8), "red": (1005.5, 8.6), "gail": (1013.3, 16.0), "gail-b": (3413.1, 744.7), "sail": (3330.4, 729.4), "sail-b": (4176.3, 203.1), "expert": (4821.0, 107.4)},
+    "Humanoid": {"bc": (539.4, 185.7), "red": (6012.0, 434.9), "gail": (8781.2, 3112.6), "gail-b": (10132.5, 1859.3), "sail": (9292.8, 3190.0), "sail-b": (10589.6, 52.2), "expert": (10413.1, 47.0)},
+    "LunarLander": {"bc": (100.38, 130.91), "red": (13.75, 53.43), "gail": (258.30, 28.98), "gail-b": (250.53, 67.07), "sail": (257.02, 20.66), "sail-b": (262.97, 18.11), "expert": (253.58, 31.27)},
+}
+
+METHOD_LABELS = {"bc": "BC", "red": "RED", "gail": "GAIL", "gail-b": "GAIL-b", "sail": "SAIL", "sail-b": "SAIL-b"}
+
+
+def _task_key(task: str) -> str:
+    return task.split("-v")[0]
+
+
+def load_results(root: str | Path) -> list[dict[str, Any]]:
+    """:return: the results of every finished run under ``root`` (``**/result.json``), sorted by path"""
+    return [json.loads(path.read_text()) for path in sorted(Path(root).glob("**/result.json"))]
+
+
+@dataclass(frozen=True)
+class MethodSummary:
+    """The numbers of one method on one task over its seeds (see the module docstring)."""
+
+    task: str
+    method: str
+    seeds: list[int]
+    best_seed: int
+    best: tuple[float, float]
+    best_seed_final: tuple[float, float]
+    seeds_best: tuple[float, float]
+    seeds_final: tuple[float, float]
+    normalized: float
+    steps: int
+
+    def as_dict(self) -> dict[str, Any]:
+        return dict(self.__dict__)
+
+
+def summarize(results: Sequence[dict[str, Any]]) -> dict[str, dict[str, MethodSummary]]:
+    """:return: ``{task: {method: MethodSummary}}`` over the seeds found in ``results``"""
+    groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for result in results:
+        groups.setdefault((result["spec"]["task"], result["spec"]["method"]), []).append(result)
+    out: dict[str, dict[str, MethodSummary]] = {}
+    for (task, method), runs in sorted(groups.items()):
+        runs = sorted(runs, key=lambda r: r["spec"]["seed"])
+        best_means = np.array([r["best"]["mean"] for r in runs])
+        final_means = np.array([r["final"]["mean"] for r in runs])
+        top = runs[int(np.argmax(best_means))]
+        expert = float(np.mean([r["expert"]["mean"] for r in runs]))
+        random = float(np.mean([r["random"]["mean"] for r in runs]))
+        out.setdefault(task, {})[method] = MethodSummary(
+            task=task,
+            method=method,
+            seeds=[r["spec"]["seed"] for r in runs],
+            best_seed=top["spec"]["seed"],
+            best=(top["best"]["mean"], top["best"]["std"]),
+            best_seed_final=(top["final"]["mean"], top["final"]["std"]),
+            seeds_best=(float(best_means.mean()), float(best_means.std())),
+            seeds_final=(float(final_means.mean()), float(final_means.std())),
+            normalized=(top["best"]["mean"] - random) / (expert - random) if expert != random else float("nan"),
+            steps=int(top["spec"]["total_steps"]) if method != "bc" else 0,
+        )
+    return out
+
+
+def _pm(pair: tuple[float, float]) -> str:
+    return f"{pair[0]:.1f} ± {pair[1]:.1f}"
+
+
+def markdown_table(task: str, summaries: dict[str, MethodSummary], results: Sequence[dict[str, Any]]) -> str:
+    """:return: the Markdown table of one task, methods in the paper's order, with the expert and the paper's numbers"""
+    runs = [r for r in results if r["spec"]["task"] == task]
+    episodes = runs[0]["spec"]["final_episodes"] if runs else 50
+    paper = PAPER_RESULTS.get(_task_key(task), {})
+    lines = [
+        f"| method | best seed, best checkpoint ({episodes} runs) | best seed, final policy | mean over seeds, best checkpoint "
+        f"| mean over seeds, final policy | normalised (best seed) | seeds | paper (best of 5) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for method in ALL_METHODS:
+        if method not in summaries:
+            continue
+        s = summaries[method]
+        paper_cell = _pm(paper[method]) if method in paper else "-"
+        lines.append(
+            f"| {METHOD_LABELS[method]} | {_pm(s.best)} (seed {s.best_seed}) | {_pm(s.best_seed_final)} | {_pm(s.seeds_best)} "
+            f"| {_pm(s.seeds_final)} | {s.normalized:.2f} | {len(s.seeds)} | {paper_cell} |"
+        )
+    if runs:
+        expert, random = runs[0]["expert"], runs[0]["random"]
+        paper_expert = _pm(paper["expert"]) if "expert" in paper else "-"
+        lines.append(f"| expert | {_pm((expert['mean'], expert['std']))} ({expert.get('episodes')} runs) | | | | 1.00 | | {paper_expert} |")
+        lines.append(f"| random | {_pm((random['mean'], random['std']))} ({len(random['returns'])} runs) | | | | 0.00 | | |")
+    return "\n".join(lines)
+
+
+def _curve_matrix(runs: Sequence[dict[str, Any]]) -> tuple[np.ndarray, np.ndarray]:
+    """Each seed's curve on the first seed's evaluation steps (they coincide when the specs do)."""
+    steps = np.array([point[0] for point in runs[0]["curve"]], dtype=float)
+    values = [np.interp(steps, [p[0] for p in r["curve"]], [p[1] for p in r["curve"]]) for r in runs]
+    return steps, np.array(values)
+
+
+def _figure(n_panels: int, size: tuple[float, float] = (4.5, 3.4)) -> tuple[Any, np.ndarray]:
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as error:
+        raise ImportError('Plots need matplotlib: pip install "sb3-sail[plots]"') from error
+    fig, axes = plt.subplots(1, n_panels, figsize=(size[0] * n_panels, size[1]), squeeze=False)
+    return fig, axes[0]
+
+
+def plot_curves(results: Sequence[dict[str, Any]], path: str | Path) -> Path:
+    """
+    Training curves as the paper's Fig. 2: per task, the evaluation return (deterministic, on
+    the environment's reward) against environment steps, mean ± std over seeds per method; BC
+    (no environment steps) and the expert as horizontal lines.
+    """
+    tasks = sorted({r["spec"]["task"] for r in results})
+    fig, axes = _figure(len(tasks))
+    for ax, task in zip(axes, tasks):
+        runs = [r for r in results if r["spec"]["task"] == task]
+        for i, method in enumerate(ALL_METHODS):
+            group = [r for r in runs if r["spec"]["method"] == method]
+            if not group:
+                continue
+            color = f"C{i}"
+            if method == "bc":
+                ax.axhline(np.mean([r["final"]["mean"] for r in group]), color=color, ls="--", lw=1, label="BC (final)")
+                continue
+            steps, values = _curve_matrix(group)
+            mean, std = values.mean(axis=0), values.std(axis=0)
+            ax.plot(steps, mean, color=color, label=f"{METHOD_LABELS[method]} ({len(group)} seeds)")
+            ax.fill_between(steps, mean - std, mean + std, color=color, alpha=0.2)
+        ax.axhline(runs[0]["expert"]["mean"], color="k", ls=":", lw=1, label="expert")
+        ax.set_title(task)
+        ax.set_xlabel("environment steps")
+        ax.set_ylabel("return (evaluation)")
+        ax.grid(alpha=0.3)
+    axes[-1].legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    return path
+
+
+def plot_histograms(results: Sequence[dict[str, Any]], path: str | Path) -> Path:
+    """
+    Histograms of the final evaluation returns of each method's best-seed best policy, one
+    panel per task, as the paper's Fig. 3a (crashes show up as a second mode).
+    """
+    summaries = summarize(results)
+    tasks = sorted(summaries)
+    fig, axes = _figure(len(tasks))
+    for ax, task in zip(axes, tasks):
+        runs = [r for r in results if r["spec"]["task"] == task]
+        all_returns = [ret for r in runs for ret in r["best"]["returns"]]
+        bins = np.linspace(min(all_returns), max(all_returns), 26)
+        for i, method in enumerate(ALL_METHODS):
+            if method not in summaries[task]:
+                continue
+            top = next(r for r in runs if r["spec"]["method"] == method and r["spec"]["seed"] == summaries[task][method].best_seed)
+            ax.hist(top["best"]["returns"], bins=bins, histtype="step", lw=1.5, color=f"C{i}", label=METHOD_LABELS[method])
+        ax.axvline(runs[0]["expert"]["mean"], color="k", ls=":", lw=1, label="expert mean")
+        ax.set_title(f"{task}: best policy, {len(top['best']['returns'])} runs")
+        ax.set_xlabel("return")
+        ax.set_ylabel("episodes")
+    axes[-1].legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    return path
+
+
+def write_report(root: str | Path, out: str | Path, title: str = "Benchmark") -> Path:
+    """
+    Write ``out/README.md`` (one table per task), ``out/curves.png``, ``out/histograms.png``
+    and ``out/summary.json`` from the finished runs under ``root``.
+
+    :return: the Markdown file
+    """
+    results = load_results(root)
+    if not results:
+        raise FileNotFoundError(f"No finished runs (result.json) under {root}.")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    summaries = summarize(results)
+    plot_curves(results, out / "curves.png")
+    plot_histograms(results, out / "histograms.png")
+    expected = _expected_runs(Path(root))
+    parts = [f"# {title}", "", f"Made by `sb3-sail report {root}` from {len(results)} finished runs" + (f" of {expected}." if expected else ".")]
+    for task, by_method in summaries.items():
+        runs = [r for r in results if r["spec"]["task"] == task]
+        steps = max(s.steps for s in by_method.values())
+        spec = runs[0]["spec"]
+        parts += [
+            "",
+            f"## {task}",
+            "",
+            f"{steps:,} environment steps per run ({spec['algo'].upper()}), {spec['n_trajectories']} expert trajectories"
+            + (f" subsampled every {spec['subsample']}" if spec["subsample"] > 1 else " (full)")
+            + f" ({runs[0]['demo_pairs']} pairs); environment return, deterministic policies.",
+            "",
+            markdown_table(task, by_method, results),
+        ]
+    parts += ["", "![training curves](curves.png)", "", "![return histograms](histograms.png)", ""]
+    path = out / "README.md"
+    path.write_text("\n".join(parts))
+    atomic_json(out / "summary.json", {task: {m: s.as_dict() for m, s in by.items()} for task, by in summaries.items()})
+    return path
+
+
+def _expected_runs(root: Path) -> int | None:
+    grid = root / "grid.json"
+    return len(json.loads(grid.read_text())) if grid.exists() else None

@@ -1,0 +1,303 @@
+"""
+One run of one method on one task, described by a :class:`~sb3_sail.spec.RunSpec`: train,
+evaluate on the environment's own reward, checkpoint, resume, write ``result.json``.
+
+A run folder holds:
+
+- ``spec.json``: the spec; ``result.json``: written atomically when the run is finished;
+- ``checkpoint/``: the latest policy, reward model (``reward.pt``), ``VecNormalize`` statistics,
+  the evaluation curve so far (``state.json``), rewritten every ``checkpoint_every_s`` seconds
+  and at the end (so it also holds the final policy);
+- ``best/``: the policy and reward model of the best evaluation so far (the paper's "best
+  policy"; its reward model is the snapshot for the goal-state analysis);
+- ``tb/``: the TensorBoard log (``rollout/``, ``train/``, ``sail/``, ``eval/``).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+import warnings
+from pathlib import Path
+from typing import Any, Callable
+
+import gymnasium as gym
+import numpy as np
+import torch as th
+from sb3_contrib import TRPO
+from stable_baselines3 import PPO
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+from sb3_sail.checkpoint import CheckpointCallback, atomic_json, load_policy, read_state, restore_normalizer, save_checkpoint
+from sb3_sail.compat import resolve_env_id
+from sb3_sail.demos import Demonstrations, load_demos
+from sb3_sail.evaluation import EvalCurveCallback, Policy, evaluate, random_policy
+from sb3_sail.hyperparams import PAPER_BATCH, PAPER_NET_ARCH, PAPER_TRPO
+from sb3_sail.reward import SAILReward
+from sb3_sail.rollouts import _versions
+from sb3_sail.spec import RunSpec
+from sb3_sail.vec_wrapper import VecSAILWrapper
+
+__all__ = ["load_run_policy", "read_result", "train"]
+
+RESULT, SPEC, CHECKPOINT, BEST, REWARD = "result.json", "spec.json", "checkpoint", "best", "reward.pt"
+ALGO_CLASSES: dict[str, type[BaseAlgorithm]] = {"trpo": TRPO, "ppo": PPO}
+# Evaluation seeds far from the training seeds, the same for every method.
+_CURVE_SEED, _FINAL_SEED, _RANDOM_SEED = 50_000, 100_000, 200_000
+
+
+def env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
+    """:return: builds the evaluation environment: the task as gymnasium ships it (its own reward and termination)"""
+    env_id = resolve_env_id(spec.task)
+    return lambda: gym.make(env_id)
+
+
+def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
+    """:return: all demonstrations of the file, and those the run learns from (first ``n_trajectories``, subsampled)"""
+    demos = load_demos(spec.demos)
+    if spec.n_trajectories > demos.n_trajectories:
+        raise ValueError(f"{spec.demos} has {demos.n_trajectories} trajectories; the run asks for n_trajectories={spec.n_trajectories}.")
+    used = demos.take(spec.n_trajectories)
+    return demos, used.subsample(spec.subsample, seed=spec.seed) if spec.subsample > 1 else used
+
+
+def _expert_return(demos: Demonstrations) -> dict[str, Any]:
+    meta = demos.metadata
+    if "expert_return_mean" in meta:
+        return {"mean": meta["expert_return_mean"], "std": meta["expert_return_std"], "episodes": meta.get("expert_eval_episodes")}
+    return {"mean": float(np.mean(demos.returns)), "std": float(np.std(demos.returns)), "episodes": demos.n_trajectories}
+
+
+def _summary(returns: np.ndarray) -> dict[str, Any]:
+    return {"mean": float(np.mean(returns)), "std": float(np.std(returns)), "returns": [float(r) for r in returns]}
+
+
+def _make_algo(spec: RunSpec, env: Any, tensorboard_log: str) -> BaseAlgorithm:
+    policy_kwargs = dict(net_arch=dict(pi=PAPER_NET_ARCH, vf=PAPER_NET_ARCH), activation_fn=th.nn.Tanh)
+    if spec.algo == "trpo":
+        if PAPER_BATCH % spec.n_envs:
+            raise ValueError(f"n_envs={spec.n_envs} must divide TRPO's batch of {PAPER_BATCH} steps.")
+        kwargs: dict[str, Any] = dict(PAPER_TRPO, n_steps=PAPER_BATCH // spec.n_envs)
+    else:
+        kwargs = dict(n_steps=max(2048 // spec.n_envs, 1))
+    kwargs.update(gamma=spec.gamma, **spec.algo_kwargs)
+    return ALGO_CLASSES[spec.algo](
+        "MlpPolicy", env, policy_kwargs=policy_kwargs, seed=spec.seed, device="cpu", tensorboard_log=tensorboard_log, verbose=0, **kwargs
+    )
+
+
+def _check_folder(folder: Path, spec: RunSpec) -> None:
+    spec_file = folder / SPEC
+    if spec_file.exists():
+        # Through RunSpec, so settings added in later versions take their defaults.
+        saved = RunSpec.from_dict(json.loads(spec_file.read_text())).to_dict()
+        if saved != spec.to_dict():
+            changed = sorted(k for k in set(saved) | set(spec.to_dict()) if saved.get(k) != spec.to_dict().get(k))
+            raise ValueError(f"{folder} holds a run with other settings ({', '.join(changed)}); use another folder or delete it.")
+    else:
+        folder.mkdir(parents=True, exist_ok=True)
+        atomic_json(spec_file, spec.to_dict())
+
+
+def read_result(folder: str | Path) -> dict[str, Any] | None:
+    """:return: the ``result.json`` of a run folder, ``None`` while the run is unfinished"""
+    path = Path(folder) / RESULT
+    return json.loads(path.read_text()) if path.exists() else None
+
+
+def train(
+    spec: RunSpec,
+    folder: str | Path,
+    progress_bar: bool = False,
+    checkpoint_every_s: float = 600.0,
+    checkpoint_every_steps: int | None = None,
+    callback: BaseCallback | None = None,
+) -> dict[str, Any] | None:
+    """
+    Run ``spec`` in ``folder``, resuming from ``folder/checkpoint`` if a previous attempt left
+    one; a finished run (``result.json``) is returned as it is, not recomputed.
+
+    At the end, the final policy and the best one (by the periodic evaluation) are each
+    evaluated over ``spec.final_episodes`` deterministic episodes; so is a uniform random policy
+    (the zero of the normalised score).
+
+    :param spec: the run
+    :param folder: its folder (created)
+    :param progress_bar: show SB3's progress bar
+    :param checkpoint_every_s: seconds between checkpoints
+    :param checkpoint_every_steps: steps between checkpoints instead, if given
+    :param callback: another callback; returning False stops the run after a checkpoint,
+        leaving it unfinished (``None`` is returned)
+    :return: the result, also in ``folder/result.json``; ``None`` if stopped early
+    """
+    folder = Path(folder)
+    _check_folder(folder, spec)
+    finished = read_result(folder)
+    if finished is not None:
+        return finished
+    demos, used = training_demos(spec)
+    start = time.monotonic()
+    if spec.method == "bc":
+        outcome = _train_bc(spec, folder, used)
+    else:
+        outcome = _train_rl(spec, folder, used, progress_bar, checkpoint_every_s, checkpoint_every_steps, callback)
+    if outcome is None:
+        return None
+    make_env = env_maker(spec)
+    with make_env() as probe:
+        action_space = probe.action_space
+    result = {
+        "spec": spec.to_dict(),
+        "env_id": resolve_env_id(spec.task),
+        "demo_pairs": len(used),
+        "expert": _expert_return(demos),
+        "random": _summary(evaluate(make_env, random_policy(action_space, spec.seed), 10, _RANDOM_SEED + spec.seed)),
+        "final": _summary(evaluate(make_env, load_run_policy(folder, "final"), spec.final_episodes, _FINAL_SEED + spec.seed)),
+        "best": _summary(evaluate(make_env, load_run_policy(folder, "best"), spec.final_episodes, _FINAL_SEED + spec.seed)),
+        "versions": _versions(),
+        **outcome,
+    }
+    result["best"]["at"] = outcome["best_at"]
+    result["wall_s"] = outcome["train_wall_s"] + time.monotonic() - start
+    atomic_json(folder / RESULT, result)
+    return result
+
+
+def _train_rl(
+    spec: RunSpec,
+    folder: Path,
+    used: Demonstrations,
+    progress_bar: bool,
+    checkpoint_every_s: float,
+    checkpoint_every_steps: int | None,
+    callback: BaseCallback | None,
+) -> dict[str, Any] | None:
+    env_id = resolve_env_id(spec.task)
+    venv = make_vec_env(env_id, n_envs=spec.n_envs, seed=spec.seed, vec_env_cls=DummyVecEnv)
+    checkpoint = folder / CHECKPOINT
+    state = read_state(checkpoint)
+    if state is not None:
+        reward_model = SAILReward.load(checkpoint / REWARD)
+    else:
+        reward_kwargs = dict(spec.reward_kwargs)
+        disc_kwargs = {"learning_rate": spec.disc_lr, **reward_kwargs.pop("disc_kwargs", {})}
+        reward_model = SAILReward(venv.observation_space, venv.action_space, used, spec.method, disc_kwargs=disc_kwargs, seed=spec.seed, **reward_kwargs)
+    sail = VecSAILWrapper(venv, reward_model=reward_model)
+    env: Any = VecNormalize(sail, norm_obs=True, norm_reward=False, gamma=spec.gamma) if spec.normalize else sail
+    if state is not None:
+        if spec.normalize:
+            restore_normalizer(env, checkpoint)
+        model = ALGO_CLASSES[spec.algo].load(checkpoint / "model.zip", env=env, device="cpu", tensorboard_log=str(folder / "tb"))
+        model.num_timesteps = state["num_timesteps"]
+        print(f"resuming {spec.name} from {model.num_timesteps} steps")
+    else:
+        model = _make_algo(spec, env, str(folder / "tb"))
+    state = state or {"curve": [], "best": None, "best_at": None, "train_wall_s": 0.0}
+    save_reward = lambda f: reward_model.save(f / REWARD)  # noqa: E731
+    best_at = [state["best_at"]]
+
+    def on_best(mean: float) -> None:
+        best_at[0] = int(model.num_timesteps)
+        save_checkpoint(model, folder / BEST, save_reward, eval_return_mean=mean)
+
+    evaluations = EvalCurveCallback(
+        env_maker(spec),
+        spec.eval_interval,
+        spec.eval_episodes,
+        _CURVE_SEED + spec.seed,
+        on_best,
+        curve=state["curve"],
+        best=state["best"] if state["best"] is not None else -np.inf,
+        verbose=1,
+    )
+    started, wall_before = time.monotonic(), state["train_wall_s"]
+
+    def run_state() -> dict[str, Any]:
+        return {
+            "curve": evaluations.curve,
+            "best": None if not np.isfinite(evaluations.best) else evaluations.best,
+            "best_at": best_at[0],
+            "train_wall_s": wall_before + time.monotonic() - started,
+        }
+
+    checkpoints = CheckpointCallback(checkpoint, checkpoint_every_s, checkpoint_every_steps, extra=save_reward, state=run_state)
+    callbacks: list[BaseCallback] = [sail.callback(train_freq=spec.n_g), evaluations, checkpoints]
+    callbacks += [callback] if callback is not None else []
+    remaining = spec.total_steps - model.num_timesteps
+    if remaining > 0:
+        model.learn(remaining, callback=CallbackList(callbacks), reset_num_timesteps=False, progress_bar=progress_bar, tb_log_name=spec.method)
+    env.close()
+    if model.num_timesteps < spec.total_steps:
+        return None
+    final = run_state()
+    return {
+        "steps": int(model.num_timesteps),
+        "curve": final["curve"],
+        "curve_unit": "steps",
+        "best_at": best_at[0],
+        "train_wall_s": final["train_wall_s"],
+        "sigma": reward_model.sigma,
+    }
+
+
+def _train_bc(spec: RunSpec, folder: Path, used: Demonstrations) -> dict[str, Any]:
+    from sb3_sail.bc import make_bc_trainer
+
+    make_env = env_maker(spec)
+    with make_env() as probe:
+        observation_space, action_space = probe.observation_space, probe.action_space
+    started = time.monotonic()
+    trainer = make_bc_trainer(used, observation_space, action_space, seed=spec.seed)
+    # imitation's BC logs a tensor that requires grad as a float: a harmless warning per batch
+    warnings.filterwarnings("ignore", message="Converting a tensor with requires_grad=True", category=UserWarning)
+    chunks = 10
+    curve: list[list[float]] = []
+    best, best_at = -np.inf, 0
+    for chunk in range(1, chunks + 1):
+        trainer.train(n_batches=spec.bc_batches // chunks, progress_bar=False)
+        returns = evaluate(make_env, _policy_fn(trainer.policy), spec.eval_episodes, _CURVE_SEED + spec.seed)
+        curve.append([chunk * (spec.bc_batches // chunks), float(np.mean(returns)), float(np.std(returns))])
+        if curve[-1][1] > best:
+            best, best_at = curve[-1][1], int(curve[-1][0])
+            _save_bc(trainer.policy, folder / BEST, best_at, eval_return_mean=best)
+    _save_bc(trainer.policy, folder / CHECKPOINT, int(curve[-1][0]))
+    return {"steps": 0, "curve": curve, "curve_unit": "batches", "best_at": best_at, "train_wall_s": time.monotonic() - started, "sigma": None}
+
+
+def _policy_fn(policy: Any) -> Policy:
+    return lambda obs: policy.predict(obs, deterministic=True)[0]
+
+
+def _save_bc(policy: Any, folder: Path, batches: int, **state: Any) -> None:
+    folder.mkdir(parents=True, exist_ok=True)
+    th.save(policy.state_dict(), folder / "policy.tmp.pt")
+    os.replace(folder / "policy.tmp.pt", folder / "policy.pt")
+    atomic_json(folder / "state.json", {"num_timesteps": 0, "bc_batches": batches, **state})
+
+
+def load_run_policy(folder: str | Path, which: str = "best") -> Policy:
+    """
+    :param folder: a run folder of :func:`train`
+    :param which: ``"best"`` (best evaluation during training) or ``"final"`` (the last policy)
+    :return: the deterministic policy on raw observations
+    """
+    if which not in ("best", "final"):
+        raise ValueError(f"which must be 'best' or 'final', got {which!r}.")
+    folder = Path(folder)
+    if not (folder / SPEC).exists():
+        raise FileNotFoundError(f"{folder} is not a run folder (no {SPEC}).")
+    spec = RunSpec.from_dict(json.loads((folder / SPEC).read_text()))
+    sub = folder / (BEST if which == "best" else CHECKPOINT)
+    make_env = env_maker(spec)
+    if spec.method != "bc":
+        return load_policy(sub, ALGO_CLASSES[spec.algo], make_env)
+    from sb3_sail.bc import make_bc_policy
+
+    with make_env() as probe:
+        policy = make_bc_policy(probe.observation_space, probe.action_space)
+    policy.load_state_dict(th.load(sub / "policy.pt", map_location="cpu", weights_only=True))
+    return _policy_fn(policy)

@@ -1,0 +1,134 @@
+"""
+``RunSpec``: everything that defines one run of one method on one task, as a small,
+JSON/YAML-serialisable record. It is the unit of work of ``sb3-sail train`` and of the
+benchmark, so another backend can execute the same specs.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from sb3_sail.hyperparams import task_defaults
+from sb3_sail.reward import METHODS
+
+__all__ = ["ALL_METHODS", "RunSpec", "load_yaml", "parse_overrides"]
+
+ALL_METHODS = ("bc",) + METHODS
+ALGOS = ("trpo", "ppo")
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """
+    One run. Build it with :meth:`for_task` to get the paper's defaults for the task.
+
+    :param task: environment id (``"LunarLander"`` resolves to the installed version)
+    :param method: ``"bc"``, ``"red"``, ``"gail"``, ``"gail-b"``, ``"sail"`` or ``"sail-b"``
+    :param seed: seed of the demonstrations' subsampling, the reward model, the environments
+        and the algorithm
+    :param demos: the demonstrations file
+    :param n_trajectories: use the first ``n_trajectories`` trajectories of ``demos``
+    :param subsample: keep every ``subsample``-th pair (random offset per trajectory)
+    :param total_steps: environment steps of the learner
+    :param gamma: discount factor
+    :param disc_lr: the discriminator's learning rate (the paper's ``l_D``)
+    :param n_g: policy iterations per discriminator update (the paper's ``n_G``)
+    :param normalize: normalise the policy's observations (``VecNormalize``, reward untouched)
+    :param algo: ``"trpo"`` (sb3-contrib, the paper's settings) or ``"ppo"`` (SB3 defaults)
+    :param n_envs: environments stepped together (``DummyVecEnv``); TRPO's batch stays 1024
+    :param algo_kwargs: more keyword arguments of the algorithm (override the paper's)
+    :param reward_kwargs: more keyword arguments of :class:`~sb3_sail.SAILReward`
+        (``red_kwargs``, ``disc_kwargs``)
+    :param eval_every: environment steps between evaluations (the training curve)
+    :param eval_episodes: deterministic episodes per evaluation
+    :param final_episodes: deterministic episodes of the final and best policies at the end
+    :param bc_batches: gradient steps of BC (batches of 32)
+    """
+
+    task: str
+    method: str
+    seed: int = 0
+    demos: str = ""
+    n_trajectories: int = 4
+    subsample: int = 20
+    total_steps: int = 1_000_000
+    gamma: float = 0.99
+    disc_lr: float = 3e-4
+    n_g: int = 3
+    normalize: bool = True
+    algo: str = "trpo"
+    n_envs: int = 8
+    algo_kwargs: dict[str, Any] = field(default_factory=dict)
+    reward_kwargs: dict[str, Any] = field(default_factory=dict)
+    eval_every: int = 0
+    eval_episodes: int = 5
+    final_episodes: int = 50
+    bc_batches: int = 10_000
+
+    def __post_init__(self) -> None:
+        if self.method not in ALL_METHODS:
+            raise ValueError(f"Unknown method {self.method!r}; expected one of {', '.join(ALL_METHODS)}.")
+        if self.algo not in ALGOS:
+            raise ValueError(f"Unknown algo {self.algo!r}; expected one of {', '.join(ALGOS)}.")
+        for name in ("n_trajectories", "subsample", "total_steps", "n_g", "n_envs", "eval_episodes", "final_episodes", "bc_batches"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}.")
+        if self.eval_every < 0:
+            raise ValueError(f"eval_every must be >= 0 (0: every total_steps / 20 steps), got {self.eval_every}.")
+        if not self.demos:
+            raise ValueError(f"No demonstrations file for {self.task!r}: set demos (a .npz path).")
+
+    @classmethod
+    def for_task(cls, task: str, method: str, seed: int = 0, **overrides: Any) -> RunSpec:
+        """:return: a spec with the paper's defaults for ``task`` (:mod:`sb3_sail.hyperparams`), then ``overrides``"""
+        defaults = task_defaults(task).as_dict()
+        unknown = set(overrides) - {f.name for f in dataclasses.fields(cls)}
+        if unknown:
+            raise ValueError(f"Unknown setting(s) {', '.join(sorted(unknown))}; known: {', '.join(f.name for f in dataclasses.fields(cls))}.")
+        return cls(task=task, method=method, seed=seed, **{**defaults, **overrides})
+
+    @property
+    def eval_interval(self) -> int:
+        """:return: steps between evaluations (``eval_every``, or 20 evaluations per run)"""
+        return self.eval_every or max(self.total_steps // 20, 1)
+
+    @property
+    def name(self) -> str:
+        """:return: ``task/method/seed_N``, the run's folder in a benchmark"""
+        return f"{self.task}/{self.method}/seed_{self.seed}"
+
+    def to_dict(self) -> dict[str, Any]:
+        """:return: the fields as JSON would give them back (tuples become lists), so specs compare after a round trip"""
+        return json.loads(json.dumps(dataclasses.asdict(self)))
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> RunSpec:
+        return cls(**data)
+
+
+def parse_overrides(items: list[str]) -> dict[str, Any]:
+    """
+    Parse ``key=value`` settings from the command line; values are read as YAML
+    (``total_steps=2e5`` stays a string, write ``200000``; ``algo_kwargs={target_kl: 0.02}``).
+    """
+    out: dict[str, Any] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise ValueError(f"Expected key=value, got {item!r}.")
+        out[key.strip().replace("-", "_")] = yaml.safe_load(value)
+    return out
+
+
+def load_yaml(path: str | Path) -> dict[str, Any]:
+    """:return: the settings of a YAML file (a mapping of :class:`RunSpec` fields)"""
+    data = yaml.safe_load(Path(path).read_text()) or {}
+    if not isinstance(data, dict):
+        raise ValueError(f"{path} must hold a mapping of settings, got {type(data).__name__}.")
+    return data

@@ -1,0 +1,86 @@
+import json
+
+import pytest
+from conftest import FAST_RED
+from stable_baselines3.common.callbacks import BaseCallback
+
+from sb3_sail.evaluation import evaluate
+from sb3_sail.runner import env_maker, load_run_policy, read_result, train
+from sb3_sail.spec import ALL_METHODS, RunSpec
+
+
+def tiny_spec(demos_file, method: str, **overrides) -> RunSpec:
+    settings = dict(
+        demos=str(demos_file),
+        n_trajectories=2,
+        subsample=5,
+        total_steps=2048,
+        n_envs=2,
+        eval_every=1024,
+        eval_episodes=1,
+        final_episodes=2,
+        bc_batches=50,
+        reward_kwargs={"red_kwargs": FAST_RED},
+    )
+    return RunSpec.for_task("CartPole-v1", method, seed=0, **{**settings, **overrides})
+
+
+@pytest.fixture
+def demos_file(cartpole_demos, tmp_path):
+    path = tmp_path / "cartpole.npz"
+    cartpole_demos.save(path)
+    return path
+
+
+@pytest.mark.parametrize("method", ALL_METHODS)
+def test_train_then_evaluate_each_method(method, demos_file, tmp_path):
+    if method == "bc":
+        pytest.importorskip("imitation")
+    folder = tmp_path / method
+    result = train(tiny_spec(demos_file, method), folder)
+    assert result == read_result(folder)
+    assert result["demo_pairs"] == 200  # 2 trajectories of 500 pairs, every 5th
+    for which in ("best", "final"):
+        assert len(result[which]["returns"]) == 2
+        # the runner's numbers are the environment's return: re-evaluating gives the same
+        returns = evaluate(env_maker(tiny_spec(demos_file, method)), load_run_policy(folder, which), 2, seed=100_000)
+        assert returns.tolist() == pytest.approx(result[which]["returns"])
+    means = [p[1] for p in result["curve"]]
+    assert result["best"]["at"] == result["curve"][means.index(max(means))][0]  # best/ is the best evaluation's policy
+    if method != "bc":
+        assert result["steps"] == 2048 and [p[0] for p in result["curve"]] == [1024, 2048]
+        assert (folder / "tb").is_dir() and (folder / "best" / "reward.pt").exists()
+    assert result["expert"]["mean"] == 500.0
+
+
+class StopAt(BaseCallback):
+    """Stands for a session stopped once training passed ``steps``."""
+
+    def __init__(self, steps: int) -> None:
+        super().__init__()
+        self.steps = steps
+
+    def _on_step(self) -> bool:
+        return self.num_timesteps < self.steps
+
+
+def test_interrupted_run_resumes_from_its_checkpoint(demos_file, tmp_path, capsys):
+    spec = tiny_spec(demos_file, "sail-b", total_steps=3072)
+    assert train(spec, tmp_path, checkpoint_every_steps=1024, callback=StopAt(1024)) is None
+    state = json.loads((tmp_path / "checkpoint" / "state.json").read_text())
+    assert state["num_timesteps"] == 1024 and read_result(tmp_path) is None
+    result = train(spec, tmp_path)
+    assert "resuming CartPole-v1/sail-b/seed_0 from 1024 steps" in capsys.readouterr().out
+    assert result["steps"] == 3072
+    assert [p[0] for p in result["curve"]] == [1024, 2048, 3072]  # the curve before the stop is kept
+
+
+def test_folder_of_another_run_is_refused(demos_file, tmp_path):
+    train(tiny_spec(demos_file, "red", total_steps=1024), tmp_path)
+    with pytest.raises(ValueError, match="other settings \\(total_steps\\)"):
+        train(tiny_spec(demos_file, "red", total_steps=4096), tmp_path)
+
+
+def test_too_many_trajectories(demos_file, tmp_path):
+    with pytest.raises(ValueError, match="has 6 trajectories; the run asks for n_trajectories=10"):
+        train(tiny_spec(demos_file, "gail", n_trajectories=10), tmp_path)
