@@ -37,3 +37,14 @@ def test_lunar_lander_heuristic_demos_land():
     demos = load_demos(next(p for p in DEMOS if p.stem.startswith("LunarLander")))
     assert demos.metadata["expert_return_mean"] > 200
     assert demos.n_trajectories >= 10
+
+
+LOCOMOTION = [p for p in DEMOS if p.stem.split("-")[0] in ("Hopper", "HalfCheetah", "Walker2d", "Ant", "Humanoid")]
+
+
+@pytest.mark.parametrize("path", LOCOMOTION, ids=[p.stem for p in LOCOMOTION])
+def test_locomotion_experts_do_not_fall(path):
+    # An expert that falls ends its episodes early; the paper's trajectories are 1000 pairs each.
+    demos = load_demos(path)
+    assert demos.n_trajectories >= 8 and set(demos.lengths.tolist()) == {1000}
+    assert not demos.terminal.any()
