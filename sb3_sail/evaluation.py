@@ -75,6 +75,8 @@ class EvalCurveCallback(BaseCallback):
     :param curve: the curve so far (on resume)
     :param best: the best mean so far (on resume)
     :param verbose: 1 prints each evaluation
+    :param obs_transform: maps the evaluation environment's observations to the policy's
+        (e.g. adds the absorbing-state indicator)
     """
 
     def __init__(
@@ -87,8 +89,10 @@ class EvalCurveCallback(BaseCallback):
         curve: list[list[float]] | None = None,
         best: float = -np.inf,
         verbose: int = 0,
+        obs_transform: Callable[[np.ndarray], np.ndarray] | None = None,
     ) -> None:
         super().__init__(verbose)
+        self.obs_transform = obs_transform
         self.make_env, self.every, self.episodes, self.seed = make_env, every, episodes, seed
         self.on_best = on_best
         self.curve: list[list[float]] = list(curve or [])
@@ -112,7 +116,11 @@ class EvalCurveCallback(BaseCallback):
 
     def evaluate_now(self) -> float:
         normalizer = unwrap_vec_wrapper(self.training_env, VecNormalize)
-        returns = evaluate(self.make_env, model_policy(self.model, normalizer), self.episodes, self.seed)
+        policy = model_policy(self.model, normalizer)
+        if self.obs_transform is not None:
+            transform, inner = self.obs_transform, policy
+            policy = lambda obs: inner(transform(obs))  # noqa: E731
+        returns = evaluate(self.make_env, policy, self.episodes, self.seed)
         mean = float(np.mean(returns))
         self.curve.append([int(self.num_timesteps), mean, float(np.std(returns))])
         self.logger.record("eval/mean_reward", mean)

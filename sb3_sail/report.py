@@ -23,7 +23,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from sb3_sail.checkpoint import atomic_json
-from sb3_sail.spec import ALL_METHODS
+from sb3_sail.spec import RunSpec
 
 __all__ = ["PAPER_RESULTS", "MethodSummary", "load_results", "markdown_table", "plot_curves", "plot_histograms", "summarize", "write_report"]
 
@@ -35,10 +35,32 @@ PAPER_RESULTS: dict[str, dict[str, tuple[float, float]]] = {
     "Walker2d": {"bc": (248.2, 117.8), "red": (2372.8, 8.8), "gail": (5295.4, 44.1), "gail-b": (5388.1, 161.2), "sail": (5293.0, 590.9), "sail-b": (5438.6, 18.4), "expert": (5505.8, 81.4)},
     "Ant": {"bc": (1752.0, 434.8), "red": (1005.5, 8.6), "gail": (1013.3, 16.0), "gail-b": (3413.1, 744.7), "sail": (3330.4, 729.4), "sail-b": (4176.3, 203.1), "expert": (4821.0, 107.4)},
     "Humanoid": {"bc": (539.4, 185.7), "red": (6012.0, 434.9), "gail": (8781.2, 3112.6), "gail-b": (10132.5, 1859.3), "sail": (9292.8, 3190.0), "sail-b": (10589.6, 52.2), "expert": (10413.1, 47.0)},
-    "LunarLander": {"bc": (100.38, 130.91), "red": (13.75, 53.43), "gail": (258.30, 28.98), "gail-b": (250.53, 67.07), "sail": (257.02, 20.66), "sail-b": (262.97, 18.11), "expert": (253.58, 31.27)},
+    "LunarLander": {
+        "bc": (100.38, 130.91), "red": (13.75, 53.43), "gail": (258.30, 28.98), "gail-b": (250.53, 67.07), "sail": (257.02, 20.66),
+        "sail-b": (262.97, 18.11), "gail+as": (271.46, 11.90), "gail-b+as": (269.97, 16.48), "sail+as": (274.89, 12.82),
+        "sail-b+as": (270.33, 15.86), "expert": (253.58, 31.27),
+    },
+    "LunarLander-goal-terminal": {
+        "gail": (-7.16, 31.64), "gail-b": (4.16, 107.37), "sail": (261.07, 35.66), "sail-b": (252.07, 67.22), "gail+as": (110.22, 119.25),
+        "gail-b+as": (186.02, 98.27), "sail+as": (254.58, 25.40), "sail-b+as": (258.30, 20.75), "expert": (253.58, 31.27),
+    },
+    # Table 2 of the paper; its appendix table swaps GAIL's and GAIL-b's no-terminal numbers.
+    "LunarLander-no-terminal": {
+        "bc": (100.38, 130.91), "red": (-39.33, 24.39), "gail": (169.73, 80.84), "gail-b": (-69.33, 79.76), "sail": (237.96, 49.70),
+        "sail-b": (256.83, 20.99), "expert": (253.58, 31.27),
+    },
 }
 
 METHOD_LABELS = {"bc": "BC", "red": "RED", "gail": "GAIL", "gail-b": "GAIL-b", "sail": "SAIL", "sail-b": "SAIL-b"}
+METHOD_LABELS.update({f"{m}+as": f"{label} + AS" for m, label in list(METHOD_LABELS.items()) if m != "bc"})
+#: Methods in the paper's order, then with absorbing states
+METHOD_ORDER = tuple(METHOD_LABELS)
+
+
+def labels(result: dict[str, Any]) -> tuple[str, str]:
+    """:return: the task label (with its LunarLander variant) and method label (``+as``) of a result"""
+    spec = RunSpec.from_dict(result["spec"])
+    return spec.task_label, spec.method_label
 
 
 def _task_key(task: str) -> str:
@@ -46,8 +68,8 @@ def _task_key(task: str) -> str:
 
 
 def load_results(root: str | Path) -> list[dict[str, Any]]:
-    """:return: the results of every finished run under ``root`` (``**/result.json``), sorted by path"""
-    return [json.loads(path.read_text()) for path in sorted(Path(root).glob("**/result.json"))]
+    """:return: the results of every finished run under ``root`` (``**/result.json``), sorted by path, each with its ``folder``"""
+    return [{**json.loads(path.read_text()), "folder": str(path.parent)} for path in sorted(Path(root).glob("**/result.json"))]
 
 
 @dataclass(frozen=True)
@@ -73,7 +95,7 @@ def summarize(results: Sequence[dict[str, Any]]) -> dict[str, dict[str, MethodSu
     """:return: ``{task: {method: MethodSummary}}`` over the seeds found in ``results``"""
     groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
     for result in results:
-        groups.setdefault((result["spec"]["task"], result["spec"]["method"]), []).append(result)
+        groups.setdefault(labels(result), []).append(result)
     out: dict[str, dict[str, MethodSummary]] = {}
     for (task, method), runs in sorted(groups.items()):
         runs = sorted(runs, key=lambda r: r["spec"]["seed"])
@@ -103,7 +125,7 @@ def _pm(pair: tuple[float, float]) -> str:
 
 def markdown_table(task: str, summaries: dict[str, MethodSummary], results: Sequence[dict[str, Any]]) -> str:
     """:return: the Markdown table of one task, methods in the paper's order, with the expert and the paper's numbers"""
-    runs = [r for r in results if r["spec"]["task"] == task]
+    runs = [r for r in results if labels(r)[0] == task]
     episodes = runs[0]["spec"]["final_episodes"] if runs else 50
     paper = PAPER_RESULTS.get(_task_key(task), {})
     lines = [
@@ -111,7 +133,7 @@ def markdown_table(task: str, summaries: dict[str, MethodSummary], results: Sequ
         f"| mean over seeds, final policy | normalised (best seed) | seeds | paper (best of 5) |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    for method in ALL_METHODS:
+    for method in METHOD_ORDER:
         if method not in summaries:
             continue
         s = summaries[method]
@@ -153,21 +175,21 @@ def plot_curves(results: Sequence[dict[str, Any]], path: str | Path) -> Path:
     the environment's reward) against environment steps, mean ± std over seeds per method; BC
     (no environment steps) and the expert as horizontal lines.
     """
-    tasks = sorted({r["spec"]["task"] for r in results})
+    tasks = sorted({labels(r)[0] for r in results})
     fig, axes = _figure(len(tasks))
     for ax, task in zip(axes, tasks):
-        runs = [r for r in results if r["spec"]["task"] == task]
-        for i, method in enumerate(ALL_METHODS):
-            group = [r for r in runs if r["spec"]["method"] == method]
+        runs = [r for r in results if labels(r)[0] == task]
+        for i, method in enumerate(METHOD_ORDER):
+            group = [r for r in runs if labels(r)[1] == method]
             if not group:
                 continue
-            color = f"C{i}"
+            color, style = f"C{i % 10}", "--" if method.endswith("+as") else "-"
             if method == "bc":
                 ax.axhline(np.mean([r["final"]["mean"] for r in group]), color=color, ls="--", lw=1, label="BC (final)")
                 continue
             steps, values = _curve_matrix(group)
             mean, std = values.mean(axis=0), values.std(axis=0)
-            ax.plot(steps, mean, color=color, label=f"{METHOD_LABELS[method]} ({len(group)} seeds)")
+            ax.plot(steps, mean, color=color, ls=style, label=f"{METHOD_LABELS[method]} ({len(group)} seeds)")
             ax.fill_between(steps, mean - std, mean + std, color=color, alpha=0.2)
         ax.axhline(runs[0]["expert"]["mean"], color="k", ls=":", lw=1, label="expert")
         ax.set_title(task)
@@ -190,18 +212,68 @@ def plot_histograms(results: Sequence[dict[str, Any]], path: str | Path) -> Path
     tasks = sorted(summaries)
     fig, axes = _figure(len(tasks))
     for ax, task in zip(axes, tasks):
-        runs = [r for r in results if r["spec"]["task"] == task]
+        runs = [r for r in results if labels(r)[0] == task]
         all_returns = [ret for r in runs for ret in r["best"]["returns"]]
         bins = np.linspace(min(all_returns), max(all_returns), 26)
-        for i, method in enumerate(ALL_METHODS):
+        for i, method in enumerate(METHOD_ORDER):
             if method not in summaries[task]:
                 continue
-            top = next(r for r in runs if r["spec"]["method"] == method and r["spec"]["seed"] == summaries[task][method].best_seed)
-            ax.hist(top["best"]["returns"], bins=bins, histtype="step", lw=1.5, color=f"C{i}", label=METHOD_LABELS[method])
+            top = _best_run(runs, summaries[task][method])
+            ax.hist(top["best"]["returns"], bins=bins, histtype="step", lw=1.5, color=f"C{i % 10}", label=METHOD_LABELS[method])
         ax.axvline(runs[0]["expert"]["mean"], color="k", ls=":", lw=1, label="expert mean")
         ax.set_title(f"{task}: best policy, {len(top['best']['returns'])} runs")
         ax.set_xlabel("return")
         ax.set_ylabel("episodes")
+    axes[-1].legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    return path
+
+
+def _best_run(runs: Sequence[dict[str, Any]], summary: MethodSummary) -> dict[str, Any]:
+    return next(r for r in runs if labels(r)[1] == summary.method and r["spec"]["seed"] == summary.best_seed)
+
+
+def goal_rewards(results: Sequence[dict[str, Any]]) -> dict[str, dict[str, list[float]]]:
+    """
+    The paper's Fig. 3b data: for each LunarLander task label and learned-reward method, the
+    mean reward of each action at the expert's goal states, from the reward model snapshot at
+    the best seed's best policy (``best/reward.pt``).
+    """
+    from sb3_sail.demos import load_demos
+    from sb3_sail.goal_states import goal_state_rewards
+    from sb3_sail.reward import SAILReward
+
+    out: dict[str, dict[str, list[float]]] = {}
+    for task, by_method in summarize(results).items():
+        if not task.startswith("LunarLander"):
+            continue
+        runs = [r for r in results if labels(r)[0] == task]
+        for method, summary in by_method.items():
+            top = _best_run(runs, summary)
+            snapshot = Path(top.get("folder", "")) / "best" / "reward.pt"
+            if method == "bc" or not snapshot.exists() or not Path(top["spec"]["demos"]).exists():
+                continue  # no reward model, or the demonstrations are elsewhere (report from the repository root)
+            demos = load_demos(top["spec"]["demos"])
+            out.setdefault(task, {})[method] = goal_state_rewards(SAILReward.load(snapshot), demos).tolist()
+    return out
+
+
+def plot_goal_rewards(data: dict[str, dict[str, list[float]]], path: str | Path) -> Path:
+    """Grouped bars, one panel per LunarLander task: the mean learned reward of each action at goal states."""
+    from sb3_sail.goal_states import LUNAR_LANDER_ACTIONS
+
+    fig, axes = _figure(len(data))
+    for ax, (task, by_method) in zip(axes, sorted(data.items())):
+        methods = [m for m in METHOD_ORDER if m in by_method]
+        width = 0.8 / len(methods)
+        for i, method in enumerate(methods):
+            x = np.arange(len(LUNAR_LANDER_ACTIONS)) + (i - (len(methods) - 1) / 2) * width
+            ax.bar(x, by_method[method], width, color=f"C{METHOD_ORDER.index(method) % 10}", label=METHOD_LABELS[method])
+        ax.set_xticks(np.arange(len(LUNAR_LANDER_ACTIONS)), LUNAR_LANDER_ACTIONS, fontsize=8)
+        ax.set_title(f"{task}: learned reward at goal states")
+        ax.set_ylabel("mean reward")
     axes[-1].legend(fontsize=7, loc="best")
     fig.tight_layout()
     path = Path(path)
@@ -227,7 +299,7 @@ def write_report(root: str | Path, out: str | Path, title: str = "Benchmark") ->
     expected = _expected_runs(Path(root))
     parts = [f"# {title}", "", f"Made by `sb3-sail report {root}` from {len(results)} finished runs" + (f" of {expected}." if expected else ".")]
     for task, by_method in summaries.items():
-        runs = [r for r in results if r["spec"]["task"] == task]
+        runs = [r for r in results if labels(r)[0] == task]
         steps = max(s.steps for s in by_method.values())
         spec = runs[0]["spec"]
         parts += [
@@ -241,6 +313,24 @@ def write_report(root: str | Path, out: str | Path, title: str = "Benchmark") ->
             markdown_table(task, by_method, results),
         ]
     parts += ["", "![training curves](curves.png)", "", "![return histograms](histograms.png)", ""]
+    at_goal = goal_rewards(results)
+    if at_goal:
+        from sb3_sail.goal_states import LUNAR_LANDER_ACTIONS
+
+        plot_goal_rewards(at_goal, out / "goal_rewards.png")
+        parts += [
+            "## Learned reward at LunarLander's goal states",
+            "",
+            "Mean learned reward of each action over the expert's goal states (both legs down, expert action no-op), "
+            "from each method's reward model at its best seed's best policy (the paper's Fig. 3b).",
+            "",
+            "| task | method | " + " | ".join(LUNAR_LANDER_ACTIONS) + " |",
+            "|---|---|" + "---|" * len(LUNAR_LANDER_ACTIONS),
+        ]
+        for task, by_method in sorted(at_goal.items()):
+            for method in (m for m in METHOD_ORDER if m in by_method):
+                parts.append(f"| {task} | {METHOD_LABELS[method]} | " + " | ".join(f"{v:.3f}" for v in by_method[method]) + " |")
+        parts += ["", "![learned reward at goal states](goal_rewards.png)", ""]
     path = out / "README.md"
     path.write_text("\n".join(parts))
     atomic_json(out / "summary.json", {task: {m: s.as_dict() for m, s in by.items()} for task, by in summaries.items()})

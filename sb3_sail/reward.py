@@ -24,6 +24,7 @@ import torch as th
 import torch.nn.functional as F
 from gymnasium import spaces
 
+from sb3_sail.absorbing import is_absorbing, pad_absorbing
 from sb3_sail.demos import Demonstrations
 from sb3_sail.discriminator import Discriminator
 from sb3_sail.inference import NumpyReward
@@ -101,6 +102,11 @@ class SAILReward:
     :param red_kwargs: keyword arguments of :class:`~sb3_sail.support.SupportEstimator`
         (``sigma``, ``epochs``, ...)
     :param seed: seed of network initialisation and of every random draw of the reward model
+    :param absorbing: observations end with the absorbing-state indicator of
+        :class:`~sb3_sail.absorbing.AbsorbingStateWrapper`: the expert demonstrations (without
+        the indicator) are padded to the time limit (:func:`~sb3_sail.absorbing.pad_absorbing`),
+        and the action is ignored in the absorbing state
+    :param max_episode_steps: the time limit, needed with ``absorbing=True``
     """
 
     def __init__(
@@ -112,11 +118,18 @@ class SAILReward:
         disc_kwargs: dict[str, Any] | None = None,
         red_kwargs: dict[str, Any] | None = None,
         seed: int | None = None,
+        absorbing: bool = False,
+        max_episode_steps: int | None = None,
         _fit: bool = True,
     ) -> None:
         if method not in METHODS:
             raise ValueError(f"Unknown method {method!r}; expected one of {', '.join(METHODS)} (bc has no reward).")
         check_spaces(observation_space, action_space)
+        self.absorbing, self.max_episode_steps = absorbing, max_episode_steps
+        if absorbing and expert_demos.obs.ndim == 2 and expert_demos.obs.shape[1] == obs_dim(observation_space) - 1:
+            if not max_episode_steps:
+                raise ValueError("absorbing=True needs max_episode_steps (the time limit) to pad the expert trajectories.")
+            expert_demos = pad_absorbing(expert_demos, max_episode_steps, action_space)
         expert_demos.validate(observation_space, action_space)
         self.observation_space, self.action_space = observation_space, action_space
         self.method, self.seed = method, seed
@@ -132,7 +145,8 @@ class SAILReward:
             self.red = SupportEstimator(in_obs + in_act, **self.red_kwargs) if method in _USES_RED else None
             self.disc = Discriminator(in_obs, in_act, **self.disc_kwargs) if method in _USES_DISC else None
             if self.red is not None and _fit:
-                self.red.fit(self.expert_inputs, seed=seed, lengths=expert_demos.lengths)
+                ordinary = ~is_absorbing(expert_demos.obs) if absorbing else None
+                self.red.fit(self.expert_inputs, seed=seed, lengths=expert_demos.lengths, calibrate_on=ordinary)
         self.n_disc_updates = 0
         self._numpy: NumpyReward | None = None
 
@@ -145,10 +159,16 @@ class SAILReward:
         """:return: the support estimator's sigma (calibrated when ``"auto"``), ``None`` without RED"""
         return None if self.red is None else float(self.red.sigma)
 
-    def features(self, obs: np.ndarray, acts: np.ndarray) -> th.Tensor:
+    def inputs(self, obs: np.ndarray, acts: np.ndarray) -> np.ndarray:
         """:return: the networks' input for raw pairs, float32 of shape ``(N, obs_dim + act_dim)``"""
         o, a = pair_features(self.observation_space, self.action_space, obs, acts)
-        return th.from_numpy(np.concatenate([o, a], axis=1))
+        if self.absorbing:  # the absorbing state's reward does not depend on the action
+            a = np.where(is_absorbing(o)[:, None], np.float32(0.0), a)
+        return np.concatenate([o, a], axis=1)
+
+    def features(self, obs: np.ndarray, acts: np.ndarray) -> th.Tensor:
+        """:return: :meth:`inputs` as a tensor"""
+        return th.from_numpy(self.inputs(obs, acts))
 
     @th.no_grad()
     def components(self, obs: np.ndarray, acts: np.ndarray) -> dict[str, np.ndarray]:
@@ -177,8 +197,7 @@ class SAILReward:
         """
         if self._numpy is None:
             self._numpy = NumpyReward(self.disc, self.red)
-        o, a = pair_features(self.observation_space, self.action_space, obs, acts)
-        x = np.concatenate([o, a], axis=1)
+        x = self.inputs(obs, acts)
         logits = self._numpy.logits(x) if self.disc is not None else None
         r_red = self._numpy.r_red(x) if self.red is not None else None
         return combine_numpy(self.method, logits, r_red).astype(np.float32, copy=False)
@@ -211,6 +230,8 @@ class SAILReward:
             "format": _FORMAT,
             "method": self.method,
             "seed": self.seed,
+            "absorbing": self.absorbing,
+            "max_episode_steps": self.max_episode_steps,
             "disc_kwargs": {k: list(v) if isinstance(v, tuple) else v for k, v in self.disc_kwargs.items()},
             "red_kwargs": {k: list(v) if isinstance(v, tuple) else v for k, v in self.red_kwargs.items()},
             "observation_space": _space_to_dict(self.observation_space),
@@ -250,6 +271,8 @@ class SAILReward:
             disc_kwargs=payload["disc_kwargs"],
             red_kwargs=payload["red_kwargs"],
             seed=payload["seed"],
+            absorbing=payload.get("absorbing", False),
+            max_episode_steps=payload.get("max_episode_steps"),
             _fit=False,
         )
         if model.red is not None:

@@ -32,6 +32,7 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
+from sb3_sail.absorbing import AbsorbingStateWrapper
 from sb3_sail.checkpoint import CheckpointCallback, atomic_json, load_policy, read_state, restore_normalizer, save_checkpoint
 from sb3_sail.compat import resolve_env_id
 from sb3_sail.demos import Demonstrations, load_demos
@@ -51,9 +52,37 @@ _CURVE_SEED, _FINAL_SEED, _RANDOM_SEED = 50_000, 100_000, 200_000
 
 
 def env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
-    """:return: builds the evaluation environment: the task as gymnasium ships it (its own reward and termination)"""
+    """
+    :return: builds the evaluation environment: the task as gymnasium ships it (its own reward
+        and termination), whatever variant the run trained on, so scores compare
+    """
     env_id = resolve_env_id(spec.task)
     return lambda: gym.make(env_id)
+
+
+def training_env_id(spec: RunSpec) -> str:
+    """:return: the id of the environment the run trains on (its LunarLander variant)"""
+    if spec.variant == "default":
+        return resolve_env_id(spec.task)
+    from sb3_sail.lunar_lander import variant_id
+
+    return variant_id(spec.variant)
+
+
+def _training_env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
+    env_id = training_env_id(spec)
+    if spec.absorbing:
+        return lambda: AbsorbingStateWrapper(gym.make(env_id))
+    return lambda: gym.make(env_id)
+
+
+def _ordinary_state(obs: np.ndarray) -> np.ndarray:
+    """An evaluation observation as a policy trained with absorbing states sees it: indicator 0."""
+    return np.append(np.asarray(obs, dtype=np.float32), np.float32(0.0))
+
+
+def _on_evaluation_env(spec: RunSpec, policy: Policy) -> Policy:
+    return (lambda obs: policy(_ordinary_state(obs))) if spec.absorbing else policy
 
 
 def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
@@ -153,6 +182,7 @@ def train(
     result = {
         "spec": spec.to_dict(),
         "env_id": resolve_env_id(spec.task),
+        "train_env_id": training_env_id(spec),
         "demo_pairs": len(used),
         "expert": _expert_return(demos),
         "random": _summary(evaluate(make_env, random_policy(action_space, spec.seed), 10, _RANDOM_SEED + spec.seed)),
@@ -176,17 +206,17 @@ def _train_rl(
     checkpoint_every_steps: int | None,
     callback: BaseCallback | None,
 ) -> dict[str, Any] | None:
-    env_id = resolve_env_id(spec.task)
-    venv = make_vec_env(env_id, n_envs=spec.n_envs, seed=spec.seed, vec_env_cls=DummyVecEnv)
+    wrapper_class = AbsorbingStateWrapper if spec.absorbing else None
+    venv = make_vec_env(training_env_id(spec), n_envs=spec.n_envs, seed=spec.seed, vec_env_cls=DummyVecEnv, wrapper_class=wrapper_class)
     checkpoint = folder / CHECKPOINT
     state = read_state(checkpoint)
     if state is not None:
-        reward_model = SAILReward.load(checkpoint / REWARD)
+        sail = VecSAILWrapper(venv, reward_model=SAILReward.load(checkpoint / REWARD), absorbing=spec.absorbing)
     else:
         reward_kwargs = dict(spec.reward_kwargs)
         disc_kwargs = {"learning_rate": spec.disc_lr, **reward_kwargs.pop("disc_kwargs", {})}
-        reward_model = SAILReward(venv.observation_space, venv.action_space, used, spec.method, disc_kwargs=disc_kwargs, seed=spec.seed, **reward_kwargs)
-    sail = VecSAILWrapper(venv, reward_model=reward_model)
+        sail = VecSAILWrapper(venv, used, spec.method, absorbing=spec.absorbing, disc_kwargs=disc_kwargs, seed=spec.seed, **reward_kwargs)
+    reward_model = sail.reward_model
     env: Any = VecNormalize(sail, norm_obs=True, norm_reward=False, gamma=spec.gamma) if spec.normalize else sail
     if state is not None:
         if spec.normalize:
@@ -213,6 +243,7 @@ def _train_rl(
         curve=state["curve"],
         best=state["best"] if state["best"] is not None else -np.inf,
         verbose=1,
+        obs_transform=_ordinary_state if spec.absorbing else None,
     )
     started, wall_before = time.monotonic(), state["train_wall_s"]
 
@@ -294,7 +325,7 @@ def load_run_policy(folder: str | Path, which: str = "best") -> Policy:
     sub = folder / (BEST if which == "best" else CHECKPOINT)
     make_env = env_maker(spec)
     if spec.method != "bc":
-        return load_policy(sub, ALGO_CLASSES[spec.algo], make_env)
+        return _on_evaluation_env(spec, load_policy(sub, ALGO_CLASSES[spec.algo], _training_env_maker(spec)))
     from sb3_sail.bc import make_bc_policy
 
     with make_env() as probe:

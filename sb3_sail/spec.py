@@ -20,7 +20,9 @@ from sb3_sail.reward import METHODS
 __all__ = ["ALL_METHODS", "RunSpec", "load_yaml", "parse_overrides"]
 
 ALL_METHODS = ("bc",) + METHODS
+VARIANTS = ("default", "no-terminal", "goal-terminal")  # sb3_sail.lunar_lander's, without importing Box2D
 ALGOS = ("trpo", "ppo")
+_INT_FIELDS = ("seed", "n_trajectories", "subsample", "total_steps", "n_g", "n_envs", "eval_every", "eval_episodes", "final_episodes", "bc_batches")
 
 
 @dataclass(frozen=True)
@@ -49,6 +51,9 @@ class RunSpec:
     :param eval_episodes: deterministic episodes per evaluation
     :param final_episodes: deterministic episodes of the final and best policies at the end
     :param bc_batches: gradient steps of BC (batches of 32)
+    :param variant: LunarLander's terminal variant to train on: ``"default"``, ``"no-terminal"``
+        or ``"goal-terminal"`` (:mod:`sb3_sail.lunar_lander`); evaluation always uses the default
+    :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`); not with BC or no-terminal
     """
 
     task: str
@@ -70,8 +75,19 @@ class RunSpec:
     eval_episodes: int = 5
     final_episodes: int = 50
     bc_batches: int = 10_000
+    variant: str = "default"
+    absorbing: bool = False
 
     def __post_init__(self) -> None:
+        for name in _INT_FIELDS:  # 2e5 from YAML or the command line is a float
+            value = getattr(self, name)
+            if isinstance(value, float) and value.is_integer():
+                object.__setattr__(self, name, int(value))
+            elif not isinstance(value, int) or isinstance(value, bool):
+                raise ValueError(f"{name} must be an integer, got {value!r}.")
+        for name in ("gamma", "disc_lr"):
+            if not isinstance(getattr(self, name), (int, float)):
+                raise ValueError(f"{name} must be a number, got {getattr(self, name)!r}.")
         if self.method not in ALL_METHODS:
             raise ValueError(f"Unknown method {self.method!r}; expected one of {', '.join(ALL_METHODS)}.")
         if self.algo not in ALGOS:
@@ -83,6 +99,15 @@ class RunSpec:
             raise ValueError(f"eval_every must be >= 0 (0: every total_steps / 20 steps), got {self.eval_every}.")
         if not self.demos:
             raise ValueError(f"No demonstrations file for {self.task!r}: set demos (a .npz path).")
+        if self.variant not in VARIANTS:
+            raise ValueError(f"Unknown variant {self.variant!r}; expected one of {', '.join(VARIANTS)}.")
+        if self.variant != "default" and not self.task.startswith("LunarLander"):
+            raise ValueError(f"The {self.variant} variant is LunarLander's; {self.task} has only the default.")
+        if self.absorbing and (self.method == "bc" or self.variant == "no-terminal"):
+            raise ValueError(
+                "Absorbing states apply to learned rewards on environments with terminal states: "
+                f"not to {'BC' if self.method == 'bc' else 'the no-terminal variant'}."
+            )
 
     @classmethod
     def for_task(cls, task: str, method: str, seed: int = 0, **overrides: Any) -> RunSpec:
@@ -99,9 +124,19 @@ class RunSpec:
         return self.eval_every or max(self.total_steps // 20, 1)
 
     @property
+    def task_label(self) -> str:
+        """:return: the task with its variant, e.g. ``LunarLander-no-terminal``"""
+        return self.task if self.variant == "default" else f"{self.task}-{self.variant}"
+
+    @property
+    def method_label(self) -> str:
+        """:return: the method, ``+as`` with absorbing states, e.g. ``sail-b+as``"""
+        return self.method + ("+as" if self.absorbing else "")
+
+    @property
     def name(self) -> str:
-        """:return: ``task/method/seed_N``, the run's folder in a benchmark"""
-        return f"{self.task}/{self.method}/seed_{self.seed}"
+        """:return: ``task_label/method_label/seed_N``, the run's folder in a benchmark"""
+        return f"{self.task_label}/{self.method_label}/seed_{self.seed}"
 
     def to_dict(self) -> dict[str, Any]:
         """:return: the fields as JSON would give them back (tuples become lists), so specs compare after a round trip"""
@@ -115,14 +150,21 @@ class RunSpec:
 def parse_overrides(items: list[str]) -> dict[str, Any]:
     """
     Parse ``key=value`` settings from the command line; values are read as YAML
-    (``total_steps=2e5`` stays a string, write ``200000``; ``algo_kwargs={target_kl: 0.02}``).
+    (``normalize=false``, ``algo_kwargs={target_kl: 0.02}``), and ``1e-4`` or ``2e5``, which YAML
+    1.1 reads as strings, as numbers.
     """
     out: dict[str, Any] = {}
     for item in items:
         key, sep, value = item.partition("=")
         if not sep or not key:
             raise ValueError(f"Expected key=value, got {item!r}.")
-        out[key.strip().replace("-", "_")] = yaml.safe_load(value)
+        parsed = yaml.safe_load(value)
+        if isinstance(parsed, str):
+            try:
+                parsed = float(parsed)
+            except ValueError:
+                pass
+        out[key.strip().replace("-", "_")] = parsed
     return out
 
 

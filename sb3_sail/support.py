@@ -123,7 +123,13 @@ class SupportEstimator(nn.Module):
             if isinstance(module, nn.Linear):
                 module.reset_parameters()
 
-    def fit(self, expert_inputs: th.Tensor, seed: int | None = None, lengths: Sequence[int] | None = None) -> SupportEstimator:
+    def fit(
+        self,
+        expert_inputs: th.Tensor,
+        seed: int | None = None,
+        lengths: Sequence[int] | None = None,
+        calibrate_on: np.ndarray | None = None,
+    ) -> SupportEstimator:
         """
         Fit the predictor on expert pairs (and calibrate sigma if ``"auto"``), then freeze it.
 
@@ -141,13 +147,13 @@ class SupportEstimator(nn.Module):
         self.input_std.copy_(x.std(0, unbiased=False).clamp_min(1e-3) if len(x) > 1 else th.ones_like(x[0]))
         self.predictor.requires_grad_(True)
         if self.config["sigma"] == "auto":
-            self.sigma.copy_(th.tensor(self._calibrate(x, rng, lengths)))
+            self.sigma.copy_(th.tensor(self._calibrate(x, rng, lengths, calibrate_on)))
             self._reset_predictor()
         self._fit_predictor(x, rng)
         self.predictor.requires_grad_(False)
         return self
 
-    def _calibrate(self, x: th.Tensor, rng: np.random.Generator, lengths: Sequence[int] | None) -> float:
+    def _calibrate(self, x: th.Tensor, rng: np.random.Generator, lengths: Sequence[int] | None, eligible: np.ndarray | None) -> float:
         if len(x) < 5:
             raise ValueError(f"sigma='auto' needs at least 5 expert pairs to hold some out, got {len(x)}; pass a sigma.")
         if lengths is not None and len(lengths) >= 3:
@@ -157,7 +163,8 @@ class SupportEstimator(nn.Module):
         else:
             mask = np.zeros(len(x), bool)
             mask[rng.permutation(len(x))[: max(1, int(round(0.2 * len(x))))]] = True
-        held_out, kept = x[th.as_tensor(mask)], x[th.as_tensor(~mask)]
+        scored = mask if eligible is None or not (mask & eligible).any() else mask & eligible
+        held_out, kept = x[th.as_tensor(scored)], x[th.as_tensor(~mask)]
         self._fit_predictor(kept, rng)
         with th.no_grad():
             errors = self.error(held_out).double().numpy()

@@ -15,6 +15,7 @@ from stable_baselines3.common.vec_env import (
 )
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
 
+from sb3_sail.absorbing import AbsorbingStateWrapper
 from sb3_sail.pairs import PairBuffer
 from sb3_sail.reward import SAILReward
 from sb3_sail.wrapper import ENV_REWARD_KEY, DemosLike, build_reward_model
@@ -48,6 +49,9 @@ class VecSAILWrapper(VecEnvWrapper):
         ``imitation`` trajectories; not needed if ``reward_model`` is given
     :param method: ``"sail-b"`` (default), ``"sail"``, ``"gail"``, ``"gail-b"`` or ``"red"``
     :param reward_model: an existing reward model to use
+    :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`); the environments must
+        be wrapped in :class:`~sb3_sail.AbsorbingStateWrapper`
+        (``make_vec_env(..., wrapper_class=AbsorbingStateWrapper)``)
     :param reward_kwargs: passed to :class:`~sb3_sail.SAILReward`
     """
 
@@ -57,6 +61,7 @@ class VecSAILWrapper(VecEnvWrapper):
         expert_demos: DemosLike | None = None,
         method: str = "sail-b",
         reward_model: SAILReward | None = None,
+        absorbing: bool = False,
         **reward_kwargs: Any,
     ) -> None:
         if unwrap_vec_wrapper(venv, VecNormalize) is not None:
@@ -64,6 +69,16 @@ class VecSAILWrapper(VecEnvWrapper):
                 "VecSAILWrapper must sit below VecNormalize, so that the reward sees raw observations "
                 "like the expert's: use VecNormalize(VecSAILWrapper(venv, demos)), not the other way round."
             )
+        if absorbing:
+            if not all(venv.env_is_wrapped(AbsorbingStateWrapper)):
+                raise ValueError(
+                    "absorbing=True needs every environment wrapped in AbsorbingStateWrapper: "
+                    "make_vec_env(env_id, n_envs, wrapper_class=AbsorbingStateWrapper)."
+                )
+            limits = set(venv.get_attr("max_episode_steps"))
+            if len(limits) != 1:
+                raise ValueError(f"The environments have different time limits {sorted(limits)}; absorbing states need one.")
+            reward_kwargs.update(absorbing=True, max_episode_steps=limits.pop())
         if unwrap_vec_wrapper(venv, VecMonitor) is None and not all(venv.env_is_wrapped(Monitor)):
             venv = VecMonitor(venv)
         super().__init__(venv)

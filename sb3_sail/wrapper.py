@@ -11,6 +11,7 @@ from gymnasium import spaces
 from stable_baselines3.common.env_util import is_wrapped
 from stable_baselines3.common.monitor import Monitor
 
+from sb3_sail.absorbing import AbsorbingStateWrapper
 from sb3_sail.demos import Demonstrations, load_demos
 from sb3_sail.pairs import PairBuffer
 from sb3_sail.reward import SAILReward
@@ -48,6 +49,12 @@ def build_reward_model(
     return SAILReward(observation_space, action_space, load_demos(expert_demos), method=method, **reward_kwargs)
 
 
+def _absorbing_limit(env: gym.Env) -> int:
+    while not isinstance(env, AbsorbingStateWrapper):
+        env = env.env  # type: ignore[attr-defined]
+    return env.max_episode_steps
+
+
 class SAILWrapper(gym.Wrapper):
     """
     Replace an environment's reward with a learned one (Wang et al., "Support-weighted
@@ -76,6 +83,9 @@ class SAILWrapper(gym.Wrapper):
         ``imitation`` trajectories; not needed if ``reward_model`` is given
     :param method: ``"sail-b"`` (default), ``"sail"``, ``"gail"``, ``"gail-b"`` or ``"red"``
     :param reward_model: an existing reward model to use (e.g. loaded to resume training)
+    :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`): the environment is
+        wrapped in :class:`~sb3_sail.AbsorbingStateWrapper` (below this wrapper, above the
+        ``Monitor``) and the expert trajectories that terminated are padded to the time limit
     :param reward_kwargs: passed to :class:`~sb3_sail.SAILReward`: ``disc_kwargs``,
         ``red_kwargs``, ``seed``
     """
@@ -86,10 +96,15 @@ class SAILWrapper(gym.Wrapper):
         expert_demos: DemosLike | None = None,
         method: str = "sail-b",
         reward_model: SAILReward | None = None,
+        absorbing: bool = False,
         **reward_kwargs: Any,
     ) -> None:
         if not is_wrapped(env, Monitor):
             env = Monitor(env)
+        if absorbing:
+            if not is_wrapped(env, AbsorbingStateWrapper):
+                env = AbsorbingStateWrapper(env)
+            reward_kwargs.update(absorbing=True, max_episode_steps=_absorbing_limit(env))
         super().__init__(env)
         self.reward_model = build_reward_model(env.observation_space, env.action_space, expert_demos, method, reward_model, **reward_kwargs)
         self.pairs = PairBuffer()

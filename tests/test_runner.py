@@ -84,3 +84,29 @@ def test_folder_of_another_run_is_refused(demos_file, tmp_path):
 def test_too_many_trajectories(demos_file, tmp_path):
     with pytest.raises(ValueError, match="has 6 trajectories; the run asks for n_trajectories=10"):
         train(tiny_spec(demos_file, "gail", n_trajectories=10), tmp_path)
+
+
+@pytest.mark.parametrize("variant, absorbing", [("no-terminal", False), ("goal-terminal", True), ("default", True)])
+def test_lunar_lander_variants_train_there_and_evaluate_on_the_default(variant, absorbing, lunar_demos, tmp_path):
+    demos = tmp_path / "lunar.npz"
+    lunar_demos.save(demos)
+    spec = RunSpec.for_task(
+        "LunarLander", "sail-b", 0, demos=str(demos), n_trajectories=2, total_steps=1024, n_envs=2, eval_every=1024,
+        eval_episodes=1, final_episodes=2, variant=variant, absorbing=absorbing, reward_kwargs={"red_kwargs": FAST_RED},
+    )
+    assert spec.name == f"LunarLander{'' if variant == 'default' else '-' + variant}/sail-b{'+as' if absorbing else ''}/seed_0"
+    result = train(spec, tmp_path / "run")
+    from sb3_sail.compat import lunar_lander_id
+
+    assert result["env_id"] == lunar_lander_id()  # evaluated on gymnasium's LunarLander
+    returns = evaluate(env_maker(spec), load_run_policy(tmp_path / "run", "best"), 2, seed=100_000)
+    assert returns.tolist() == pytest.approx(result["best"]["returns"])
+
+
+def test_absorbing_is_refused_where_it_does_not_apply(demos_file):
+    with pytest.raises(ValueError, match="not to the no-terminal variant"):
+        RunSpec.for_task("LunarLander", "gail", demos="x.npz", variant="no-terminal", absorbing=True)
+    with pytest.raises(ValueError, match="not to BC"):
+        tiny_spec(demos_file, "bc", absorbing=True)
+    with pytest.raises(ValueError, match="LunarLander's"):
+        tiny_spec(demos_file, "gail", variant="goal-terminal")

@@ -1,0 +1,108 @@
+import gymnasium as gym
+import numpy as np
+import pytest
+from conftest import FAST_RED, cartpole_expert
+from stable_baselines3 import PPO
+from stable_baselines3.common.env_util import make_vec_env
+
+from sb3_sail import AbsorbingStateWrapper, Demonstrations, SAILReward, SAILWrapper, VecSAILWrapper, pad_absorbing
+from sb3_sail.absorbing import TERMINAL_OBS_KEY, is_absorbing
+
+
+def test_observation_gets_the_indicator():
+    env = AbsorbingStateWrapper(gym.make("CartPole-v1"))
+    assert env.observation_space.shape == (5,) and env.max_episode_steps == 500
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (5,) and obs[-1] == 0 and env.observation_space.contains(obs)
+
+
+def test_episode_goes_on_in_the_absorbing_state_after_a_termination():
+    env = AbsorbingStateWrapper(gym.make("CartPole-v1"))
+    env.reset(seed=0)
+    steps, rewards, observations = 0, [], []
+    while True:
+        obs, reward, terminated, truncated, info = env.step(0)  # always left: the pole falls
+        steps += 1
+        observations.append(obs)
+        rewards.append(reward)
+        if steps == 1 or TERMINAL_OBS_KEY in info:
+            fell_at = steps
+        assert not terminated
+        if truncated:
+            break
+    assert steps == 500  # the time limit
+    assert 5 < fell_at < 30
+    absorbed = np.array(observations[fell_at - 1 :])
+    assert (absorbed == np.array([0, 0, 0, 0, 1], dtype=np.float32)).all()
+    assert not is_absorbing(np.array(observations[: fell_at - 1])).any()
+    assert rewards[fell_at:] == [0.0] * (500 - fell_at)
+
+
+def test_truncation_without_termination_is_unchanged():
+    env = AbsorbingStateWrapper(gym.make("CartPole-v1"))
+    obs, _ = env.reset(seed=0)
+    for step in range(1, 501):
+        obs, _, terminated, truncated, _ = env.step(cartpole_expert(obs[:4]))
+        assert obs[-1] == 0 and not terminated
+        if truncated:
+            break
+    assert step == 500
+
+
+def test_refuses_environments_where_it_does_not_apply():
+    pytest.importorskip("Box2D")
+    from sb3_sail.lunar_lander import variant_id
+
+    with pytest.raises(ValueError, match="no-terminal variant"):
+        AbsorbingStateWrapper(gym.make(variant_id("no-terminal")))
+    AbsorbingStateWrapper(gym.make(variant_id("goal-terminal")))  # has a terminal state: fine
+    with pytest.raises(ValueError, match="time limit"):
+        AbsorbingStateWrapper(gym.make("CartPole-v1", max_episode_steps=None).unwrapped)
+
+
+def test_padding_of_expert_trajectories():
+    obs = np.arange(24, dtype=np.float32).reshape(12, 2)
+    demos = Demonstrations.from_arrays(obs, np.ones(12, dtype=np.int64), lengths=[4, 8], terminal=[True, False])
+    padded = pad_absorbing(demos, max_episode_steps=10, action_space=gym.spaces.Discrete(2))
+    assert padded.lengths.tolist() == [10, 8] and padded.obs.shape == (18, 3)
+    np.testing.assert_array_equal(padded.obs[:4], np.c_[obs[:4], np.zeros(4)])
+    np.testing.assert_array_equal(padded.obs[4:10], np.tile([0, 0, 1], (6, 1)))
+    np.testing.assert_array_equal(padded.obs[10:], np.c_[obs[4:], np.zeros(8)])  # truncated: no padding
+    assert padded.metadata["absorbing_padding"] == 10
+    with pytest.raises(ValueError, match="longer than the time limit"):
+        pad_absorbing(demos, max_episode_steps=5, action_space=gym.spaces.Discrete(2))
+
+
+def test_reward_ignores_the_action_in_the_absorbing_state_and_round_trips(cartpole_demos, tmp_path):
+    env = AbsorbingStateWrapper(gym.make("CartPole-v1"))
+    failing = Demonstrations.from_arrays(cartpole_demos.obs[:20], cartpole_demos.acts[:20], lengths=[20], terminal=[True])
+    model = SAILReward(env.observation_space, env.action_space, failing, "sail-b", absorbing=True, max_episode_steps=500, red_kwargs=FAST_RED, seed=0)
+    assert len(model.expert_demos) == 500  # 20 pairs + 480 absorbing ones
+    absorbing = np.tile(np.array([0, 0, 0, 0, 1], dtype=np.float32), (2, 1))
+    r = model(absorbing, np.array([0, 1]))
+    assert r[0] == r[1]
+    ordinary = np.c_[cartpole_demos.obs[:20], np.zeros(20)].astype(np.float32)
+    # sigma is calibrated on the expert's ordinary pairs, not on the 480 identical padding ones
+    assert np.median(model.components(ordinary, cartpole_demos.acts[:20])["r_red"]) > 0.5
+    logits = model.components(ordinary[[0, 0]], np.array([0, 1]))["logits"]
+    assert logits[0] != logits[1]  # elsewhere the action counts
+    model.save(tmp_path / "r.pt")
+    again = SAILReward.load(tmp_path / "r.pt")
+    assert again.absorbing and len(again.expert_demos) == 500
+    np.testing.assert_allclose(again(absorbing, np.array([0, 1])), r)
+    with pytest.raises(ValueError, match="needs max_episode_steps"):
+        SAILReward(env.observation_space, env.action_space, failing, "gail", absorbing=True)
+
+
+def test_trains_with_an_on_policy_algorithm(cartpole_demos):
+    env = SAILWrapper(gym.make("CartPole-v1"), cartpole_demos.take(2), method="gail", absorbing=True, seed=0)
+    assert env.observation_space.shape == (5,) and env.reward_model.absorbing
+    model = PPO("MlpPolicy", env, n_steps=256, batch_size=64, policy_kwargs={"net_arch": [8]}, seed=0)
+    model.learn(512, callback=env.callback(train_freq=1))
+    assert env.reward_model.n_disc_updates == 2
+
+    venv = VecSAILWrapper(make_vec_env("CartPole-v1", n_envs=2, wrapper_class=AbsorbingStateWrapper), cartpole_demos.take(2), method="gail", absorbing=True)
+    assert venv.reward_model.max_episode_steps == 500
+    PPO("MlpPolicy", venv, n_steps=64, batch_size=64, policy_kwargs={"net_arch": [8]}).learn(128, callback=venv.callback(train_freq=1))
+    with pytest.raises(ValueError, match="wrapper_class=AbsorbingStateWrapper"):
+        VecSAILWrapper(make_vec_env("CartPole-v1", n_envs=2), cartpole_demos, absorbing=True)

@@ -1,0 +1,45 @@
+import json
+
+import pytest
+from test_runner import tiny_spec
+
+from sb3_sail.benchmark import grid, run_benchmark
+
+
+def test_restart_keeps_finished_runs_and_redoes_the_failed_one(cartpole_demos, tmp_path):
+    demos = tmp_path / "cartpole.npz"
+    cartpole_demos.save(demos)
+    missing = tmp_path / "later.npz"
+    specs = [tiny_spec(demos, "red", total_steps=1024), tiny_spec(missing, "gail", total_steps=1024)]
+    root = tmp_path / "bench"
+
+    first = run_benchmark(specs, root, workers=1, progress=False)
+    assert [o.status for o in first] == ["done", "failed"]
+    assert "FileNotFoundError" in first[1].message or "No such file" in first[1].message
+    assert (root / specs[1].name / "error.txt").exists()
+    done_result = root / specs[0].name / "result.json"
+    stamp = done_result.stat().st_mtime_ns
+
+    cartpole_demos.save(missing)  # the cause of the failure is fixed; the benchmark is started again
+    second = run_benchmark(specs, root, workers=1, progress=False)
+    assert [o.status for o in second] == ["finished before", "done"]
+    assert done_result.stat().st_mtime_ns == stamp  # not recomputed
+    assert not (root / specs[1].name / "error.txt").exists()
+    assert len(json.loads((root / "grid.json").read_text())) == 2
+
+
+def test_worker_processes(cartpole_demos, tmp_path):
+    demos = tmp_path / "cartpole.npz"
+    cartpole_demos.save(demos)
+    specs = [tiny_spec(demos, m, total_steps=1024, final_episodes=1) for m in ("red", "gail-b")]
+    outcomes = run_benchmark(specs, tmp_path / "bench", workers=2, progress=False)
+    assert [o.status for o in outcomes] == ["done", "done"]
+    assert "1024 steps: eval return" in (tmp_path / "bench" / specs[0].name / "log.txt").read_text()
+
+
+def test_grid_is_seed_major_with_task_defaults():
+    specs = grid(["Hopper-v4", "Ant-v4"], ["gail", "sail-b"], [0, 1], total_steps=10)
+    assert [s.name for s in specs[:4]] == ["Hopper-v4/gail/seed_0", "Hopper-v4/sail-b/seed_0", "Ant-v4/gail/seed_0", "Ant-v4/sail-b/seed_0"]
+    assert {s.disc_lr for s in specs if s.task == "Ant-v4"} == {1e-4} and {s.total_steps for s in specs} == {10}
+    with pytest.raises(ValueError, match="share a task, method and seed"):
+        run_benchmark(specs + specs[:1], "unused")

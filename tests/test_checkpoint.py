@@ -1,0 +1,42 @@
+import json
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from stable_baselines3 import PPO
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.vec_env import VecNormalize
+
+from sb3_sail.checkpoint import CheckpointCallback, load_policy, read_state, restore_normalizer, save_checkpoint
+
+
+def test_checkpoint_round_trip_with_normalizer(tmp_path):
+    venv = VecNormalize(make_vec_env("Pendulum-v1", n_envs=2, seed=0))
+    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=64, policy_kwargs={"net_arch": [8]}, seed=0)
+    model.learn(128)
+    save_checkpoint(model, tmp_path, extra=lambda f: (f / "extra.txt").write_text("x"), note="hi")
+    assert read_state(tmp_path) == {"num_timesteps": 128, "note": "hi"} and (tmp_path / "extra.txt").exists()
+    assert not list(tmp_path.glob("*.tmp*"))  # every file renamed into place
+
+    fresh = VecNormalize(make_vec_env("Pendulum-v1", n_envs=2, seed=1))
+    assert restore_normalizer(fresh, tmp_path)
+    np.testing.assert_array_equal(fresh.obs_rms.mean, venv.obs_rms.mean)
+    obs = np.array([0.5, -0.5, 1.0], dtype=np.float32)
+    policy = load_policy(tmp_path, PPO, lambda: gym.make("Pendulum-v1"))
+    expected, _ = model.predict(venv.normalize_obs(obs), deterministic=True)
+    np.testing.assert_allclose(policy(obs), expected)  # the loaded policy normalises raw observations itself
+
+
+def test_incomplete_checkpoint(tmp_path):
+    (tmp_path / "model.zip").write_bytes(b"half")
+    assert read_state(tmp_path) is None
+    with pytest.raises(FileNotFoundError, match="No complete checkpoint"):
+        load_policy(tmp_path, PPO, lambda: gym.make("Pendulum-v1"))
+
+
+def test_callback_saves_every_n_steps_and_at_the_end(tmp_path):
+    model = PPO("MlpPolicy", make_vec_env("CartPole-v1", n_envs=1, seed=0), n_steps=64, batch_size=64, policy_kwargs={"net_arch": [8]})
+    callback = CheckpointCallback(tmp_path, every_steps=64, state=lambda: {"k": 1})
+    model.learn(192, callback=callback)
+    assert callback.n_saved == 4  # at 64, 128, 192 and at the end
+    assert json.loads((tmp_path / "state.json").read_text()) == {"num_timesteps": 192, "k": 1}

@@ -1,0 +1,46 @@
+import json
+import subprocess
+import sys
+
+from sb3_sail.cli import main
+
+TINY = ["--steps", "1024", "--set", "n_envs=2", "n_trajectories=2", "subsample=5", "eval_every=1024", "eval_episodes=1", "final_episodes=2"]
+
+
+def test_train_evaluate_report(cartpole_demos, tmp_path, capsys):
+    demos = tmp_path / "demos.npz"
+    cartpole_demos.save(demos)
+    run = tmp_path / "bench" / "CartPole-v1" / "gail-b" / "seed_0"
+    assert main(["train", "--task", "CartPole-v1", "--method", "gail-b", "--demos", str(demos), "--out", str(run), "--no-progress", *TINY]) == 0
+    assert "CartPole-v1 gail-b seed 0: best policy" in capsys.readouterr().out
+    assert json.loads((run / "spec.json").read_text())["n_envs"] == 2
+
+    assert main(["evaluate", str(run), "--episodes", "3", "--which", "final"]) == 0
+    saved = json.loads((run / "evaluation_final.json").read_text())
+    assert len(saved["returns"]) == 3 and f"{sum(saved['returns']) / 3:.1f} ±" in capsys.readouterr().out
+
+    assert main(["report", str(tmp_path / "bench"), "--out", str(tmp_path / "report")]) == 0
+    assert "| GAIL-b |" in (tmp_path / "report" / "README.md").read_text()
+
+
+def test_yaml_config_and_benchmark(cartpole_demos, tmp_path, capsys):
+    demos = tmp_path / "demos.npz"
+    cartpole_demos.save(demos)
+    config = tmp_path / "grid.yaml"
+    config.write_text(f"tasks: [CartPole-v1]\nmethods: [red]\nseeds: [0, 1]\ndemos: {demos}\ntotal_steps: 1024\nn_envs: 2\nn_trajectories: 2\nfinal_episodes: 1\n")
+    assert main(["benchmark", "--config", str(config), "--out", str(tmp_path / "b"), "--workers", "1", "--no-progress"]) == 0
+    assert "2 of 2 runs finished" in capsys.readouterr().out
+    assert json.loads((tmp_path / "b" / "CartPole-v1" / "red" / "seed_1" / "result.json").read_text())["spec"]["total_steps"] == 1024
+
+
+def test_bad_input_is_an_error_message_not_a_traceback(tmp_path, capsys):
+    assert main(["train", "--task", "CartPole-v1", "--method", "gail", "--demos", str(tmp_path / "none.npz"), "--out", str(tmp_path / "r")]) == 2
+    assert "sb3-sail train: error:" in capsys.readouterr().err
+    assert main(["train", "--task", "CartPole-v1", "--demos", "x.npz", "--set", "gama=0.9"]) == 2
+    assert "Unknown setting(s) gama" in capsys.readouterr().err
+
+
+def test_module_entry_point():
+    out = subprocess.run([sys.executable, "-m", "sb3_sail", "--help"], capture_output=True, text=True, check=True).stdout
+    for command in ("train", "evaluate", "benchmark", "report"):
+        assert command in out

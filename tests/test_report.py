@@ -1,0 +1,89 @@
+import json
+
+import numpy as np
+import pytest
+
+from sb3_sail.report import load_results, markdown_table, summarize, write_report
+from sb3_sail.spec import RunSpec
+
+
+def fake_result(method: str, seed: int, best: list[float], final: list[float], curve: list[float]) -> dict:
+    spec = RunSpec.for_task("Hopper-v4", method, seed, total_steps=3000)
+    return {
+        "spec": spec.to_dict(),
+        "env_id": "Hopper-v4",
+        "demo_pairs": 200,
+        "expert": {"mean": 3000.0, "std": 10.0, "episodes": 50},
+        "random": {"mean": 0.0, "std": 1.0, "returns": [0.0, 0.0]},
+        "best": {"mean": float(np.mean(best)), "std": float(np.std(best)), "returns": best, "at": 1000},
+        "final": {"mean": float(np.mean(final)), "std": float(np.std(final)), "returns": final},
+        "curve": [[1000 * (i + 1), v, 0.0] for i, v in enumerate(curve)],
+        "curve_unit": "steps",
+    }
+
+
+@pytest.fixture
+def results():
+    return [
+        fake_result("gail", 0, [1000.0, 1200.0], [900.0, 900.0], [100.0, 500.0, 1100.0]),
+        fake_result("gail", 1, [2000.0, 2400.0], [300.0, 500.0], [200.0, 700.0, 2200.0]),
+        fake_result("sail-b", 0, [2900.0, 3100.0], [2800.0, 3000.0], [300.0, 900.0, 3000.0]),
+    ]
+
+
+def test_summary_numbers_equal_the_fixtures(results):
+    gail = summarize(results)["Hopper-v4"]["gail"]
+    assert gail.best_seed == 1 and gail.best == (2200.0, 200.0) and gail.best_seed_final == (400.0, 100.0)
+    assert gail.seeds_best == (pytest.approx(1650.0), pytest.approx(550.0))  # seed means 1100 and 2200
+    assert gail.seeds_final == (pytest.approx(650.0), pytest.approx(250.0))
+    assert gail.normalized == pytest.approx(2200.0 / 3000.0)
+
+
+def test_table_shows_those_numbers_with_the_papers(results):
+    table = markdown_table("Hopper-v4", summarize(results)["Hopper-v4"], results)
+    rows = {line.split(" | ")[0].strip("| "): line for line in table.splitlines()[2:]}
+    assert list(rows) == ["GAIL", "SAIL-b", "expert", "random"]  # the paper's order, then references
+    assert "2200.0 ± 200.0 (seed 1) | 400.0 ± 100.0 | 1650.0 ± 550.0 | 650.0 ± 250.0 | 0.73 | 2 | 3826.5 ± 3.2" in rows["GAIL"]
+    assert "3000.0 ± 100.0 (seed 0)" in rows["SAIL-b"] and "1.00 | 1 | 3811.6 ± 3.8" in rows["SAIL-b"]
+
+
+def test_write_report_from_run_folders(results, tmp_path):
+    for r in results:
+        folder = tmp_path / "bench" / r["spec"]["task"] / r["spec"]["method"] / f"seed_{r['spec']['seed']}"
+        folder.mkdir(parents=True)
+        (folder / "result.json").write_text(json.dumps(r))
+    assert len(load_results(tmp_path / "bench")) == 3
+    path = write_report(tmp_path / "bench", tmp_path / "out", title="Test")
+    text = path.read_text()
+    assert text.startswith("# Test") and "3 finished runs" in text and "## Hopper-v4" in text
+    assert "3,000 environment steps per run (TRPO), 4 expert trajectories subsampled every 20 (200 pairs)" in text
+    for figure in ("curves.png", "histograms.png"):
+        assert (tmp_path / "out" / figure).stat().st_size > 10_000
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["Hopper-v4"]["sail-b"]["best"] == [3000.0, 100.0]
+
+
+def test_no_results(tmp_path):
+    with pytest.raises(FileNotFoundError, match="No finished runs"):
+        write_report(tmp_path, tmp_path / "out")
+
+
+def test_goal_state_figure_from_reward_snapshots(lunar_demos, tmp_path):
+    from conftest import FAST_RED
+    from gymnasium import spaces
+
+    from sb3_sail import SAILReward
+
+    demos = tmp_path / "lunar.npz"
+    lunar_demos.save(demos)
+    model = SAILReward(spaces.Box(-np.inf, np.inf, (8,), np.float32), spaces.Discrete(4), lunar_demos, "red", red_kwargs=FAST_RED, seed=0)
+    result = fake_result("red", 0, [200.0, 220.0], [100.0, 120.0], [0.0, 100.0, 200.0])
+    result["spec"] = RunSpec.for_task("LunarLander", "red", 0, demos=str(demos), variant="no-terminal").to_dict()
+    folder = tmp_path / "bench" / "LunarLander-no-terminal" / "red" / "seed_0"
+    (folder / "best").mkdir(parents=True)
+    model.save(folder / "best" / "reward.pt")
+    (folder / "result.json").write_text(json.dumps(result))
+    text = write_report(tmp_path / "bench", tmp_path / "out").read_text()
+    assert "## LunarLander-no-terminal" in text and "| LunarLander-no-terminal | RED |" in text
+    assert "-39.3 ± 24.4" in text  # the paper's no-terminal RED
+    assert (tmp_path / "out" / "goal_rewards.png").stat().st_size > 10_000

@@ -1,0 +1,51 @@
+import pytest
+
+from sb3_sail.spec import RunSpec, load_yaml, parse_overrides
+
+
+def test_for_task_takes_the_papers_defaults_then_overrides():
+    spec = RunSpec.for_task("Ant-v4", "sail-b", seed=3, total_steps=1000)
+    assert (spec.disc_lr, spec.n_g, spec.n_trajectories, spec.subsample, spec.total_steps) == (1e-4, 3, 4, 20, 1000)
+    assert spec.demos == "examples/demos/Ant-v4.npz" and spec.name == "Ant-v4/sail-b/seed_3"
+    assert spec.eval_interval == 50 and RunSpec.for_task("Ant-v4", "gail", eval_every=7).eval_interval == 7
+
+
+def test_round_trip_through_json_types():
+    spec = RunSpec.for_task("Hopper-v4", "gail", reward_kwargs={"red_kwargs": {"target_arch": (8, 8)}})
+    again = RunSpec.from_dict(spec.to_dict())
+    assert again.to_dict() == spec.to_dict() and again.reward_kwargs == {"red_kwargs": {"target_arch": [8, 8]}}
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(method="dagger"), "Unknown method 'dagger'"),
+        (dict(method="gail", algo="sac"), "Unknown algo 'sac'"),
+        (dict(method="gail", total_steps=0), "total_steps must be >= 1, got 0"),
+        (dict(method="gail", demos=""), "No demonstrations file"),
+        (dict(method="gail", gammma=0.9), "Unknown setting\\(s\\) gammma"),
+    ],
+)
+def test_bad_settings_are_named(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        RunSpec.for_task("Hopper-v4", **kwargs)
+
+
+def test_overrides_and_yaml(tmp_path):
+    assert parse_overrides(["n_envs=4", "disc-lr=1e-4", "algo_kwargs={target_kl: 0.02}", "normalize=false"]) == {
+        "n_envs": 4,
+        "disc_lr": 1e-4,
+        "algo_kwargs": {"target_kl": 0.02},
+        "normalize": False,
+    }
+    assert RunSpec.for_task("Hopper-v4", "gail", **parse_overrides(["total_steps=2e5"])).total_steps == 200_000
+    with pytest.raises(ValueError, match="n_envs must be an integer, got 'four'"):
+        RunSpec.for_task("Hopper-v4", "gail", **parse_overrides(["n_envs=four"]))
+    with pytest.raises(ValueError, match="Expected key=value"):
+        parse_overrides(["n_envs"])
+    path = tmp_path / "c.yaml"
+    path.write_text("total_steps: 5000\nseeds: [0, 1]\n")
+    assert load_yaml(path) == {"total_steps": 5000, "seeds": [0, 1]}
+    path.write_text("- 1\n")
+    with pytest.raises(ValueError, match="mapping"):
+        load_yaml(path)
