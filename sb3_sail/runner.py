@@ -192,7 +192,8 @@ def train(
         **outcome,
     }
     result["best"]["at"] = outcome["best_at"]
-    result["wall_s"] = outcome["train_wall_s"] + time.monotonic() - start
+    # this attempt from the start, plus the training time of attempts before a resume
+    result["wall_s"] = result.pop("previous_wall_s") + time.monotonic() - start
     atomic_json(folder / RESULT, result)
     return result
 
@@ -271,6 +272,7 @@ def _train_rl(
         "curve_unit": "steps",
         "best_at": best_at[0],
         "train_wall_s": final["train_wall_s"],
+        "previous_wall_s": wall_before,
         "sigma": reward_model.sigma,
     }
 
@@ -296,7 +298,15 @@ def _train_bc(spec: RunSpec, folder: Path, used: Demonstrations) -> dict[str, An
             best, best_at = curve[-1][1], int(curve[-1][0])
             _save_bc(trainer.policy, folder / BEST, best_at, eval_return_mean=best)
     _save_bc(trainer.policy, folder / CHECKPOINT, int(curve[-1][0]))
-    return {"steps": 0, "curve": curve, "curve_unit": "batches", "best_at": best_at, "train_wall_s": time.monotonic() - started, "sigma": None}
+    return {
+        "steps": 0,
+        "curve": curve,
+        "curve_unit": "batches",
+        "best_at": best_at,
+        "train_wall_s": time.monotonic() - started,
+        "previous_wall_s": 0.0,
+        "sigma": None,
+    }
 
 
 def _policy_fn(policy: Any) -> Policy:

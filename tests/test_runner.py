@@ -72,6 +72,7 @@ def test_interrupted_run_resumes_from_its_checkpoint(demos_file, tmp_path, capsy
     result = train(spec, tmp_path)
     assert "resuming CartPole-v1/sail-b/seed_0 from 1024 steps" in capsys.readouterr().out
     assert result["steps"] == 3072
+    assert result["train_wall_s"] <= result["wall_s"] and "previous_wall_s" not in result
     assert [p[0] for p in result["curve"]] == [1024, 2048, 3072]  # the curve before the stop is kept
 
 
