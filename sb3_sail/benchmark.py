@@ -28,12 +28,35 @@ from sb3_sail.spec import RunSpec
 __all__ = ["RunOutcome", "grid", "run_benchmark"]
 
 
-def grid(tasks: Sequence[str], methods: Sequence[str], seeds: Sequence[int], **overrides: Any) -> list[RunSpec]:
+def grid(
+    tasks: Sequence[str],
+    methods: Sequence[str],
+    seeds: Sequence[int],
+    variants: Sequence[str] = ("default",),
+    absorbing: Sequence[bool] = (False,),
+    **overrides: Any,
+) -> list[RunSpec]:
     """
-    :return: one spec per task, method and seed, with the paper's defaults per task and
-        ``overrides``; seed-major, so a grid stopped half way has every method on the first seeds
+    :param tasks: environment ids
+    :param methods: methods of :data:`~sb3_sail.spec.ALL_METHODS`
+    :param seeds: seeds
+    :param variants: LunarLander variants (other tasks only have ``"default"``)
+    :param absorbing: with and/or without absorbing states; combinations where they do not
+        apply (BC, the no-terminal variant) are left out
+    :param overrides: settings for every run
+    :return: one spec per combination, with the paper's defaults per task and ``overrides``;
+        seed-major, so a grid stopped half way has every configuration on the first seeds
     """
-    return [RunSpec.for_task(task, method, seed, **overrides) for seed in seeds for task in tasks for method in methods]
+    specs = []
+    for seed in seeds:
+        for task in tasks:
+            for variant in variants if task.startswith("LunarLander") else ("default",):
+                for use_absorbing in absorbing:
+                    for method in methods:
+                        if use_absorbing and (method == "bc" or variant == "no-terminal"):
+                            continue
+                        specs.append(RunSpec.for_task(task, method, seed, variant=variant, absorbing=use_absorbing, **overrides))
+    return specs
 
 
 @dataclass(frozen=True)

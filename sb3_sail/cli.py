@@ -20,11 +20,11 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from sb3_sail.spec import ALL_METHODS, RunSpec, load_yaml, parse_overrides
+from sb3_sail.spec import ALL_METHODS, VARIANTS, RunSpec, load_yaml, parse_overrides
 
 __all__ = ["main"]
 
-_GRID_KEYS = ("tasks", "methods", "seeds")
+_GRID_KEYS = ("tasks", "methods", "seeds", "variants", "absorbing")
 
 
 def _settings(args: argparse.Namespace) -> dict[str, Any]:
@@ -90,8 +90,10 @@ def _benchmark(args: argparse.Namespace) -> int:
         raise SystemExit("benchmark: give --tasks (or tasks: in --config)")
     methods = args.methods or config.get("methods") or list(ALL_METHODS)
     seeds = args.seeds or config.get("seeds") or [0, 1, 2]
-    specs = grid(tasks, methods, seeds, **_settings(args))
-    print(f"{len(specs)} runs ({len(tasks)} tasks x {len(methods)} methods x {len(seeds)} seeds) in {args.out}, {args.workers} workers")
+    variants = args.variants or config.get("variants") or ["default"]
+    absorbing = {"no": [False], "yes": [True], "both": [False, True]}[args.absorbing] if args.absorbing else config.get("absorbing", [False])
+    specs = grid(tasks, methods, seeds, variants, absorbing, **_settings(args))
+    print(f"{len(specs)} runs ({len(tasks)} tasks, {len(methods)} methods, {len(seeds)} seeds) in {args.out}, {args.workers} workers")
     outcomes = run_benchmark(specs, args.out, workers=args.workers, checkpoint_every_s=args.checkpoint_every, progress=not args.no_progress)
     failed = [o for o in outcomes if o.status == "failed"]
     for outcome in failed:
@@ -134,6 +136,8 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--tasks", nargs="+")
     bench.add_argument("--methods", nargs="+", choices=ALL_METHODS)
     bench.add_argument("--seeds", nargs="+", type=int)
+    bench.add_argument("--variants", nargs="+", choices=VARIANTS, help="LunarLander variants (default: default)")
+    bench.add_argument("--absorbing", choices=("no", "yes", "both"), help="absorbing states, where they apply (default: no)")
     bench.add_argument("--out", type=Path, required=True, help="benchmark folder")
     bench.add_argument("--workers", type=int, default=2, help="worker processes, one core each (default: %(default)s)")
     bench.add_argument("--no-progress", action="store_true")

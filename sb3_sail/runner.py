@@ -285,17 +285,18 @@ def _train_bc(spec: RunSpec, folder: Path, used: Demonstrations) -> dict[str, An
         observation_space, action_space = probe.observation_space, probe.action_space
     started = time.monotonic()
     trainer = make_bc_trainer(used, observation_space, action_space, seed=spec.seed)
-    # imitation's BC logs a tensor that requires grad as a float: a harmless warning per batch
-    warnings.filterwarnings("ignore", message="Converting a tensor with requires_grad=True", category=UserWarning)
-    chunks = 10
+    chunk = max(1, spec.bc_batches // 10)  # 10 evaluations: BC's training curve and best policy
     curve: list[list[float]] = []
     best, best_at = -np.inf, 0
-    for chunk in range(1, chunks + 1):
-        trainer.train(n_batches=spec.bc_batches // chunks, progress_bar=False)
+    for done in range(chunk, spec.bc_batches + 1, chunk):
+        with warnings.catch_warnings():
+            # imitation's BC logs a tensor that requires grad as a float: a harmless warning per batch
+            warnings.filterwarnings("ignore", message="Converting a tensor with requires_grad=True", category=UserWarning)
+            trainer.train(n_batches=chunk, progress_bar=False)
         returns = evaluate(make_env, _policy_fn(trainer.policy), spec.eval_episodes, _CURVE_SEED + spec.seed)
-        curve.append([chunk * (spec.bc_batches // chunks), float(np.mean(returns)), float(np.std(returns))])
+        curve.append([done, float(np.mean(returns)), float(np.std(returns))])
         if curve[-1][1] > best:
-            best, best_at = curve[-1][1], int(curve[-1][0])
+            best, best_at = curve[-1][1], done
             _save_bc(trainer.policy, folder / BEST, best_at, eval_return_mean=best)
     _save_bc(trainer.policy, folder / CHECKPOINT, int(curve[-1][0]))
     return {

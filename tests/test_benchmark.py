@@ -43,3 +43,14 @@ def test_grid_is_seed_major_with_task_defaults():
     assert {s.disc_lr for s in specs if s.task == "Ant-v4"} == {1e-4} and {s.total_steps for s in specs} == {10}
     with pytest.raises(ValueError, match="share a task, method and seed"):
         run_benchmark(specs + specs[:1], "unused")
+
+
+def test_grid_over_variants_and_absorbing_leaves_out_what_does_not_apply():
+    specs = grid(["LunarLander", "Hopper-v4"], ["bc", "gail"], [0], variants=["default", "no-terminal", "goal-terminal"], absorbing=[False, True])
+    names = [s.name for s in specs]
+    assert names == [
+        "LunarLander/bc/seed_0", "LunarLander/gail/seed_0", "LunarLander/gail+as/seed_0",
+        "LunarLander-no-terminal/bc/seed_0", "LunarLander-no-terminal/gail/seed_0",
+        "LunarLander-goal-terminal/bc/seed_0", "LunarLander-goal-terminal/gail/seed_0", "LunarLander-goal-terminal/gail+as/seed_0",
+        "Hopper-v4/bc/seed_0", "Hopper-v4/gail/seed_0", "Hopper-v4/gail+as/seed_0",
+    ]
