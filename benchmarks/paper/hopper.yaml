@@ -1,0 +1,7 @@
+# The paper's Table 1 for Hopper-v4 at the budget this 2-core machine affords (1M of the
+# paper's 3M steps): six methods, three seeds.
+#   sb3-sail benchmark --config benchmarks/paper/hopper.yaml --out benchmarks/runs/hopper --workers 2
+tasks: [Hopper-v4]
+methods: [bc, red, gail, gail-b, sail, sail-b]
+seeds: [0, 1, 2]
+total_steps: 1000000
