@@ -23,9 +23,9 @@ from tqdm.auto import tqdm
 
 from sb3_sail.checkpoint import atomic_json
 from sb3_sail.runner import read_result
-from sb3_sail.spec import RunSpec
+from sb3_sail.spec import ALL_METHODS, RunSpec
 
-__all__ = ["RunOutcome", "grid", "run_benchmark"]
+__all__ = ["RunOutcome", "grid", "grid_from_config", "run_benchmark"]
 
 
 def grid(
@@ -57,6 +57,28 @@ def grid(
                             continue
                         specs.append(RunSpec.for_task(task, method, seed, variant=variant, absorbing=use_absorbing, **overrides))
     return specs
+
+
+GRID_KEYS = ("tasks", "methods", "seeds", "variants", "absorbing")
+
+
+def grid_from_config(config: dict[str, Any]) -> list[RunSpec]:
+    """
+    :param config: ``tasks`` (required), ``methods`` (default: all), ``seeds`` (default: 0, 1, 2),
+        ``variants``, ``absorbing`` (lists), and any :class:`~sb3_sail.spec.RunSpec` setting
+    :return: the grid's specs (see :func:`grid`)
+    """
+    if not config.get("tasks"):
+        raise ValueError("A benchmark needs tasks (--tasks, or tasks: in the config file).")
+    settings = {k: v for k, v in config.items() if k not in GRID_KEYS}
+    return grid(
+        config["tasks"],
+        config.get("methods") or list(ALL_METHODS),
+        config.get("seeds") or [0, 1, 2],
+        config.get("variants") or ["default"],
+        config.get("absorbing") or [False],
+        **settings,
+    )
 
 
 @dataclass(frozen=True)

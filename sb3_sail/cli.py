@@ -20,16 +20,16 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from sb3_sail.benchmark import GRID_KEYS, grid_from_config, run_benchmark
 from sb3_sail.spec import ALL_METHODS, VARIANTS, RunSpec, load_yaml, parse_overrides
 
 __all__ = ["main"]
 
-_GRID_KEYS = ("tasks", "methods", "seeds", "variants", "absorbing")
 
 
 def _settings(args: argparse.Namespace) -> dict[str, Any]:
+    """Settings from --config, then --demos/--steps, then --set (grid keys stay in the config)."""
     settings: dict[str, Any] = load_yaml(args.config) if args.config else {}
-    settings = {k: v for k, v in settings.items() if k not in _GRID_KEYS}
     if getattr(args, "demos", None):
         settings["demos"] = str(args.demos)
     if args.steps is not None:
@@ -48,7 +48,8 @@ def _add_settings(parser: argparse.ArgumentParser) -> None:
 def _train(args: argparse.Namespace) -> int:
     from sb3_sail.runner import train
 
-    spec = RunSpec.for_task(args.task, args.method, args.seed, **_settings(args))
+    settings = {k: v for k, v in _settings(args).items() if k not in GRID_KEYS}
+    spec = RunSpec.for_task(args.task, args.method, args.seed, **settings)
     out = args.out or Path("runs") / spec.name
     print(f"{spec.name} -> {out}")
     result = train(spec, out, progress_bar=not args.no_progress, checkpoint_every_s=args.checkpoint_every)
@@ -82,18 +83,16 @@ def _evaluate(args: argparse.Namespace) -> int:
 
 
 def _benchmark(args: argparse.Namespace) -> int:
-    from sb3_sail.benchmark import grid, run_benchmark
 
-    config = load_yaml(args.config) if args.config else {}
-    tasks = args.tasks or config.get("tasks")
-    if not tasks:
-        raise SystemExit("benchmark: give --tasks (or tasks: in --config)")
-    methods = args.methods or config.get("methods") or list(ALL_METHODS)
-    seeds = args.seeds or config.get("seeds") or [0, 1, 2]
-    variants = args.variants or config.get("variants") or ["default"]
-    absorbing = {"no": [False], "yes": [True], "both": [False, True]}[args.absorbing] if args.absorbing else config.get("absorbing", [False])
-    specs = grid(tasks, methods, seeds, variants, absorbing, **_settings(args))
-    print(f"{len(specs)} runs ({len(tasks)} tasks, {len(methods)} methods, {len(seeds)} seeds) in {args.out}, {args.workers} workers")
+    config = _settings(args)
+    absorbing = {"no": [False], "yes": [True], "both": [False, True]}
+    for key, value in (("tasks", args.tasks), ("methods", args.methods), ("seeds", args.seeds), ("variants", args.variants)):
+        if value:
+            config[key] = value
+    if args.absorbing:
+        config["absorbing"] = absorbing[args.absorbing]
+    specs = grid_from_config(config)
+    print(f"{len(specs)} runs in {args.out}, {args.workers} workers")
     outcomes = run_benchmark(specs, args.out, workers=args.workers, checkpoint_every_s=args.checkpoint_every, progress=not args.no_progress)
     failed = [o for o in outcomes if o.status == "failed"]
     for outcome in failed:

@@ -59,14 +59,16 @@ def test_grid_over_variants_and_absorbing_leaves_out_what_does_not_apply():
 def test_the_papers_benchmark_configs_expand_to_valid_grids():
     from pathlib import Path
 
-    from sb3_sail.cli import build_parser, _settings  # noqa: PLC2701 - the same path as the command line
+    from sb3_sail.benchmark import grid_from_config
     from sb3_sail.spec import load_yaml
 
-    configs = sorted((Path(__file__).parent.parent / "benchmarks" / "paper").glob("*.yaml"))
+    root = Path(__file__).parent.parent
+    configs = sorted((root / "benchmarks" / "paper").glob("*.yaml"))
     assert {p.stem for p in configs} >= {"hopper", "lunar_lander", "lunar_lander_variants"}
     for path in configs:
-        config = load_yaml(path)
-        args = build_parser().parse_args(["benchmark", "--config", str(path), "--out", "unused"])
-        specs = grid(config["tasks"], config["methods"], config["seeds"], config.get("variants", ["default"]), config.get("absorbing", [False]), **_settings(args))
+        specs = grid_from_config(load_yaml(path))
         assert len({s.name for s in specs}) == len(specs) > 0
-        assert all(Path(__file__).parent.parent.joinpath(s.demos).exists() for s in specs)
+        assert all((root / s.demos).exists() for s in specs)
+    assert len(grid_from_config(load_yaml(root / "benchmarks" / "paper" / "hopper.yaml"))) == 18
+    with pytest.raises(ValueError, match="needs tasks"):
+        grid_from_config({"methods": ["gail"]})
