@@ -13,20 +13,20 @@ from sb3_sail.version import __version__
 from sb3_sail.wrapper import ENV_REWARD_KEY, SAILWrapper
 
 __all__ = [
+    "ENV_REWARD_KEY",
+    "METHODS",
     "AbsorbingStateWrapper",
     "Demonstrations",
     "Discriminator",
-    "ENV_REWARD_KEY",
-    "METHODS",
+    "RunSpec",
     "SAILCallback",
     "SAILReward",
-    "RunSpec",
     "SAILWrapper",
     "SupportEstimator",
     "VecSAILWrapper",
     "__version__",
     "load_demos",
-    "pad_absorbing",
     "lunar_lander_id",
+    "pad_absorbing",
     "resolve_env_id",
 ]

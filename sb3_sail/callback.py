@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import Union
-
 import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
@@ -20,7 +18,7 @@ from sb3_sail.wrapper import SAILWrapper
 __all__ = ["SAILCallback"]
 
 
-def _contains(venv: VecEnv, wrapper: Union[SAILWrapper, VecSAILWrapper]) -> bool:
+def _contains(venv: VecEnv, wrapper: SAILWrapper | VecSAILWrapper) -> bool:
     while isinstance(venv, VecEnvWrapper):
         if venv is wrapper:
             return True
@@ -58,7 +56,7 @@ class SAILCallback(BaseCallback):
 
     def __init__(
         self,
-        wrapper: Union[SAILWrapper, VecSAILWrapper],
+        wrapper: SAILWrapper | VecSAILWrapper,
         train_freq: int = 3,
         batch_size: int | None = None,
         epochs: int = 1,

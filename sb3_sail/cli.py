@@ -15,8 +15,9 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -24,7 +25,6 @@ from sb3_sail.benchmark import GRID_KEYS, grid_from_config, run_benchmark
 from sb3_sail.spec import ALL_METHODS, VARIANTS, RunSpec, load_yaml, parse_overrides
 
 __all__ = ["main"]
-
 
 
 def _settings(args: argparse.Namespace) -> dict[str, Any]:
@@ -63,7 +63,7 @@ def _train(args: argparse.Namespace) -> int:
 def _result_line(result: dict[str, Any]) -> str:
     episodes = len(result["best"]["returns"])
     return (
-        f"{result['spec']['task']} {result['spec']['method']} seed {result['spec']['seed']}: "
+        f"{RunSpec.from_dict(result['spec']).name}: "
         f"best policy {result['best']['mean']:.1f} ± {result['best']['std']:.1f}, "
         f"final policy {result['final']['mean']:.1f} ± {result['final']['std']:.1f} ({episodes} episodes); "
         f"expert {result['expert']['mean']:.1f} ± {result['expert']['std']:.1f}"
@@ -83,7 +83,6 @@ def _evaluate(args: argparse.Namespace) -> int:
 
 
 def _benchmark(args: argparse.Namespace) -> int:
-
     config = _settings(args)
     absorbing = {"no": [False], "yes": [True], "both": [False, True]}
     for key, value in (("tasks", args.tasks), ("methods", args.methods), ("seeds", args.seeds), ("variants", args.variants)):

@@ -6,7 +6,7 @@ import re
 
 import gymnasium as gym
 
-__all__ = ["resolve_env_id", "lunar_lander_id"]
+__all__ = ["lunar_lander_id", "resolve_env_id"]
 
 _VERSION = re.compile(r"^(?P<name>.+?)(-v(?P<version>\d+))?$")
 

@@ -5,7 +5,8 @@ and the periodic evaluation that makes a run's training curve and keeps its best
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -119,7 +120,7 @@ class EvalCurveCallback(BaseCallback):
         policy = model_policy(self.model, normalizer)
         if self.obs_transform is not None:
             transform, inner = self.obs_transform, policy
-            policy = lambda obs: inner(transform(obs))  # noqa: E731
+            policy = lambda obs: inner(transform(obs))
         returns = evaluate(self.make_env, policy, self.episodes, self.seed)
         mean = float(np.mean(returns))
         self.curve.append([int(self.num_timesteps), mean, float(np.std(returns))])

@@ -11,8 +11,9 @@ give the same batch of 2048 with more throughput on a multi-core machine.
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -21,10 +22,16 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalC
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import VecNormalize
 
-from sb3_sail.checkpoint import CheckpointCallback, load_policy, read_state, restore_normalizer, save_checkpoint
+from sb3_sail.checkpoint import (
+    CheckpointCallback,
+    load_policy,
+    read_state,
+    restore_normalizer,
+    save_checkpoint,
+)
 from sb3_sail.compat import resolve_env_id
 
-__all__ = ["EXPERT_HYPERPARAMS", "SaveBest", "train_expert", "expert_folder", "load_expert"]
+__all__ = ["EXPERT_HYPERPARAMS", "SaveBest", "expert_folder", "load_expert", "train_expert"]
 
 _ZOO_TRPO_MUJOCO: dict[str, Any] = dict(
     batch_size=128, gamma=0.99, gae_lambda=0.95, sub_sampling_factor=1, cg_max_steps=25, cg_damping=0.1, n_critic_updates=20, learning_rate=1e-3

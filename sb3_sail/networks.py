@@ -7,7 +7,7 @@ from collections.abc import Sequence
 import torch as th
 from torch import nn
 
-__all__ = ["mlp", "RunningNorm"]
+__all__ = ["RunningNorm", "mlp"]
 
 
 def mlp(in_dim: int, hidden: Sequence[int], out_dim: int, activation: type[nn.Module]) -> nn.Sequential:

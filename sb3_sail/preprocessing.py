@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from gymnasium import spaces
 
-__all__ = ["check_spaces", "obs_dim", "action_dim", "preprocess_obs", "preprocess_actions", "pair_features"]
+__all__ = ["action_dim", "check_spaces", "obs_dim", "pair_features", "preprocess_actions", "preprocess_obs"]
 
 
 def check_spaces(observation_space: spaces.Space, action_space: spaces.Space) -> None:

@@ -17,7 +17,7 @@ method      reward                 computed as
 from __future__ import annotations
 
 import os
-from typing import Any, Union
+from typing import Any
 
 import numpy as np
 import torch as th
@@ -224,7 +224,7 @@ class SAILReward:
         return stats
 
     # ------------------------------------------------------------------ persistence
-    def save(self, path: Union[str, os.PathLike]) -> None:
+    def save(self, path: str | os.PathLike) -> None:
         """Save everything needed to resume training or inspect the reward (atomically)."""
         payload = {
             "format": _FORMAT,
@@ -254,7 +254,7 @@ class SAILReward:
         os.replace(tmp, path)
 
     @classmethod
-    def load(cls, path: Union[str, os.PathLike]) -> SAILReward:
+    def load(cls, path: str | os.PathLike) -> SAILReward:
         """Load a reward model written by :meth:`save` (with ``weights_only=True``)."""
         payload = th.load(os.fspath(path), map_location="cpu", weights_only=True)
         if not isinstance(payload, dict) or payload.get("format") != _FORMAT:

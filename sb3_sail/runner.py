@@ -19,8 +19,9 @@ import json
 import os
 import time
 import warnings
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -33,7 +34,14 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
 from sb3_sail.absorbing import AbsorbingStateWrapper
-from sb3_sail.checkpoint import CheckpointCallback, atomic_json, load_policy, read_state, restore_normalizer, save_checkpoint
+from sb3_sail.checkpoint import (
+    CheckpointCallback,
+    atomic_json,
+    load_policy,
+    read_state,
+    restore_normalizer,
+    save_checkpoint,
+)
 from sb3_sail.compat import resolve_env_id
 from sb3_sail.demos import Demonstrations, load_demos
 from sb3_sail.evaluation import EvalCurveCallback, Policy, evaluate, random_policy
@@ -228,7 +236,7 @@ def _train_rl(
     else:
         model = _make_algo(spec, env, str(folder / "tb"))
     state = state or {"curve": [], "best": None, "best_at": None, "train_wall_s": 0.0}
-    save_reward = lambda f: reward_model.save(f / REWARD)  # noqa: E731
+    save_reward = lambda f: reward_model.save(f / REWARD)
     best_at = [state["best_at"]]
 
     def on_best(mean: float) -> None:

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Union
 
 import numpy as np
 import torch as th
@@ -56,7 +55,7 @@ class SupportEstimator(nn.Module):
         target_arch: Sequence[int] = (128, 128, 128, 128),
         predictor_arch: Sequence[int] = (128,),
         output_dim: int = 128,
-        sigma: Union[float, str] = "auto",
+        sigma: float | str = "auto",
         calibration_quantile: float = 0.5,
         calibration_reward: float = 0.8,
         epochs: int = 200,

@@ -19,7 +19,7 @@ from sb3_sail.reward import SAILReward
 if TYPE_CHECKING:
     from sb3_sail.callback import SAILCallback
 
-__all__ = ["SAILWrapper", "ENV_REWARD_KEY"]
+__all__ = ["ENV_REWARD_KEY", "SAILWrapper"]
 
 #: ``info`` key under which the wrappers keep the environment's own reward.
 ENV_REWARD_KEY = "env_reward"

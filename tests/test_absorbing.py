@@ -5,7 +5,14 @@ from conftest import FAST_RED, cartpole_expert
 from stable_baselines3 import PPO
 from stable_baselines3.common.env_util import make_vec_env
 
-from sb3_sail import AbsorbingStateWrapper, Demonstrations, SAILReward, SAILWrapper, VecSAILWrapper, pad_absorbing
+from sb3_sail import (
+    AbsorbingStateWrapper,
+    Demonstrations,
+    SAILReward,
+    SAILWrapper,
+    VecSAILWrapper,
+    pad_absorbing,
+)
 from sb3_sail.absorbing import TERMINAL_OBS_KEY, is_absorbing
 
 

@@ -1,5 +1,4 @@
 import gymnasium as gym
-import numpy as np
 import pytest
 
 from sb3_sail.bc import make_bc_policy, make_bc_trainer
@@ -15,7 +14,8 @@ def test_bc_clones_a_scripted_expert_from_subsampled_pairs(cartpole_demos):
     before = evaluate(lambda: gym.make("CartPole-v1"), lambda o: trainer.policy.predict(o, deterministic=True)[0], 5, seed=1)
     trainer.train(n_batches=1500, progress_bar=False)
     after = evaluate(lambda: gym.make("CartPole-v1"), lambda o: trainer.policy.predict(o, deterministic=True)[0], 5, seed=1)
-    assert before.mean() < 100 < 400 < after.mean()
+    assert before.mean() < 100
+    assert after.mean() > 400
 
 
 def test_bc_policy_is_the_papers_network():

@@ -7,7 +7,13 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import VecNormalize
 
-from sb3_sail.checkpoint import CheckpointCallback, load_policy, read_state, restore_normalizer, save_checkpoint
+from sb3_sail.checkpoint import (
+    CheckpointCallback,
+    load_policy,
+    read_state,
+    restore_normalizer,
+    save_checkpoint,
+)
 
 
 def test_checkpoint_round_trip_with_normalizer(tmp_path):

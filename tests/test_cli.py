@@ -12,7 +12,7 @@ def test_train_evaluate_report(cartpole_demos, tmp_path, capsys):
     cartpole_demos.save(demos)
     run = tmp_path / "bench" / "CartPole-v1" / "gail-b" / "seed_0"
     assert main(["train", "--task", "CartPole-v1", "--method", "gail-b", "--demos", str(demos), "--out", str(run), "--no-progress", *TINY]) == 0
-    assert "CartPole-v1 gail-b seed 0: best policy" in capsys.readouterr().out
+    assert "CartPole-v1/gail-b/seed_0: best policy" in capsys.readouterr().out
     assert json.loads((run / "spec.json").read_text())["n_envs"] == 2
 
     assert main(["evaluate", str(run), "--episodes", "3", "--which", "final"]) == 0

@@ -5,7 +5,12 @@ import numpy as np
 import pytest
 from stable_baselines3.common.callbacks import BaseCallback
 
-from sb3_sail.experts import EXPERT_HYPERPARAMS, expert_folder, load_expert, train_expert
+from sb3_sail.experts import (
+    EXPERT_HYPERPARAMS,
+    expert_folder,
+    load_expert,
+    train_expert,
+)
 
 pytest.importorskip("mujoco")
 

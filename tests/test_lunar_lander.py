@@ -5,8 +5,8 @@ import pytest
 
 pytest.importorskip("Box2D")
 
-from sb3_sail.lunar_lander import VARIANTS, GoalTerminal, NoTerminal, variant_id  # noqa: E402
-from sb3_sail.rollouts import lunar_lander_heuristic  # noqa: E402
+from sb3_sail.lunar_lander import VARIANTS, GoalTerminal, NoTerminal, variant_id
+from sb3_sail.rollouts import lunar_lander_heuristic
 
 
 def play(variant: str, policy, seed: int) -> dict:
