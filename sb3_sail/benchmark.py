@@ -22,11 +22,11 @@ from typing import Any
 
 from tqdm.auto import tqdm
 
-from sb3_sail.checkpoint import atomic_json
+from sb3_sail.checkpoint import atomic_json, read_state
 from sb3_sail.runner import read_result
 from sb3_sail.spec import ALL_METHODS, RunSpec
 
-__all__ = ["RunOutcome", "grid", "grid_from_config", "run_benchmark"]
+__all__ = ["RunOutcome", "grid", "grid_from_config", "grid_status", "run_benchmark"]
 
 
 def grid(
@@ -165,6 +165,30 @@ def run_benchmark(
                 _report(bar, outcome)
     bar.close()
     return [outcomes[name] for name in names]
+
+
+def grid_status(root: str | Path) -> list[tuple[str, str]]:
+    """
+    :param root: a benchmark folder
+    :return: ``(run name, status)`` for every run of its ``grid.json``: ``finished``,
+        ``failed: <last line of error.txt>``, ``at N of M steps`` or ``not started``
+    """
+    root = Path(root)
+    rows = []
+    for data in _read_grid(root / "grid.json"):
+        spec = RunSpec.from_dict(data)
+        folder = root / spec.name
+        state = read_state(folder / "checkpoint")
+        if read_result(folder) is not None:
+            status = "finished"
+        elif (folder / "error.txt").exists():
+            status = "failed: " + (folder / "error.txt").read_text().strip().splitlines()[-1]
+        elif state is not None:
+            status = f"at {state['num_timesteps']:,} of {spec.total_steps:,} steps"
+        else:
+            status = "not started"
+        rows.append((spec.name, status))
+    return rows
 
 
 def _report(bar: tqdm, outcome: RunOutcome) -> None:

@@ -4,6 +4,7 @@ The ``sb3-sail`` command (also ``python -m sb3_sail``)::
     sb3-sail train --task Hopper-v4 --method sail-b --seed 0 --out runs/hopper-sail-b
     sb3-sail evaluate runs/hopper-sail-b --episodes 50
     sb3-sail benchmark --tasks Hopper-v4 LunarLander --seeds 0 1 2 --out runs/bench --workers 2
+    sb3-sail status runs/bench
     sb3-sail report runs/bench --out docs/results/bench
 
 Settings: the paper's defaults per task (``sb3_sail.hyperparams``), then a YAML file
@@ -21,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from sb3_sail.benchmark import GRID_KEYS, grid_from_config, run_benchmark
+from sb3_sail.benchmark import GRID_KEYS, grid_from_config, grid_status, run_benchmark
 from sb3_sail.spec import ALL_METHODS, VARIANTS, RunSpec, load_yaml, parse_overrides
 
 __all__ = ["main"]
@@ -100,6 +101,17 @@ def _benchmark(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+def _status(args: argparse.Namespace) -> int:
+    rows = grid_status(args.root)
+    if not rows:
+        raise FileNotFoundError(f"{args.root} has no grid.json: not a benchmark folder.")
+    width = max(len(name) for name, _ in rows)
+    for name, status in rows:
+        print(f"{name:<{width}}  {status}")
+    print(f"{sum(status == 'finished' for _, status in rows)} of {len(rows)} runs finished")
+    return 0
+
+
 def _report(args: argparse.Namespace) -> int:
     from sb3_sail.report import write_report
 
@@ -141,6 +153,10 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--no-progress", action="store_true")
     _add_settings(bench)
     bench.set_defaults(func=_benchmark)
+
+    status = commands.add_parser("status", help="which runs of a benchmark are finished, under way, failed")
+    status.add_argument("root", type=Path, help="benchmark folder")
+    status.set_defaults(func=_status)
 
     report = commands.add_parser("report", help="tables and figures from a benchmark's results")
     report.add_argument("root", type=Path, help="benchmark folder")

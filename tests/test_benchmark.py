@@ -3,7 +3,7 @@ import json
 import pytest
 from test_runner import tiny_spec
 
-from sb3_sail.benchmark import grid, run_benchmark
+from sb3_sail.benchmark import grid, grid_status, run_benchmark
 
 
 def test_restart_keeps_finished_runs_and_redoes_the_failed_one(cartpole_demos, tmp_path):
@@ -17,6 +17,7 @@ def test_restart_keeps_finished_runs_and_redoes_the_failed_one(cartpole_demos, t
     assert [o.status for o in first] == ["done", "failed"]
     assert "FileNotFoundError" in first[1].message or "No such file" in first[1].message
     assert (root / specs[1].name / "error.txt").exists()
+    assert grid_status(root)[1][1].startswith("failed: FileNotFoundError")
     done_result = root / specs[0].name / "result.json"
     stamp = done_result.stat().st_mtime_ns
 
@@ -26,6 +27,7 @@ def test_restart_keeps_finished_runs_and_redoes_the_failed_one(cartpole_demos, t
     assert done_result.stat().st_mtime_ns == stamp  # not recomputed
     assert not (root / specs[1].name / "error.txt").exists()
     assert len(json.loads((root / "grid.json").read_text())) == 2
+    assert grid_status(root) == [(specs[0].name, "finished"), (specs[1].name, "finished")]
 
 
 def test_worker_processes(cartpole_demos, tmp_path):

@@ -31,6 +31,9 @@ def test_yaml_config_and_benchmark(cartpole_demos, tmp_path, capsys):
     assert main(["benchmark", "--config", str(config), "--out", str(tmp_path / "b"), "--workers", "1", "--no-progress"]) == 0
     assert "2 of 2 runs finished" in capsys.readouterr().out
     assert json.loads((tmp_path / "b" / "CartPole-v1" / "red" / "seed_1" / "result.json").read_text())["spec"]["total_steps"] == 1024
+    assert main(["status", str(tmp_path / "b")]) == 0
+    assert "CartPole-v1/red/seed_0  finished" in capsys.readouterr().out
+    assert main(["status", str(tmp_path)]) == 2  # not a benchmark folder
 
 
 def test_bad_input_is_an_error_message_not_a_traceback(tmp_path, capsys):
