@@ -31,6 +31,9 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=20)
     parser.add_argument("--eval-episodes", type=int, default=50)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--store-every", type=int, default=1, help="store every N-th pair only (for files too large in full, e.g. Humanoid's 80 trajectories)"
+    )
     args = parser.parse_args()
 
     env_id = resolve_env_id(args.env)
@@ -62,6 +65,9 @@ def main() -> None:
             **extra,
         },
     )
+    if args.store_every > 1:
+        # The paper's protocol keeps every 20th pair: store just that, and say so in the metadata.
+        demos = demos.subsample(args.store_every, seed=args.seed)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     demos.save(args.out)
     print(

@@ -99,7 +99,12 @@ def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
     if spec.n_trajectories > demos.n_trajectories:
         raise ValueError(f"{spec.demos} has {demos.n_trajectories} trajectories; the run asks for n_trajectories={spec.n_trajectories}.")
     used = demos.take(spec.n_trajectories)
-    return demos, used.subsample(spec.subsample, seed=spec.seed) if spec.subsample > 1 else used
+    # Files too large in full (Humanoid) are stored subsampled already: subsample what is left.
+    stored = int(demos.metadata.get("subsample_every", 1))
+    if spec.subsample % stored:
+        raise ValueError(f"{spec.demos} is stored subsampled every {stored}; subsample={spec.subsample} is not a multiple of it.")
+    factor = spec.subsample // stored
+    return demos, used.subsample(factor, seed=spec.seed) if factor > 1 else used
 
 
 def _expert_return(demos: Demonstrations) -> dict[str, Any]:

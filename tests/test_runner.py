@@ -111,3 +111,16 @@ def test_absorbing_is_refused_where_it_does_not_apply(demos_file):
         tiny_spec(demos_file, "bc", absorbing=True)
     with pytest.raises(ValueError, match="LunarLander's"):
         tiny_spec(demos_file, "gail", variant="goal-terminal")
+
+
+def test_demonstrations_stored_subsampled_are_not_subsampled_twice(cartpole_demos, tmp_path):
+    from sb3_sail.runner import training_demos
+
+    stored = tmp_path / "stored.npz"
+    cartpole_demos.subsample(5, seed=0).save(stored)  # metadata: subsample_every = 5
+    _, used = training_demos(tiny_spec(stored, "gail", subsample=5))
+    assert len(used) == 200  # 2 trajectories of 100 stored pairs, kept as they are
+    _, used = training_demos(tiny_spec(stored, "gail", subsample=10))
+    assert len(used) == 100
+    with pytest.raises(ValueError, match="stored subsampled every 5; subsample=7"):
+        training_demos(tiny_spec(stored, "gail", subsample=7))
