@@ -171,7 +171,8 @@ def grid_status(root: str | Path) -> list[tuple[str, str]]:
     """
     :param root: a benchmark folder
     :return: ``(run name, status)`` for every run of its ``grid.json``: ``finished``,
-        ``failed: <last line of error.txt>``, ``at N of M steps`` or ``not started``
+        ``failed: <last line of error.txt>``, ``at N of M steps``, ``started, no checkpoint yet``
+        or ``not started``
     """
     root = Path(root)
     rows = []
@@ -183,8 +184,12 @@ def grid_status(root: str | Path) -> list[tuple[str, str]]:
             status = "finished"
         elif (folder / "error.txt").exists():
             status = "failed: " + (folder / "error.txt").read_text().strip().splitlines()[-1]
+        elif state is not None and "bc_batches" in state:
+            status = f"at {state['bc_batches']:,} of {spec.bc_batches:,} batches"
         elif state is not None:
             status = f"at {state['num_timesteps']:,} of {spec.total_steps:,} steps"
+        elif (folder / "spec.json").exists():
+            status = "started, no checkpoint yet"
         else:
             status = "not started"
         rows.append((spec.name, status))
