@@ -170,6 +170,17 @@ def _figure(n_panels: int, size: tuple[float, float] = (4.5, 3.4)) -> tuple[Any,
     return fig, axes[0]
 
 
+def _save(fig: Any, axes: np.ndarray, path: str | Path) -> Path:
+    import matplotlib.pyplot as plt
+
+    axes[-1].legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)  # a report of many tasks must not keep every figure open
+    return path
+
+
 def plot_curves(results: Sequence[dict[str, Any]], path: str | Path) -> Path:
     """
     Training curves as the paper's Fig. 2: per task, the evaluation return (deterministic, on
@@ -197,11 +208,7 @@ def plot_curves(results: Sequence[dict[str, Any]], path: str | Path) -> Path:
         ax.set_xlabel("environment steps")
         ax.set_ylabel("return (evaluation)")
         ax.grid(alpha=0.3)
-    axes[-1].legend(fontsize=7, loc="best")
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=120)
-    return path
+    return _save(fig, axes, path)
 
 
 def plot_histograms(results: Sequence[dict[str, Any]], path: str | Path) -> Path:
@@ -225,11 +232,7 @@ def plot_histograms(results: Sequence[dict[str, Any]], path: str | Path) -> Path
         ax.set_title(f"{task}: best policy, {len(top['best']['returns'])} runs")
         ax.set_xlabel("return")
         ax.set_ylabel("episodes")
-    axes[-1].legend(fontsize=7, loc="best")
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=120)
-    return path
+    return _save(fig, axes, path)
 
 
 def _best_run(runs: Sequence[dict[str, Any]], summary: MethodSummary) -> dict[str, Any]:
@@ -275,11 +278,7 @@ def plot_goal_rewards(data: dict[str, dict[str, list[float]]], path: str | Path)
         ax.set_xticks(np.arange(len(LUNAR_LANDER_ACTIONS)), LUNAR_LANDER_ACTIONS, fontsize=8)
         ax.set_title(f"{task}: learned reward at goal states")
         ax.set_ylabel("mean reward")
-    axes[-1].legend(fontsize=7, loc="best")
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=120)
-    return path
+    return _save(fig, axes, path)
 
 
 def write_report(root: str | Path, out: str | Path, title: str = "Benchmark") -> Path:
