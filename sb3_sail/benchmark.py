@@ -138,7 +138,8 @@ def run_benchmark(
     if len(set(names)) != len(names):
         raise ValueError("Two specs of the grid share a task, method and seed.")
     grid_file = root / "grid.json"
-    known = {s["task"] + "/" + s["method"] + "/seed_" + str(s["seed"]): s for s in _read_grid(grid_file)}
+    # grid.json lists every run ever asked of this folder (for `status` and the report)
+    known = {RunSpec.from_dict(s).name: s for s in _read_grid(grid_file)}
     known.update({spec.name: spec.to_dict() for spec in specs})
     atomic_json(grid_file, list(known.values()))
 

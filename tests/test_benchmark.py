@@ -74,3 +74,12 @@ def test_the_papers_benchmark_configs_expand_to_valid_grids():
     assert len(grid_from_config(load_yaml(root / "benchmarks" / "paper" / "hopper.yaml"))) == 18
     with pytest.raises(ValueError, match="needs tasks"):
         grid_from_config({"methods": ["gail"]})
+
+
+def test_grid_file_keeps_variants_apart(cartpole_demos, tmp_path):
+    from sb3_sail.benchmark import _read_grid
+
+    specs = grid(["LunarLander"], ["gail"], [0], variants=["default", "no-terminal"], demos="x.npz")
+    (tmp_path / "grid.json").write_text(json.dumps([s.to_dict() for s in specs]))
+    run_benchmark([], tmp_path, progress=False)  # an empty grid only merges grid.json
+    assert len(_read_grid(tmp_path / "grid.json")) == 2
