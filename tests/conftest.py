@@ -4,6 +4,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
+from stable_baselines3.common.callbacks import BaseCallback
 
 from sb3_sail import Demonstrations, lunar_lander_id
 from sb3_sail.rollouts import collect_demos, lunar_lander_heuristic
@@ -44,3 +45,14 @@ def random_box_demos() -> Demonstrations:
     obs = rng.normal(size=(120, 3)).astype(np.float32)
     acts = rng.uniform(-2, 2, size=(120, 1)).astype(np.float32)
     return Demonstrations.from_arrays(obs, acts, [40, 40, 40])
+
+
+class StopAt(BaseCallback):
+    """Stands for a session stopped once training passed ``steps`` (after a checkpoint there)."""
+
+    def __init__(self, steps: int) -> None:
+        super().__init__()
+        self.steps = steps
+
+    def _on_step(self) -> bool:
+        return self.num_timesteps < self.steps

@@ -3,7 +3,7 @@ import json
 import gymnasium as gym
 import numpy as np
 import pytest
-from stable_baselines3.common.callbacks import BaseCallback
+from conftest import StopAt
 
 from sb3_sail.experts import (
     EXPERT_HYPERPARAMS,
@@ -13,17 +13,6 @@ from sb3_sail.experts import (
 )
 
 pytest.importorskip("mujoco")
-
-
-class StopAt(BaseCallback):
-    """Stands for a session stopped once training passed ``steps`` (after a checkpoint there)."""
-
-    def __init__(self, steps: int) -> None:
-        super().__init__()
-        self.steps = steps
-
-    def _on_step(self) -> bool:
-        return self.num_timesteps < self.steps
 
 
 def test_resume_continues_from_the_checkpoint_step_count(tmp_path):

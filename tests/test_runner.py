@@ -1,8 +1,7 @@
 import json
 
 import pytest
-from conftest import FAST_RED
-from stable_baselines3.common.callbacks import BaseCallback
+from conftest import FAST_RED, StopAt
 
 from sb3_sail.evaluation import evaluate
 from sb3_sail.runner import env_maker, load_run_policy, read_result, train
@@ -51,17 +50,6 @@ def test_train_then_evaluate_each_method(method, demos_file, tmp_path):
         assert result["steps"] == 2048 and [p[0] for p in result["curve"]] == [1024, 2048]
         assert (folder / "tb").is_dir() and (folder / "best" / "reward.pt").exists()
     assert result["expert"]["mean"] == 500.0
-
-
-class StopAt(BaseCallback):
-    """Stands for a session stopped once training passed ``steps``."""
-
-    def __init__(self, steps: int) -> None:
-        super().__init__()
-        self.steps = steps
-
-    def _on_step(self) -> bool:
-        return self.num_timesteps < self.steps
 
 
 def test_interrupted_run_resumes_from_its_checkpoint(demos_file, tmp_path, capsys):
