@@ -43,7 +43,8 @@ def grid(
     :param seeds: seeds
     :param variants: LunarLander variants (other tasks only have ``"default"``)
     :param absorbing: with and/or without absorbing states; combinations where they do not
-        apply (BC, the no-terminal variant) are left out
+        apply (BC, the no-terminal variant) are left out, and so is BC on a variant other than
+        the default: it never steps the environment, so it would train the default's policy again
     :param overrides: settings for every run
     :return: one spec per combination, with the paper's defaults per task and ``overrides``;
         seed-major, so a grid stopped half way has every configuration on the first seeds
@@ -56,6 +57,8 @@ def grid(
                     for method in methods:
                         if use_absorbing and (method == "bc" or variant == "no-terminal"):
                             continue
+                        if method == "bc" and variant != "default":
+                            continue
                         specs.append(RunSpec.for_task(task, method, seed, variant=variant, absorbing=use_absorbing, **overrides))
     return specs
 
@@ -63,23 +66,37 @@ def grid(
 GRID_KEYS = ("tasks", "methods", "seeds", "variants", "absorbing")
 
 
-def grid_from_config(config: dict[str, Any]) -> list[RunSpec]:
+def grid_from_config(config: dict[str, Any], overrides: dict[str, Any] | None = None) -> list[RunSpec]:
     """
     :param config: ``tasks`` (required), ``methods`` (default: all), ``seeds`` (default: 0, 1, 2),
-        ``variants``, ``absorbing`` (lists), and any :class:`~sb3_sail.spec.RunSpec` setting
-    :return: the grid's specs (see :func:`grid`)
+        ``variants``, ``absorbing`` (lists), and any :class:`~sb3_sail.spec.RunSpec` setting.
+        ``grids``, a list of such mappings, makes the union of several grids that share the
+        top-level keys: e.g. absorbing states for some methods only.
+    :param overrides: keys that win over ``config`` and every one of its ``grids`` (the command line)
+    :return: the union of the grids' specs (see :func:`grid`), each run once, seed-major
     """
-    if not config.get("tasks"):
-        raise ValueError("A benchmark needs tasks (--tasks, or tasks: in the config file).")
-    settings = {k: v for k, v in config.items() if k not in GRID_KEYS}
-    return grid(
-        config["tasks"],
-        config.get("methods") or list(ALL_METHODS),
-        config.get("seeds") or [0, 1, 2],
-        config.get("variants") or ["default"],
-        config.get("absorbing") or [False],
-        **settings,
-    )
+    top = {k: v for k, v in config.items() if k != "grids"}
+    blocks = config.get("grids") or [{}]
+    if not isinstance(blocks, list) or not all(isinstance(b, dict) for b in blocks):
+        raise ValueError("grids: must be a list of mappings (tasks, methods, seeds, variants, absorbing, settings).")
+    specs: dict[str, RunSpec] = {}
+    for block in blocks:
+        merged = {**top, **block, **(overrides or {})}
+        if not merged.get("tasks"):
+            raise ValueError("A benchmark needs tasks (--tasks, or tasks: in the config file).")
+        settings = {k: v for k, v in merged.items() if k not in GRID_KEYS}
+        for spec in grid(
+            merged["tasks"],
+            merged.get("methods") or list(ALL_METHODS),
+            merged.get("seeds") or [0, 1, 2],
+            merged.get("variants") or ["default"],
+            merged.get("absorbing") or [False],
+            **settings,
+        ):
+            if spec.name in specs and specs[spec.name] != spec:
+                raise ValueError(f"Two grids ask for {spec.name} with different settings.")
+            specs.setdefault(spec.name, spec)
+    return sorted(specs.values(), key=lambda spec: spec.seed)
 
 
 @dataclass(frozen=True)

@@ -29,8 +29,13 @@ __all__ = ["main"]
 
 
 def _settings(args: argparse.Namespace) -> dict[str, Any]:
-    """Settings from --config, then --demos/--steps, then --set (grid keys stay in the config)."""
-    settings: dict[str, Any] = load_yaml(args.config) if args.config else {}
+    """Settings from --config, then the command line's (grid keys stay in the config)."""
+    return {**(load_yaml(args.config) if args.config else {}), **_command_line_settings(args)}
+
+
+def _command_line_settings(args: argparse.Namespace) -> dict[str, Any]:
+    """Settings of --demos, --steps, then --set."""
+    settings: dict[str, Any] = {}
     if getattr(args, "demos", None):
         settings["demos"] = str(args.demos)
     if args.steps is not None:
@@ -84,14 +89,14 @@ def _evaluate(args: argparse.Namespace) -> int:
 
 
 def _benchmark(args: argparse.Namespace) -> int:
-    config = _settings(args)
+    config = load_yaml(args.config) if args.config else {}
     absorbing = {"no": [False], "yes": [True], "both": [False, True]}
-    for key, value in (("tasks", args.tasks), ("methods", args.methods), ("seeds", args.seeds), ("variants", args.variants)):
-        if value:
-            config[key] = value
+    given = {"tasks": args.tasks, "methods": args.methods, "seeds": args.seeds, "variants": args.variants}
     if args.absorbing:
-        config["absorbing"] = absorbing[args.absorbing]
-    specs = grid_from_config(config)
+        given["absorbing"] = absorbing[args.absorbing]
+    # the command line wins over the config file and each of its grids
+    overrides = {**{k: v for k, v in given.items() if v}, **_command_line_settings(args)}
+    specs = grid_from_config(config, overrides)
     print(f"{len(specs)} runs in {args.out}, {args.workers} workers")
     outcomes = run_benchmark(specs, args.out, workers=args.workers, checkpoint_every_s=args.checkpoint_every, progress=not args.no_progress)
     failed = [o for o in outcomes if o.status == "failed"]

@@ -26,7 +26,17 @@ import numpy as np
 from sb3_sail.checkpoint import atomic_json
 from sb3_sail.spec import RunSpec
 
-__all__ = ["PAPER_RESULTS", "MethodSummary", "load_results", "markdown_table", "plot_curves", "plot_histograms", "summarize", "write_report"]
+__all__ = [
+    "PAPER_RESULTS",
+    "MethodSummary",
+    "load_results",
+    "markdown_table",
+    "plot_curves",
+    "plot_histograms",
+    "summarize",
+    "variant_table",
+    "write_report",
+]
 
 #: The paper's Table 1 and Table 2 (default LunarLander): best of 5 seeds, 50 deterministic runs.
 PAPER_RESULTS: dict[str, dict[str, tuple[float, float]]] = {
@@ -148,6 +158,41 @@ def markdown_table(task: str, summaries: dict[str, MethodSummary], results: Sequ
         paper_expert = _pm(paper["expert"]) if "expert" in paper else "-"
         lines.append(f"| expert | {_pm((expert['mean'], expert['std']))} ({expert.get('episodes')} runs) | | | | 1.00 | | {paper_expert} |")
         lines.append(f"| random | {_pm((random['mean'], random['std']))} ({len(random['returns'])} runs) | | | | 0.00 | | |")
+    return "\n".join(lines)
+
+
+LUNAR_LANDER_VARIANT_COLUMNS = {"default": "LunarLander", "goal-terminal": "LunarLander-goal-terminal", "no-terminal": "LunarLander-no-terminal"}
+
+
+def variant_table(summaries: dict[str, dict[str, MethodSummary]], field: str = "best") -> str | None:
+    """
+    The paper's Table 2 layout: one row per method, one column per LunarLander variant.
+
+    :param summaries: from :func:`summarize`
+    :param field: the :class:`MethodSummary` numbers in the cells: ``"best"`` (best seed, best
+        checkpoint; next to the paper's) or ``"seeds_best"`` (mean over seeds, best checkpoint)
+    :return: the Markdown table, or None with fewer than two variants in ``summaries``
+    """
+    columns = {v: task for v, task in LUNAR_LANDER_VARIANT_COLUMNS.items() if task in summaries}
+    if len(columns) < 2:
+        return None
+    lines = ["| method | " + " | ".join(columns) + " |", "|---|" + "---|" * len(columns)]
+    footnote = False
+    for method in METHOD_ORDER:
+        if not any(method in summaries[task] for task in columns.values()):
+            continue
+        cells = []
+        for task in columns.values():
+            paper = PAPER_RESULTS.get(task, {}).get(method)
+            summary, mark = summaries[task].get(method), ""
+            if summary is None and method == "bc" and "bc" in summaries.get("LunarLander", {}):
+                # BC never steps the environment: every variant has the default's policy
+                summary, mark, footnote = summaries["LunarLander"]["bc"], " †", True
+            ours = _pm(getattr(summary, field)) + mark if summary is not None else "-"
+            cells.append(ours + (f" · paper {_pm(paper)}" if paper is not None and field == "best" else ""))
+        lines.append(f"| {METHOD_LABELS[method]} | " + " | ".join(cells) + " |")
+    if footnote:
+        lines += ["", "† BC never steps the environment, so its policy is the default variant's."]
     return "\n".join(lines)
 
 
@@ -311,6 +356,20 @@ def write_report(root: str | Path, out: str | Path, title: str = "Benchmark") ->
             + f" ({runs[0]['demo_pairs']} pairs); environment return, deterministic policies.",
             "",
             markdown_table(task, by_method, results),
+        ]
+    by_variant = variant_table(summaries)
+    if by_variant is not None:
+        parts += [
+            "",
+            "## LunarLander variants (the paper's Table 2)",
+            "",
+            "Best seed, best checkpoint, next to the paper's best of 5 seeds; always evaluated on the default environment.",
+            "",
+            by_variant,
+            "",
+            "Mean over seeds of the best checkpoints:",
+            "",
+            variant_table(summaries, "seeds_best") or "",
         ]
     parts += ["", "![training curves](curves.png)", "", "![return histograms](histograms.png)", ""]
     at_goal = goal_rewards(results)

@@ -52,10 +52,31 @@ def test_grid_over_variants_and_absorbing_leaves_out_what_does_not_apply():
     names = [s.name for s in specs]
     assert names == [
         "LunarLander/bc/seed_0", "LunarLander/gail/seed_0", "LunarLander/gail+as/seed_0",
-        "LunarLander-no-terminal/bc/seed_0", "LunarLander-no-terminal/gail/seed_0",
-        "LunarLander-goal-terminal/bc/seed_0", "LunarLander-goal-terminal/gail/seed_0", "LunarLander-goal-terminal/gail+as/seed_0",
+        "LunarLander-no-terminal/gail/seed_0",
+        "LunarLander-goal-terminal/gail/seed_0", "LunarLander-goal-terminal/gail+as/seed_0",
         "Hopper-v4/bc/seed_0", "Hopper-v4/gail/seed_0", "Hopper-v4/gail+as/seed_0",
     ]
+
+
+def test_config_grids_make_a_union_that_the_command_line_overrides():
+    from sb3_sail.benchmark import grid_from_config
+
+    config = {
+        "tasks": ["LunarLander"],
+        "seeds": [0, 1],
+        "total_steps": 100,
+        "grids": [{"methods": ["red", "gail"]}, {"methods": ["gail"], "absorbing": [True], "total_steps": 200}],
+    }
+    specs = grid_from_config(config)
+    assert [s.name for s in specs[:3]] == ["LunarLander/red/seed_0", "LunarLander/gail/seed_0", "LunarLander/gail+as/seed_0"]
+    assert len(specs) == 6 and {s.name: s.total_steps for s in specs}["LunarLander/gail+as/seed_1"] == 200
+    overridden = grid_from_config(config, {"seeds": [3], "total_steps": 50})
+    assert [s.name for s in overridden] == ["LunarLander/red/seed_3", "LunarLander/gail/seed_3", "LunarLander/gail+as/seed_3"]
+    assert {s.total_steps for s in overridden} == {50}
+    with pytest.raises(ValueError, match="different settings"):
+        grid_from_config({"tasks": ["LunarLander"], "grids": [{"methods": ["red"]}, {"methods": ["red"], "gamma": 0.9}]})
+    with pytest.raises(ValueError, match="list of mappings"):
+        grid_from_config({"tasks": ["LunarLander"], "grids": {"methods": ["red"]}})
 
 
 def test_the_papers_benchmark_configs_expand_to_valid_grids():
@@ -72,6 +93,12 @@ def test_the_papers_benchmark_configs_expand_to_valid_grids():
         assert len({s.name for s in specs}) == len(specs) > 0
         assert all((root / s.demos).exists() for s in specs)
     assert len(grid_from_config(load_yaml(root / "benchmarks" / "paper" / "hopper.yaml"))) == 18
+    # the list: 4 adversarial methods x 3 variants, + AS on 2 variants, BC and RED on default and no-terminal
+    variants = grid_from_config(load_yaml(root / "benchmarks" / "paper" / "lunar_lander_variants.yaml"))
+    assert len(variants) == 3 * (12 + 8 + 3)
+    assert {s.task_label for s in variants if s.method == "red"} == {"LunarLander", "LunarLander-no-terminal"}
+    default = {s.name for s in grid_from_config(load_yaml(root / "benchmarks" / "paper" / "lunar_lander.yaml"))}
+    assert default <= {s.name for s in variants}  # so the two share a folder
     with pytest.raises(ValueError, match="needs tasks"):
         grid_from_config({"methods": ["gail"]})
 

@@ -33,6 +33,9 @@ def test_yaml_config_and_benchmark(cartpole_demos, tmp_path, capsys):
     assert json.loads((tmp_path / "b" / "CartPole-v1" / "red" / "seed_1" / "result.json").read_text())["spec"]["total_steps"] == 1024
     assert main(["status", str(tmp_path / "b")]) == 0
     assert "CartPole-v1/red/seed_0  finished" in capsys.readouterr().out
+    # the command line wins over the file: one more seed, with its own budget
+    assert main(["benchmark", "--config", str(config), "--out", str(tmp_path / "b"), "--seeds", "2", "--steps", "512", "--workers", "1", "--no-progress"]) == 0
+    assert json.loads((tmp_path / "b" / "CartPole-v1" / "red" / "seed_2" / "result.json").read_text())["spec"]["total_steps"] == 512
     assert main(["status", str(tmp_path)]) == 2  # not a benchmark folder
 
 

@@ -3,7 +3,13 @@ import json
 import numpy as np
 import pytest
 
-from sb3_sail.report import load_results, markdown_table, summarize, write_report
+from sb3_sail.report import (
+    load_results,
+    markdown_table,
+    summarize,
+    variant_table,
+    write_report,
+)
 from sb3_sail.spec import RunSpec
 
 
@@ -87,3 +93,27 @@ def test_goal_state_figure_from_reward_snapshots(lunar_demos, tmp_path):
     assert "## LunarLander-no-terminal" in text and "| LunarLander-no-terminal | RED |" in text
     assert "-39.3 ± 24.4" in text  # the paper's no-terminal RED
     assert (tmp_path / "out" / "goal_rewards.png").stat().st_size > 10_000
+
+
+def test_variant_table_in_the_papers_layout():
+    results = []
+    for variant, method, absorbing, best in [
+        ("default", "bc", False, 150.0),
+        ("default", "sail-b", False, 240.0),
+        ("no-terminal", "sail-b", False, 200.0),
+        ("goal-terminal", "gail", True, 100.0),
+    ]:
+        result = fake_result(method, 0, [best - 10.0, best + 10.0], [0.0, 0.0], [0.0, best])
+        result["spec"] = RunSpec.for_task("LunarLander", method, 0, variant=variant, absorbing=absorbing).to_dict()
+        results.append(result)
+    summaries = summarize(results)
+    assert variant_table({"LunarLander": summaries["LunarLander"]}) is None  # one variant: no such table
+    table = variant_table(summaries)
+    rows = {line.split(" | ")[0].strip("| "): line.split(" | ")[1:] for line in table.splitlines()[2:] if line.startswith("| ")}
+    assert table.splitlines()[0] == "| method | default | goal-terminal | no-terminal |"
+    assert list(rows) == ["BC", "SAIL-b", "GAIL + AS"]
+    assert rows["SAIL-b"][0] == "240.0 ± 10.0 · paper 263.0 ± 18.1" and rows["SAIL-b"][1].startswith("-")
+    assert rows["SAIL-b"][2].startswith("200.0 ± 10.0 · paper 256.8 ± 21.0")
+    assert rows["BC"][2].startswith("150.0 ± 10.0 † · paper 100.4")  # BC's default policy, marked
+    assert rows["GAIL + AS"][1].startswith("100.0 ± 10.0 · paper 110.2 ± 119.2")
+    assert "paper" not in variant_table(summaries, "seeds_best")
