@@ -1,53 +1,73 @@
 """
 Survival bias at a glance: the training episodes' mean length (SB3's ``rollout/ep_len_mean``,
-on the environment the agent trains on) over the last quarter of each run of a benchmark,
-next to the expert's episode length. An agent that hovers instead of landing has long
-episodes.
+on the environment the agent trains on) over the last quarter of each finished run of a
+benchmark, next to the expert's episode length. An agent that hovers instead of landing has
+long episodes.
 
     python benchmarks/episode_lengths.py runs/bench-lunar --demos examples/demos/LunarLander.npz
 
-Reads the TensorBoard logs of the run folders (``tb/``), so run it where the benchmark ran.
+Runs made before the runner recorded ``train_episodes`` in ``result.json`` have it only in
+their TensorBoard logs (``tb/``, which are not archived); ``--write`` copies it from there into
+``result.json``, so that ``sb3-sail report`` shows it. The numbers are the same ones: the
+runner's record is SB3's ``rollout/ep_len_mean`` and ``rollout/ep_rew_mean`` at each rollout.
+``--tb-from`` reads the logs from the folder where the benchmark ran, to fill an archived copy:
+
+    python benchmarks/episode_lengths.py benchmarks/runs/lunar_lander --tb-from runs/bench-lunar --write
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import os
 from pathlib import Path
 
 import numpy as np
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
 from sb3_sail import load_demos
+from sb3_sail.checkpoint import atomic_json
 
 
-def last_quarter_mean(run: Path, tag: str = "rollout/ep_len_mean") -> float | None:
-    """:return: the mean of ``tag`` over the last quarter of the run's logged steps, ``None`` without a log"""
-    files = sorted((run / "tb").glob("*/events.out.tfevents.*"))
-    if not files:
-        return None
-    values = []
-    for file in files:
+def logged_episodes(run: Path) -> list[list[float]]:
+    """:return: ``[steps, ep_len_mean, ep_rew_mean]`` rows of the run's TensorBoard log (the last value per step, across resumes)"""
+    series: dict[str, dict[int, float]] = {"rollout/ep_len_mean": {}, "rollout/ep_rew_mean": {}}
+    for file in sorted((run / "tb").glob("*/events.out.tfevents.*"), key=os.path.getmtime):
         events = EventAccumulator(str(file))
         events.Reload()
-        if tag in events.Tags()["scalars"]:
-            values += [(e.step, e.value) for e in events.Scalars(tag)]
-    if not values:
-        return None
-    steps, lengths = np.array(values).T
+        for tag, values in series.items():
+            if tag in events.Tags()["scalars"]:
+                values.update({e.step: e.value for e in events.Scalars(tag)})
+    lengths, returns = series.values()
+    return [[step, lengths[step], returns[step]] for step in sorted(lengths) if step in returns]
+
+
+def last_quarter_mean(rows: list[list[float]]) -> float:
+    """:return: the mean episode length over the last quarter of the rows' steps"""
+    steps, lengths = np.array(rows)[:, :2].T
     return float(lengths[steps >= 0.75 * steps.max()].mean())
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("root", type=Path)
-    parser.add_argument("--demos", type=Path, required=True, help="the expert's demonstrations (for its episode length)")
+    parser.add_argument("--demos", type=Path, help="the expert's demonstrations (for its episode length)")
+    parser.add_argument("--tb-from", type=Path, help="read the TensorBoard logs from this benchmark folder (default: ROOT)")
+    parser.add_argument("--write", action="store_true", help="store the logged episodes as train_episodes in result.json where it is missing")
     args = parser.parse_args()
-    demos = load_demos(args.demos)
-    print(f"expert: episode length mean {demos.lengths.mean():.0f}, median {np.median(demos.lengths):.0f} ({demos.n_trajectories} episodes)")
-    for run in sorted(p.parent for p in args.root.glob("**/result.json")):  # finished runs only
-        length = last_quarter_mean(run)
-        if length is not None:
-            print(f"{run.relative_to(args.root)}: mean training episode length over the last quarter {length:.0f}")
+    if args.demos:
+        demos = load_demos(args.demos)
+        print(f"expert: episode length mean {demos.lengths.mean():.0f}, median {np.median(demos.lengths):.0f} ({demos.n_trajectories} episodes)")
+    for result_file in sorted(args.root.glob("**/result.json")):  # finished runs only
+        run = result_file.parent
+        name = run.relative_to(args.root)
+        result = json.loads(result_file.read_text())
+        rows = result.get("train_episodes") or logged_episodes((args.tb_from or args.root) / name)
+        if not rows:
+            continue
+        print(f"{name}: mean training episode length over the last quarter {last_quarter_mean(rows):.0f}")
+        if args.write and "train_episodes" not in result:
+            atomic_json(result_file, {**result, "train_episodes": rows})
 
 
 if __name__ == "__main__":

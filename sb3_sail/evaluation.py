@@ -13,7 +13,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecNormalize, unwrap_vec_wrapper
 
-__all__ = ["EvalCurveCallback", "evaluate", "model_policy", "random_policy"]
+__all__ = ["EvalCurveCallback", "TrainingEpisodesCallback", "evaluate", "model_policy", "random_policy"]
 
 Policy = Callable[[np.ndarray], Any]
 
@@ -134,3 +134,29 @@ class EvalCurveCallback(BaseCallback):
             print(f"{self.num_timesteps} steps: eval return {mean:.1f} ± {self.curve[-1][2]:.1f} (best {self.best:.1f})", flush=True)
         return mean
 
+
+
+class TrainingEpisodesCallback(BaseCallback):
+    """
+    At the end of each rollout, append ``[steps, length, return]`` to :attr:`history`: the
+    means over SB3's buffer of the last 100 finished training episodes (``model.ep_info_buffer``),
+    i.e. exactly what SB3 logs as ``rollout/ep_len_mean`` and ``rollout/ep_rew_mean``. Under this
+    package's wrappers the return is the training environment's own reward (``Monitor`` sits
+    below the reward wrapper) and, with absorbing states, the length runs to the true
+    termination. Long episodes where the expert's are short are the mark of survival bias.
+
+    :param history: the rows so far (on resume)
+    """
+
+    def __init__(self, history: list[list[float]] | None = None) -> None:
+        super().__init__()
+        self.history: list[list[float]] = list(history or [])
+
+    def _on_step(self) -> bool:
+        return True
+
+    def _on_rollout_end(self) -> None:
+        episodes = self.model.ep_info_buffer
+        if episodes:
+            lengths, returns = [e["l"] for e in episodes], [e["r"] for e in episodes]
+            self.history.append([int(self.num_timesteps), float(np.mean(lengths)), float(np.mean(returns))])

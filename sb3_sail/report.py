@@ -34,6 +34,7 @@ __all__ = [
     "plot_curves",
     "plot_histograms",
     "summarize",
+    "training_episodes",
     "variant_table",
     "write_report",
 ]
@@ -280,6 +281,71 @@ def plot_histograms(results: Sequence[dict[str, Any]], path: str | Path) -> Path
     return _save(fig, axes, path)
 
 
+def _episode_rows(result: dict[str, Any]) -> np.ndarray:
+    return np.array(result.get("train_episodes") or [], dtype=float).reshape(-1, 3)
+
+
+def training_episodes(results: Sequence[dict[str, Any]], last: float = 0.25) -> dict[str, dict[str, tuple[float, float, float]]]:
+    """
+    Survival bias at a glance: per task and method, the training episodes' mean length over
+    the last ``last`` of each run (SB3's ``rollout/ep_len_mean``, see
+    :class:`~sb3_sail.evaluation.TrainingEpisodesCallback`), then mean and std over seeds, and
+    the mean training return (the training environment's own reward, e.g. the variant's).
+
+    :return: ``{task: {method: (length mean, length std over seeds, return mean)}}`` for the
+        methods whose runs recorded training episodes
+    """
+    groups: dict[tuple[str, str], list[tuple[float, float]]] = {}
+    for result in results:
+        rows = _episode_rows(result)
+        if len(rows):
+            tail = rows[rows[:, 0] >= (1 - last) * rows[:, 0].max()]
+            groups.setdefault(labels(result), []).append((float(tail[:, 1].mean()), float(tail[:, 2].mean())))
+    out: dict[str, dict[str, tuple[float, float, float]]] = {}
+    for (task, method), seeds in sorted(groups.items()):
+        lengths, returns = np.array(seeds).T
+        out.setdefault(task, {})[method] = (float(lengths.mean()), float(lengths.std()), float(returns.mean()))
+    return out
+
+
+def expert_episode_length(result: dict[str, Any]) -> float | None:
+    """:return: the median length of the expert's episodes in the run's demonstrations file, if it is there and not stored subsampled"""
+    from sb3_sail.demos import load_demos
+
+    path = Path(result["spec"]["demos"])
+    if not path.exists():
+        return None
+    demos = load_demos(path)
+    if int(demos.metadata.get("subsample_every", 1)) > 1:
+        return None
+    return float(np.median(demos.lengths))
+
+
+def plot_episode_lengths(results: Sequence[dict[str, Any]], path: str | Path) -> Path:
+    """Per task, the training episodes' mean length against environment steps, mean ± std over seeds per method, and the expert's median."""
+    tasks = sorted({labels(r)[0] for r in results if len(_episode_rows(r))})
+    fig, axes = _figure(len(tasks))
+    for ax, task in zip(axes, tasks):
+        runs = [r for r in results if labels(r)[0] == task and len(_episode_rows(r))]
+        for i, method in enumerate(METHOD_ORDER):
+            group = [_episode_rows(r) for r in runs if labels(r)[1] == method]
+            if not group:
+                continue
+            steps = group[0][:, 0]
+            values = np.array([np.interp(steps, rows[:, 0], rows[:, 1]) for rows in group])
+            mean, std = values.mean(axis=0), values.std(axis=0)
+            ax.plot(steps, mean, color=f"C{i % 10}", ls="--" if method.endswith("+as") else "-", label=f"{METHOD_LABELS[method]} ({len(group)} seeds)")
+            ax.fill_between(steps, mean - std, mean + std, color=f"C{i % 10}", alpha=0.2)
+        expert = expert_episode_length(runs[0])
+        if expert is not None:
+            ax.axhline(expert, color="k", ls=":", lw=1, label="expert (median)")
+        ax.set_title(f"{task}: training episodes")
+        ax.set_xlabel("environment steps")
+        ax.set_ylabel("episode length (last 100)")
+        ax.grid(alpha=0.3)
+    return _save(fig, axes, path)
+
+
 def _best_run(runs: Sequence[dict[str, Any]], summary: MethodSummary) -> dict[str, Any]:
     return next(r for r in runs if labels(r)[1] == summary.method and r["spec"]["seed"] == summary.best_seed)
 
@@ -328,8 +394,9 @@ def plot_goal_rewards(data: dict[str, dict[str, list[float]]], path: str | Path)
 
 def write_report(root: str | Path, out: str | Path, title: str = "Benchmark") -> Path:
     """
-    Write ``out/README.md`` (one table per task), ``out/curves.png``, ``out/histograms.png``
-    and ``out/summary.json`` from the finished runs under ``root``.
+    Write ``out/README.md`` (one table per task), ``out/curves.png``, ``out/histograms.png``,
+    ``out/episode_lengths.png`` (where runs recorded their training episodes), ``out/goal_rewards.png``
+    (LunarLander) and ``out/summary.json`` from the finished runs under ``root``.
 
     :return: the Markdown file
     """
@@ -343,6 +410,19 @@ def write_report(root: str | Path, out: str | Path, title: str = "Benchmark") ->
     plot_histograms(results, out / "histograms.png")
     expected = _expected_runs(Path(root))
     parts = [f"# {title}", "", f"Made by `sb3-sail report {root}` from {len(results)} finished runs" + (f" of {expected}." if expected else ".")]
+    parts += _task_sections(results, summaries)
+    parts += _variant_section(summaries)
+    parts += ["", "![training curves](curves.png)", "", "![return histograms](histograms.png)", ""]
+    parts += _episodes_section(results, out / "episode_lengths.png")
+    parts += _goal_section(results, out / "goal_rewards.png")
+    path = out / "README.md"
+    path.write_text("\n".join(parts))
+    atomic_json(out / "summary.json", {task: {m: s.as_dict() for m, s in by.items()} for task, by in summaries.items()})
+    return path
+
+
+def _task_sections(results: Sequence[dict[str, Any]], summaries: dict[str, dict[str, MethodSummary]]) -> list[str]:
+    parts: list[str] = []
     for task, by_method in summaries.items():
         runs = [r for r in results if labels(r)[0] == task]
         steps = max(s.steps for s in by_method.values())
@@ -357,43 +437,70 @@ def write_report(root: str | Path, out: str | Path, title: str = "Benchmark") ->
             "",
             markdown_table(task, by_method, results),
         ]
-    by_variant = variant_table(summaries)
-    if by_variant is not None:
-        parts += [
-            "",
-            "## LunarLander variants (the paper's Table 2)",
-            "",
-            "Best seed, best checkpoint, next to the paper's best of 5 seeds; always evaluated on the default environment.",
-            "",
-            by_variant,
-            "",
-            "Mean over seeds of the best checkpoints:",
-            "",
-            variant_table(summaries, "seeds_best") or "",
-        ]
-    parts += ["", "![training curves](curves.png)", "", "![return histograms](histograms.png)", ""]
-    at_goal = goal_rewards(results)
-    if at_goal:
-        from sb3_sail.goal_states import LUNAR_LANDER_ACTIONS
+    return parts
 
-        plot_goal_rewards(at_goal, out / "goal_rewards.png")
-        parts += [
-            "## Learned reward at LunarLander's goal states",
-            "",
-            "Mean learned reward of each action over the expert's goal states (both legs down, expert action no-op), "
-            "from each method's reward model at its best seed's best policy (the paper's Fig. 3b).",
-            "",
-            "| task | method | " + " | ".join(LUNAR_LANDER_ACTIONS) + " |",
-            "|---|---|" + "---|" * len(LUNAR_LANDER_ACTIONS),
-        ]
-        for task, by_method in sorted(at_goal.items()):
-            for method in (m for m in METHOD_ORDER if m in by_method):
-                parts.append(f"| {task} | {METHOD_LABELS[method]} | " + " | ".join(f"{v:.3f}" for v in by_method[method]) + " |")
-        parts += ["", "![learned reward at goal states](goal_rewards.png)", ""]
-    path = out / "README.md"
-    path.write_text("\n".join(parts))
-    atomic_json(out / "summary.json", {task: {m: s.as_dict() for m, s in by.items()} for task, by in summaries.items()})
-    return path
+
+def _variant_section(summaries: dict[str, dict[str, MethodSummary]]) -> list[str]:
+    by_variant = variant_table(summaries)
+    if by_variant is None:
+        return []
+    return [
+        "",
+        "## LunarLander variants (the paper's Table 2)",
+        "",
+        "Best seed, best checkpoint, next to the paper's best of 5 seeds; always evaluated on the default environment.",
+        "",
+        by_variant,
+        "",
+        "Mean over seeds of the best checkpoints:",
+        "",
+        variant_table(summaries, "seeds_best") or "",
+    ]
+
+
+def _episodes_section(results: Sequence[dict[str, Any]], figure: Path) -> list[str]:
+    episodes = training_episodes(results)
+    if not episodes:
+        return []
+    plot_episode_lengths(results, figure)
+    parts = [
+        "## Training episodes",
+        "",
+        "Mean length and return of the training episodes over the last quarter of each run (SB3's `rollout/ep_len_mean`, "
+        "`rollout/ep_rew_mean`: the environment the agent trains on, its own reward), mean ± std over seeds. "
+        "Episodes much longer than the expert's are the mark of survival bias.",
+        "",
+        "| task | method | episode length | training return | expert's episode length (median) |",
+        "|---|---|---|---|---|",
+    ]
+    for task, by_method in episodes.items():
+        expert = expert_episode_length(next(r for r in results if labels(r)[0] == task))
+        for method in (m for m in METHOD_ORDER if m in by_method):
+            length, spread, ret = by_method[method]
+            parts.append(f"| {task} | {METHOD_LABELS[method]} | {length:.0f} ± {spread:.0f} | {ret:.1f} | {'-' if expert is None else f'{expert:.0f}'} |")
+    return parts + ["", f"![training episode lengths]({figure.name})", ""]
+
+
+def _goal_section(results: Sequence[dict[str, Any]], figure: Path) -> list[str]:
+    at_goal = goal_rewards(results)
+    if not at_goal:
+        return []
+    from sb3_sail.goal_states import LUNAR_LANDER_ACTIONS
+
+    plot_goal_rewards(at_goal, figure)
+    parts = [
+        "## Learned reward at LunarLander's goal states",
+        "",
+        "Mean learned reward of each action over the expert's goal states (both legs down, expert action no-op), "
+        "from each method's reward model at its best seed's best policy (the paper's Fig. 3b).",
+        "",
+        "| task | method | " + " | ".join(LUNAR_LANDER_ACTIONS) + " |",
+        "|---|---|" + "---|" * len(LUNAR_LANDER_ACTIONS),
+    ]
+    for task, by_method in sorted(at_goal.items()):
+        for method in (m for m in METHOD_ORDER if m in by_method):
+            parts.append(f"| {task} | {METHOD_LABELS[method]} | " + " | ".join(f"{v:.3f}" for v in by_method[method]) + " |")
+    return parts + ["", f"![learned reward at goal states]({figure.name})", ""]
 
 
 def _expected_runs(root: Path) -> int | None:

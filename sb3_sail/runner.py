@@ -4,7 +4,8 @@ evaluate on the environment's own reward, checkpoint, resume, write ``result.jso
 
 A run folder holds:
 
-- ``spec.json``: the spec; ``result.json``: written atomically when the run is finished;
+- ``spec.json``: the spec; ``result.json``: written atomically when the run is finished (the
+  evaluations, the evaluation curve, the training episodes' lengths and returns);
 - ``checkpoint/``: the latest policy, reward model (``reward.pt``), ``VecNormalize`` statistics,
   the evaluation curve so far (``state.json``), rewritten every ``checkpoint_every_s`` seconds
   and at the end (so it also holds the final policy);
@@ -44,7 +45,13 @@ from sb3_sail.checkpoint import (
 )
 from sb3_sail.compat import resolve_env_id
 from sb3_sail.demos import Demonstrations, load_demos
-from sb3_sail.evaluation import EvalCurveCallback, Policy, evaluate, random_policy
+from sb3_sail.evaluation import (
+    EvalCurveCallback,
+    Policy,
+    TrainingEpisodesCallback,
+    evaluate,
+    random_policy,
+)
 from sb3_sail.hyperparams import PAPER_BATCH, PAPER_NET_ARCH, PAPER_TRPO
 from sb3_sail.reward import SAILReward
 from sb3_sail.rollouts import _versions
@@ -241,6 +248,7 @@ def _train_rl(
     else:
         model = _make_algo(spec, env, str(folder / "tb"))
     state = state or {"curve": [], "best": None, "best_at": None, "train_wall_s": 0.0}
+    episodes = TrainingEpisodesCallback(state.get("episodes"))
     save_reward = lambda f: reward_model.save(f / REWARD)
     best_at = [state["best_at"]]
 
@@ -267,10 +275,11 @@ def _train_rl(
             "best": None if not np.isfinite(evaluations.best) else evaluations.best,
             "best_at": best_at[0],
             "train_wall_s": wall_before + time.monotonic() - started,
+            "episodes": episodes.history,
         }
 
     checkpoints = CheckpointCallback(checkpoint, checkpoint_every_s, checkpoint_every_steps, extra=save_reward, state=run_state)
-    callbacks: list[BaseCallback] = [sail.callback(train_freq=spec.n_g), evaluations, checkpoints]
+    callbacks: list[BaseCallback] = [sail.callback(train_freq=spec.n_g), evaluations, episodes, checkpoints]
     callbacks += [callback] if callback is not None else []
     remaining = spec.total_steps - model.num_timesteps
     if remaining > 0:
@@ -283,6 +292,7 @@ def _train_rl(
         "steps": int(model.num_timesteps),
         "curve": final["curve"],
         "curve_unit": "steps",
+        "train_episodes": final["episodes"],
         "best_at": best_at[0],
         "train_wall_s": final["train_wall_s"],
         "previous_wall_s": wall_before,

@@ -7,6 +7,7 @@ from sb3_sail.report import (
     load_results,
     markdown_table,
     summarize,
+    training_episodes,
     variant_table,
     write_report,
 )
@@ -117,3 +118,21 @@ def test_variant_table_in_the_papers_layout():
     assert rows["BC"][2].startswith("150.0 ± 10.0 † · paper 100.4")  # BC's default policy, marked
     assert rows["GAIL + AS"][1].startswith("100.0 ± 10.0 · paper 110.2 ± 119.2")
     assert "paper" not in variant_table(summaries, "seeds_best")
+
+
+def test_training_episodes_over_the_last_quarter(results, cartpole_demos, tmp_path):
+    demos = tmp_path / "demos.npz"
+    cartpole_demos.save(demos)  # 500-step episodes
+    for result, lengths in zip(results, ([100, 200, 300, 400], [100, 200, 500, 600], None)):
+        result["spec"]["demos"] = str(demos)
+        if lengths is not None:
+            result["train_episodes"] = [[1000 * (i + 1), length, 2.0 * length] for i, length in enumerate(lengths)]
+    # the last quarter of 4000 steps: rows at 3000 and 4000 steps; seeds 350 and 550
+    assert training_episodes(results) == {"Hopper-v4": {"gail": (pytest.approx(450.0), pytest.approx(100.0), pytest.approx(900.0))}}
+    for r in results:
+        folder = tmp_path / "bench" / r["spec"]["task"] / r["spec"]["method"] / f"seed_{r['spec']['seed']}"
+        folder.mkdir(parents=True)
+        (folder / "result.json").write_text(json.dumps(r))
+    text = write_report(tmp_path / "bench", tmp_path / "out").read_text()
+    assert "| Hopper-v4 | GAIL | 450 ± 100 | 900.0 | 500 |" in text and "SAIL-b | " not in text.split("## Training episodes")[1]
+    assert (tmp_path / "out" / "episode_lengths.png").stat().st_size > 10_000

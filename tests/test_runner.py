@@ -8,6 +8,15 @@ from sb3_sail.runner import env_maker, load_run_policy, read_result, train
 from sb3_sail.spec import ALL_METHODS, RunSpec
 
 
+def tensorboard_scalars(folder) -> dict[str, list[tuple[int, float]]]:
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    (events_file,) = folder.glob("*/events.out.tfevents.*")
+    events = EventAccumulator(str(events_file))
+    events.Reload()
+    return {tag: [(e.step, e.value) for e in events.Scalars(tag)] for tag in events.Tags()["scalars"]}
+
+
 def tiny_spec(demos_file, method: str, **overrides) -> RunSpec:
     settings = dict(
         demos=str(demos_file),
@@ -49,19 +58,28 @@ def test_train_then_evaluate_each_method(method, demos_file, tmp_path):
     if method != "bc":
         assert result["steps"] == 2048 and [p[0] for p in result["curve"]] == [1024, 2048]
         assert (folder / "tb").is_dir() and (folder / "best" / "reward.pt").exists()
+        # the training episodes' record is what SB3 logs as rollout/ep_len_mean, ep_rew_mean
+        logged = tensorboard_scalars(folder / "tb")
+        assert [row[0] for row in result["train_episodes"]] == [step for step, _ in logged["rollout/ep_len_mean"]] == [1024, 2048]
+        assert [row[1] for row in result["train_episodes"]] == pytest.approx([v for _, v in logged["rollout/ep_len_mean"]])
+        assert [row[2] for row in result["train_episodes"]] == pytest.approx([v for _, v in logged["rollout/ep_rew_mean"]])
+        assert all(row[1] == row[2] for row in result["train_episodes"])  # CartPole's own reward: 1 per step
     assert result["expert"]["mean"] == 500.0
 
 
 def test_interrupted_run_resumes_from_its_checkpoint(demos_file, tmp_path, capsys):
     spec = tiny_spec(demos_file, "sail-b", total_steps=3072)
-    assert train(spec, tmp_path, checkpoint_every_steps=1024, callback=StopAt(1024)) is None
+    assert train(spec, tmp_path, checkpoint_every_steps=1024, callback=StopAt(2048)) is None
     state = json.loads((tmp_path / "checkpoint" / "state.json").read_text())
-    assert state["num_timesteps"] == 1024 and read_result(tmp_path) is None
+    assert state["num_timesteps"] == 2048 and read_result(tmp_path) is None
     result = train(spec, tmp_path)
-    assert "resuming CartPole-v1/sail-b/seed_0 from 1024 steps" in capsys.readouterr().out
+    assert "resuming CartPole-v1/sail-b/seed_0 from 2048 steps" in capsys.readouterr().out
     assert result["steps"] == 3072
     assert result["train_wall_s"] <= result["wall_s"] and "previous_wall_s" not in result
     assert [p[0] for p in result["curve"]] == [1024, 2048, 3072]  # the curve before the stop is kept
+    # so are the training episodes; the rollout cut by the stop was never trained on, and
+    # has no row, as SB3 logs none for it
+    assert [row[0] for row in result["train_episodes"]] == [1024, 3072]
 
 
 def test_folder_of_another_run_is_refused(demos_file, tmp_path):
@@ -88,6 +106,13 @@ def test_lunar_lander_variants_train_there_and_evaluate_on_the_default(variant, 
     from sb3_sail.compat import lunar_lander_id
 
     assert result["env_id"] == lunar_lander_id()  # evaluated on gymnasium's LunarLander
+    lengths = [row[1] for row in result["train_episodes"]]
+    if variant == "default":
+        # with absorbing states an episode runs on to step 1000, but its length is the true one (a crash)
+        assert lengths and max(lengths) < 512
+    else:
+        # 512 steps per environment: nothing ends there, neither a crash nor the time limit of 1000
+        assert lengths == []
     returns = evaluate(env_maker(spec), load_run_policy(tmp_path / "run", "best"), 2, seed=100_000)
     assert returns.tolist() == pytest.approx(result["best"]["returns"])
 
