@@ -29,16 +29,21 @@ from sb3_sail import load_demos
 from sb3_sail.checkpoint import atomic_json
 
 
-def logged_episodes(run: Path) -> list[list[float]]:
-    """:return: ``[steps, ep_len_mean, ep_rew_mean]`` rows of the run's TensorBoard log (the last value per step, across resumes)"""
-    series: dict[str, dict[int, float]] = {"rollout/ep_len_mean": {}, "rollout/ep_rew_mean": {}}
+def logged_scalars(run: Path, tags: list[str]) -> dict[str, dict[int, float]]:
+    """:return: ``{tag: {step: value}}`` from the run's TensorBoard logs (the last value per step, across resumes)"""
+    series: dict[str, dict[int, float]] = {tag: {} for tag in tags}
     for file in sorted((run / "tb").glob("*/events.out.tfevents.*"), key=os.path.getmtime):
         events = EventAccumulator(str(file))
         events.Reload()
         for tag, values in series.items():
             if tag in events.Tags()["scalars"]:
                 values.update({e.step: e.value for e in events.Scalars(tag)})
-    lengths, returns = series.values()
+    return series
+
+
+def logged_episodes(run: Path) -> list[list[float]]:
+    """:return: ``[steps, ep_len_mean, ep_rew_mean]`` rows of the run's TensorBoard log"""
+    lengths, returns = logged_scalars(run, ["rollout/ep_len_mean", "rollout/ep_rew_mean"]).values()
     return [[step, lengths[step], returns[step]] for step in sorted(lengths) if step in returns]
 
 

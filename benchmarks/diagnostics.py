@@ -1,0 +1,63 @@
+"""
+What the learned reward did during training, per run of a benchmark: the means over the last
+quarter of the run of the TensorBoard scalars that explain an adversarial run's outcome.
+
+    python benchmarks/diagnostics.py runs/bench-hopper
+
+- ``D acc agent`` / ``D acc expert``: the discriminator's accuracy on the latest agent pairs and
+  on expert pairs at its updates (near 1: it separates them easily, the reward is near 0 almost
+  everywhere on the agent's pairs; near 0.5: it cannot);
+- ``reward``, ``r_red``: the learned reward and the support estimate on the agent's pairs;
+- ``policy std``: TRPO's action standard deviation (how much the agent still explores);
+- ``ep len``: the training episodes' length; then the best and final evaluation returns.
+
+Reads the TensorBoard logs (``tb/``), so run it where the benchmark ran.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+from episode_lengths import logged_scalars
+
+COLUMNS = {
+    "D acc agent": "sail/disc_acc_agent",
+    "D acc expert": "sail/disc_acc_expert",
+    "reward": "sail/reward_mean",
+    "r_red": "sail/r_red_mean",
+    "policy std": "train/std",
+    "ep len": "rollout/ep_len_mean",
+}
+
+
+def last_quarter(values: dict[int, float]) -> float | None:
+    """:return: the mean of the values logged over the last quarter of the steps, None if none"""
+    if not values:
+        return None
+    steps, data = np.array(sorted(values.items())).T
+    return float(data[steps >= 0.75 * steps.max()].mean())
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("root", type=Path)
+    args = parser.parse_args()
+    header = ["run", *COLUMNS, "best", "final"]
+    print("| " + " | ".join(header) + " |")
+    print("|---" * len(header) + "|")
+    for result_file in sorted(args.root.glob("**/result.json")):
+        run = result_file.parent
+        result = json.loads(result_file.read_text())
+        if result["spec"]["method"] == "bc":
+            continue
+        series = logged_scalars(run, list(COLUMNS.values()))
+        cells = [last_quarter(series[tag]) for tag in COLUMNS.values()]
+        text = ["-" if c is None else (f"{c:.0f}" if name == "ep len" else f"{c:.3f}") for name, c in zip(COLUMNS, cells)]
+        print(f"| {run.relative_to(args.root)} | " + " | ".join(text) + f" | {result['best']['mean']:.1f} | {result['final']['mean']:.1f} |")
+
+
+if __name__ == "__main__":
+    main()
