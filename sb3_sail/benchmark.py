@@ -23,7 +23,7 @@ from typing import Any
 from tqdm.auto import tqdm
 
 from sb3_sail.checkpoint import atomic_json, read_state
-from sb3_sail.runner import read_result
+from sb3_sail.runner import changed_settings, read_result
 from sb3_sail.spec import ALL_METHODS, RunSpec
 
 __all__ = ["RunOutcome", "grid", "grid_from_config", "grid_status", "run_benchmark"]
@@ -154,6 +154,10 @@ def run_benchmark(
     names = [spec.name for spec in specs]
     if len(set(names)) != len(names):
         raise ValueError("Two specs of the grid share a task, method and seed.")
+    # a finished run with other settings must not pass for this grid's
+    clashes = [f"{spec.name} ({', '.join(changed)})" for spec in specs if (changed := changed_settings(root / spec.name, spec))]
+    if clashes:
+        raise ValueError(f"{root} holds runs with other settings: {'; '.join(clashes)}. Use another folder, or delete those runs.")
     grid_file = root / "grid.json"
     # grid.json lists every run ever asked of this folder (for `status` and the report)
     known = {RunSpec.from_dict(s).name: s for s in _read_grid(grid_file)}

@@ -35,7 +35,9 @@ def _contains(venv: VecEnv, wrapper: SAILWrapper | VecSAILWrapper) -> bool:
 class SAILCallback(BaseCallback):
     """
     Every ``train_freq`` rollouts (the paper's ``n_G``), train the discriminator on the agent
-    pairs the wrapper rewarded since the last update, against as many expert pairs.
+    pairs the wrapper rewarded in the latest ``rollouts`` rollouts, against as many expert
+    pairs. The defaults are the paper's (its Algorithm 1, and OpenAI baselines' GAIL it ran):
+    one gradient step on the latest rollout every ``n_G`` policy iterations.
 
     SB3 computes returns and advantages before ``on_rollout_end``, so the updated
     discriminator rewards the *next* rollout; OpenAI baselines' GAIL, which the paper used, has
@@ -51,6 +53,9 @@ class SAILCallback(BaseCallback):
     :param train_freq: rollouts between discriminator updates (paper: 3; 5 for Humanoid)
     :param batch_size: agent pairs per gradient step; ``None``: one step per rollout's worth
     :param epochs: passes over the agent pairs per update
+    :param rollouts: the latest rollouts an update trains on; ``None``: every rollout since
+        the previous update (``train_freq`` of them, so ``train_freq`` gradient steps with the
+        default ``batch_size``: a discriminator that many times stronger than the paper's)
     :param verbose: 1 prints each update's statistics
     """
 
@@ -60,11 +65,16 @@ class SAILCallback(BaseCallback):
         train_freq: int = 3,
         batch_size: int | None = None,
         epochs: int = 1,
+        rollouts: int | None = 1,
         verbose: int = 0,
     ) -> None:
         super().__init__(verbose)
-        if train_freq < 1 or epochs < 1 or (batch_size is not None and batch_size < 1):
-            raise ValueError(f"Need train_freq >= 1, epochs >= 1, batch_size >= 1 or None; got {train_freq}, {epochs}, {batch_size}.")
+        if train_freq < 1 or epochs < 1 or (batch_size is not None and batch_size < 1) or (rollouts is not None and rollouts < 1):
+            raise ValueError(
+                f"Need train_freq >= 1, epochs >= 1, batch_size >= 1 or None, rollouts >= 1 or None; "
+                f"got {train_freq}, {epochs}, {batch_size}, {rollouts}."
+            )
+        self.rollouts = rollouts
         self.wrapper = wrapper
         self.reward_model = wrapper.reward_model
         self.train_freq, self.batch_size, self.epochs = train_freq, batch_size, epochs
@@ -111,8 +121,12 @@ class SAILCallback(BaseCallback):
             self.wrapper.pairs.clear()
             return
         if self.n_rollouts % self.train_freq != 0:
+            if self.rollouts is not None:
+                self.wrapper.pairs.keep_last(self.rollouts)  # older pairs will not be used
             return
-        obs, acts = self.wrapper.pairs.take()
+        pairs = self.wrapper.pairs
+        obs, acts = pairs.take() if self.rollouts is None else pairs.since_mark(self.rollouts)
+        pairs.clear()
         batch_size = self.batch_size or self._rollout_size
         stats = self.reward_model.train_discriminator(obs, acts, batch_size=batch_size, epochs=self.epochs)
         for key, value in stats.items():

@@ -20,7 +20,7 @@ class PairBuffer:
         self.enabled = False
         self._obs: list[np.ndarray] = []
         self._acts: list[np.ndarray] = []
-        self._mark = 0
+        self._marks: list[int] = []  # where each marked segment (a rollout) starts in _obs
 
     def add(self, obs: np.ndarray, acts: np.ndarray) -> None:
         """:param obs: shape ``(n, *obs_shape)``; :param acts: shape ``(n, *act_shape)``"""
@@ -33,12 +33,22 @@ class PairBuffer:
         return sum(len(o) for o in self._obs)
 
     def mark(self) -> None:
-        """Remember the current end, so :meth:`since_mark` returns what comes after it."""
-        self._mark = len(self._obs)
+        """Start a segment (a rollout) at the current end, for :meth:`since_mark` and :meth:`keep_last`."""
+        self._marks.append(len(self._obs))
 
-    def since_mark(self) -> tuple[np.ndarray, np.ndarray]:
-        """:return: the pairs added since the last :meth:`mark` (or :meth:`take`)"""
-        return self._stack(self._obs[self._mark :], self._acts[self._mark :])
+    def _start(self, segments: int) -> int:
+        return self._marks[-segments] if len(self._marks) >= segments else 0
+
+    def since_mark(self, segments: int = 1) -> tuple[np.ndarray, np.ndarray]:
+        """:return: the pairs of the last ``segments`` segments (all pairs if there are fewer marks)"""
+        start = self._start(segments)
+        return self._stack(self._obs[start:], self._acts[start:])
+
+    def keep_last(self, segments: int) -> None:
+        """Drop every pair before the last ``segments`` segments."""
+        start = self._start(segments)
+        self._obs, self._acts = self._obs[start:], self._acts[start:]
+        self._marks = [m - start for m in self._marks if m >= start]
 
     def take(self) -> tuple[np.ndarray, np.ndarray]:
         """:return: all pairs, which are then removed"""
@@ -47,7 +57,7 @@ class PairBuffer:
         return out
 
     def clear(self) -> None:
-        self._obs, self._acts, self._mark = [], [], 0
+        self._obs, self._acts, self._marks = [], [], []
 
     @staticmethod
     def _stack(obs: list[np.ndarray], acts: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:

@@ -139,17 +139,23 @@ def _make_algo(spec: RunSpec, env: Any, tensorboard_log: str) -> BaseAlgorithm:
     )
 
 
+def changed_settings(folder: str | Path, spec: RunSpec) -> list[str]:
+    """:return: the settings in which the run already in ``folder`` differs from ``spec`` (none if there is no run)"""
+    spec_file = Path(folder) / SPEC
+    if not spec_file.exists():
+        return []
+    # Through RunSpec, so settings added in later versions take their defaults.
+    saved, wanted = RunSpec.from_dict(json.loads(spec_file.read_text())).to_dict(), spec.to_dict()
+    return sorted(k for k in set(saved) | set(wanted) if saved.get(k) != wanted.get(k))
+
+
 def _check_folder(folder: Path, spec: RunSpec) -> None:
-    spec_file = folder / SPEC
-    if spec_file.exists():
-        # Through RunSpec, so settings added in later versions take their defaults.
-        saved = RunSpec.from_dict(json.loads(spec_file.read_text())).to_dict()
-        if saved != spec.to_dict():
-            changed = sorted(k for k in set(saved) | set(spec.to_dict()) if saved.get(k) != spec.to_dict().get(k))
-            raise ValueError(f"{folder} holds a run with other settings ({', '.join(changed)}); use another folder or delete it.")
-    else:
+    changed = changed_settings(folder, spec)
+    if changed:
+        raise ValueError(f"{folder} holds a run with other settings ({', '.join(changed)}); use another folder or delete it.")
+    if not (folder / SPEC).exists():
         folder.mkdir(parents=True, exist_ok=True)
-        atomic_json(spec_file, spec.to_dict())
+        atomic_json(folder / SPEC, spec.to_dict())
 
 
 def read_result(folder: str | Path) -> dict[str, Any] | None:
@@ -279,7 +285,7 @@ def _train_rl(
         }
 
     checkpoints = CheckpointCallback(checkpoint, checkpoint_every_s, checkpoint_every_steps, extra=save_reward, state=run_state)
-    callbacks: list[BaseCallback] = [sail.callback(train_freq=spec.n_g), evaluations, episodes, checkpoints]
+    callbacks: list[BaseCallback] = [sail.callback(train_freq=spec.n_g, rollouts=spec.disc_rollouts), evaluations, episodes, checkpoints]
     callbacks += [callback] if callback is not None else []
     remaining = spec.total_steps - model.num_timesteps
     if remaining > 0:

@@ -22,7 +22,7 @@ __all__ = ["ALL_METHODS", "RunSpec", "load_yaml", "parse_overrides"]
 ALL_METHODS = ("bc",) + METHODS
 VARIANTS = ("default", "no-terminal", "goal-terminal")  # sb3_sail.lunar_lander's, without importing Box2D
 ALGOS = ("trpo", "ppo")
-_INT_FIELDS = ("seed", "n_trajectories", "subsample", "total_steps", "n_g", "n_envs", "eval_every", "eval_episodes", "final_episodes", "bc_batches")
+_INT_FIELDS = ("seed", "n_trajectories", "subsample", "total_steps", "n_g", "disc_rollouts", "n_envs", "eval_every", "eval_episodes", "final_episodes", "bc_batches")
 
 
 @dataclass(frozen=True)
@@ -41,6 +41,10 @@ class RunSpec:
     :param gamma: discount factor
     :param disc_lr: the discriminator's learning rate (the paper's ``l_D``)
     :param n_g: policy iterations per discriminator update (the paper's ``n_G``)
+    :param disc_rollouts: the latest rollouts each discriminator update trains on, one gradient
+        step per rollout: 1 as the paper (OpenAI baselines' GAIL); ``n_g``: all of them, a
+        discriminator ``n_g`` times stronger (this package's earlier behaviour, with which
+        the first LunarLander and Hopper benchmarks were made)
     :param normalize: normalise the policy's observations (``VecNormalize``, reward untouched)
     :param algo: ``"trpo"`` (sb3-contrib, the paper's settings) or ``"ppo"`` (SB3 defaults)
     :param n_envs: environments stepped together (``DummyVecEnv``); TRPO's batch stays 1024
@@ -66,6 +70,7 @@ class RunSpec:
     gamma: float = 0.99
     disc_lr: float = 3e-4
     n_g: int = 3
+    disc_rollouts: int = 1
     normalize: bool = True
     algo: str = "trpo"
     n_envs: int = 8
@@ -92,9 +97,11 @@ class RunSpec:
             raise ValueError(f"Unknown method {self.method!r}; expected one of {', '.join(ALL_METHODS)}.")
         if self.algo not in ALGOS:
             raise ValueError(f"Unknown algo {self.algo!r}; expected one of {', '.join(ALGOS)}.")
-        for name in ("n_trajectories", "subsample", "total_steps", "n_g", "n_envs", "eval_episodes", "final_episodes", "bc_batches"):
+        for name in ("n_trajectories", "subsample", "total_steps", "n_g", "disc_rollouts", "n_envs", "eval_episodes", "final_episodes", "bc_batches"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}.")
+        if self.disc_rollouts > self.n_g:
+            raise ValueError(f"disc_rollouts ({self.disc_rollouts}) cannot exceed n_g ({self.n_g}): an update sees the rollouts since the last one.")
         if self.eval_every < 0:
             raise ValueError(f"eval_every must be >= 0 (0: every total_steps / 20 steps), got {self.eval_every}.")
         if not self.demos:

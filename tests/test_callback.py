@@ -25,16 +25,35 @@ def test_trains_discriminator_every_n_rollouts_and_logs(algo, cartpole_demos, tm
     model.set_logger(configure(str(tmp_path), ["csv"]))
     calls = []
     original = venv.reward_model.train_discriminator
-    venv.reward_model.train_discriminator = lambda obs, acts, **kw: calls.append(len(obs)) or original(obs, acts, **kw)
-    callback = venv.callback(train_freq=3)
-    model.learn(32 * 2 * 7, callback=callback)
-    assert calls == [3 * 64, 3 * 64]  # rollouts 3 and 6, each on the 3 rollouts since the last update
+
+    def spy(obs, acts, **kw):
+        # the latest rollout as SB3 stored it: the observations its actions were taken in
+        latest = model.rollout_buffer.observations.reshape(64, -1)
+        calls.append((len(obs), kw["batch_size"], np.array_equal(obs[-64:], latest)))
+        return original(obs, acts, **kw)
+
+    venv.reward_model.train_discriminator = spy
+    model.learn(32 * 2 * 8, callback=venv.callback(train_freq=3))
+    # the paper's update: rollouts 3 and 6, one gradient step on the latest rollout each
+    assert calls == [(64, 64, True), (64, 64, True)]
+    assert len(venv.pairs) == 64  # rollout 7's pairs were dropped when rollout 8 ended
     assert venv.reward_model.n_disc_updates == 2
     with open(tmp_path / "progress.csv") as f:
         rows = list(csv.DictReader(f))
     for key in ("sail/disc_loss", "sail/disc_acc_agent", "sail/disc_acc_expert", "sail/r_red_mean", "sail/reward_mean"):
         assert key in rows[0], key
     assert any(row["sail/disc_loss"] for row in rows)
+
+
+def test_all_rollouts_since_the_last_update_on_request(cartpole_demos):
+    venv = VecSAILWrapper(make_vec_env("CartPole-v1", n_envs=2, seed=0), cartpole_demos.take(2), red_kwargs=FAST_RED, seed=0)
+    model = PPO("MlpPolicy", venv, n_steps=32, policy_kwargs=TINY, seed=0)
+    calls = []
+    original = venv.reward_model.train_discriminator
+    venv.reward_model.train_discriminator = lambda obs, acts, **kw: calls.append((len(obs), kw["batch_size"])) or original(obs, acts, **kw)
+    model.learn(32 * 2 * 8, callback=venv.callback(train_freq=3, rollouts=None))
+    assert calls == [(3 * 64, 64), (3 * 64, 64)]  # 3 gradient steps per update
+    assert len(venv.pairs) == 2 * 64  # rollouts 7 and 8, kept for the next update
 
 
 def test_episode_returns_reported_by_sb3_are_the_env_ones(cartpole_demos):
@@ -70,6 +89,8 @@ def test_bad_arguments(cartpole_demos):
     env = SAILWrapper(gym.make("CartPole-v1"), cartpole_demos.take(1), method="gail")
     with pytest.raises(ValueError, match="train_freq >= 1"):
         SAILCallback(env, train_freq=0)
+    with pytest.raises(ValueError, match="rollouts >= 1 or None"):
+        SAILCallback(env, rollouts=0)
 
 
 def test_sail_b_with_trpo_learns_to_imitate_a_scripted_expert(cartpole_demos):

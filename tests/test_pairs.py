@@ -22,3 +22,19 @@ def test_nothing_is_kept_until_enabled():
     buf = PairBuffer()
     buf.add(np.zeros((2, 3)), np.zeros(2))
     assert len(buf) == 0
+
+
+def test_segments_since_marks_and_dropping_old_ones():
+    buf = PairBuffer()
+    buf.enabled = True
+    for rollout in range(3):
+        buf.mark()
+        buf.add(np.full((2, 1), rollout), np.zeros(2))
+    assert buf.since_mark()[0].ravel().tolist() == [2, 2]
+    assert buf.since_mark(2)[0].ravel().tolist() == [1, 1, 2, 2]
+    assert len(buf.since_mark(5)[0]) == 6  # fewer marks than asked: everything
+    buf.keep_last(1)
+    assert len(buf) == 2 and buf.since_mark(3)[0].ravel().tolist() == [2, 2]
+    buf.mark()
+    buf.add(np.full((1, 1), 3), np.zeros(1))
+    assert buf.since_mark(2)[0].ravel().tolist() == [2, 2, 3]

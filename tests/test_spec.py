@@ -6,6 +6,7 @@ from sb3_sail.spec import RunSpec, load_yaml, parse_overrides
 def test_for_task_takes_the_papers_defaults_then_overrides():
     spec = RunSpec.for_task("Ant-v4", "sail-b", seed=3, total_steps=1000)
     assert (spec.disc_lr, spec.n_g, spec.n_trajectories, spec.subsample, spec.total_steps) == (1e-4, 3, 4, 20, 1000)
+    assert spec.disc_rollouts == 1  # the paper's one discriminator step on the latest rollout
     assert spec.demos == "examples/demos/Ant-v4.npz" and spec.name == "Ant-v4/sail-b/seed_3"
     assert spec.eval_interval == 50 and RunSpec.for_task("Ant-v4", "gail", eval_every=7).eval_interval == 7
 
@@ -24,6 +25,8 @@ def test_round_trip_through_json_types():
         (dict(method="gail", total_steps=0), "total_steps must be >= 1, got 0"),
         (dict(method="gail", demos=""), "No demonstrations file"),
         (dict(method="gail", gammma=0.9), "Unknown setting\\(s\\) gammma"),
+        (dict(method="gail", disc_rollouts=4), "disc_rollouts \\(4\\) cannot exceed n_g \\(3\\)"),
+        (dict(method="gail", disc_rollouts=0), "disc_rollouts must be >= 1"),
     ],
 )
 def test_bad_settings_are_named(kwargs, message):
