@@ -11,6 +11,11 @@ quarter of the run of the TensorBoard scalars that explain an adversarial run's 
 - ``policy std``: TRPO's action standard deviation (how much the agent still explores);
 - ``ep len``: the training episodes' length; then the best and final evaluation returns.
 
+``--timeline RUN ...`` prints, for run folders, the same scalars averaged over windows of
+``--every`` steps up to ``--until``, to see when a run went wrong:
+
+    python benchmarks/diagnostics.py --timeline runs/bench-hopper/Hopper-v4/sail-b/seed_0 --until 200000
+
 Reads the TensorBoard logs (``tb/``), so run it where the benchmark ran.
 """
 
@@ -41,10 +46,32 @@ def last_quarter(values: dict[int, float]) -> float | None:
     return float(data[steps >= 0.75 * steps.max()].mean())
 
 
+def timeline(run: Path, until: int, every: int) -> None:
+    """Print the scalars of one run averaged over windows of ``every`` steps."""
+    series = logged_scalars(run, list(COLUMNS.values()))
+    print(f"{run}:")
+    print("| steps | " + " | ".join(COLUMNS) + " |")
+    print("|---" * (len(COLUMNS) + 1) + "|")
+    for start in range(0, until, every):
+        cells = []
+        for tag in COLUMNS.values():
+            values = [v for step, v in series[tag].items() if start <= step < start + every]
+            cells.append(f"{np.mean(values):.3f}" if values else "-")
+        print(f"| {start // 1000}k-{(start + every) // 1000}k | " + " | ".join(cells) + " |")
+    print()
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("root", type=Path)
+    parser.add_argument("root", type=Path, nargs="?", help="a benchmark folder: one row per finished run")
+    parser.add_argument("--timeline", type=Path, nargs="+", help="run folders: their scalars over time")
+    parser.add_argument("--until", type=int, default=200_000)
+    parser.add_argument("--every", type=int, default=20_000)
     args = parser.parse_args()
+    for run in args.timeline or []:
+        timeline(run, args.until, args.every)
+    if args.root is None:
+        return
     header = ["run", *COLUMNS, "best", "final"]
     print("| " + " | ".join(header) + " |")
     print("|---" * len(header) + "|")
