@@ -26,7 +26,7 @@ import json
 from pathlib import Path
 
 import numpy as np
-from episode_lengths import logged_scalars
+from episode_lengths import last_quarter, logged_scalars
 
 COLUMNS = {
     "D acc agent": "sail/disc_acc_agent",
@@ -36,14 +36,6 @@ COLUMNS = {
     "policy std": "train/std",
     "ep len": "rollout/ep_len_mean",
 }
-
-
-def last_quarter(values: dict[int, float]) -> float | None:
-    """:return: the mean of the values logged over the last quarter of the steps, None if none"""
-    if not values:
-        return None
-    steps, data = np.array(sorted(values.items())).T
-    return float(data[steps >= 0.75 * steps.max()].mean())
 
 
 def timeline(run: Path, until: int, every: int) -> None:

@@ -47,10 +47,12 @@ def logged_episodes(run: Path) -> list[list[float]]:
     return [[step, lengths[step], returns[step]] for step in sorted(lengths) if step in returns]
 
 
-def last_quarter_mean(rows: list[list[float]]) -> float:
-    """:return: the mean episode length over the last quarter of the rows' steps"""
-    steps, lengths = np.array(rows)[:, :2].T
-    return float(lengths[steps >= 0.75 * steps.max()].mean())
+def last_quarter(values: dict[int, float]) -> float | None:
+    """:return: the mean of ``{step: value}`` over the last quarter of the steps, None if there are none"""
+    if not values:
+        return None
+    steps, data = np.array(sorted(values.items())).T
+    return float(data[steps >= 0.75 * steps.max()].mean())
 
 
 def main() -> None:
@@ -70,7 +72,7 @@ def main() -> None:
         rows = result.get("train_episodes") or logged_episodes((args.tb_from or args.root) / name)
         if not rows:
             continue
-        print(f"{name}: mean training episode length over the last quarter {last_quarter_mean(rows):.0f}")
+        print(f"{name}: mean training episode length over the last quarter {last_quarter({int(r[0]): r[1] for r in rows}):.0f}")
         if args.write and "train_episodes" not in result:
             atomic_json(result_file, {**result, "train_episodes": rows})
 

@@ -197,10 +197,10 @@ def variant_table(summaries: dict[str, dict[str, MethodSummary]], field: str = "
     return "\n".join(lines)
 
 
-def _curve_matrix(runs: Sequence[dict[str, Any]]) -> tuple[np.ndarray, np.ndarray]:
-    """Each seed's curve on the first seed's evaluation steps (they coincide when the specs do)."""
-    steps = np.array([point[0] for point in runs[0]["curve"]], dtype=float)
-    values = [np.interp(steps, [p[0] for p in r["curve"]], [p[1] for p in r["curve"]]) for r in runs]
+def _curve_matrix(curves: Sequence[Sequence[Sequence[float]]]) -> tuple[np.ndarray, np.ndarray]:
+    """Each seed's ``(step, value, ...)`` points on the first seed's steps (they coincide when the specs do)."""
+    steps = np.array([point[0] for point in curves[0]], dtype=float)
+    values = [np.interp(steps, [p[0] for p in c], [p[1] for p in c]) for c in curves]
     return steps, np.array(values)
 
 
@@ -245,7 +245,7 @@ def plot_curves(results: Sequence[dict[str, Any]], path: str | Path) -> Path:
             if method == "bc":
                 ax.axhline(np.mean([r["final"]["mean"] for r in group]), color=color, ls="--", lw=1, label="BC (final)")
                 continue
-            steps, values = _curve_matrix(group)
+            steps, values = _curve_matrix([r["curve"] for r in group])
             mean, std = values.mean(axis=0), values.std(axis=0)
             ax.plot(steps, mean, color=color, ls=style, label=f"{METHOD_LABELS[method]} ({len(group)} seeds)")
             ax.fill_between(steps, mean - std, mean + std, color=color, alpha=0.2)
@@ -331,8 +331,7 @@ def plot_episode_lengths(results: Sequence[dict[str, Any]], path: str | Path) ->
             group = [_episode_rows(r) for r in runs if labels(r)[1] == method]
             if not group:
                 continue
-            steps = group[0][:, 0]
-            values = np.array([np.interp(steps, rows[:, 0], rows[:, 1]) for rows in group])
+            steps, values = _curve_matrix(group)
             mean, std = values.mean(axis=0), values.std(axis=0)
             ax.plot(steps, mean, color=f"C{i % 10}", ls="--" if method.endswith("+as") else "-", label=f"{METHOD_LABELS[method]} ({len(group)} seeds)")
             ax.fill_between(steps, mean - std, mean + std, color=f"C{i % 10}", alpha=0.2)
