@@ -47,7 +47,11 @@ def _command_line_settings(args: argparse.Namespace) -> dict[str, Any]:
 def _add_settings(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", type=Path, help="YAML file of settings (RunSpec fields)")
     parser.add_argument("--steps", type=int, help="environment steps per run (default: the paper's for the task)")
-    parser.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE", help="any RunSpec field, e.g. n_envs=4 disc_lr=1e-4")
+    # extend: a repeated --set adds its settings instead of replacing the earlier ones
+    parser.add_argument(
+        "--set", nargs="*", action="extend", default=[], metavar="KEY=VALUE",
+        help="any RunSpec field, e.g. n_envs=4 disc_lr=1e-4 (may be repeated)",
+    )
     parser.add_argument("--checkpoint-every", type=float, default=600.0, help="seconds between checkpoints (default: %(default)s)")
 
 

@@ -50,3 +50,11 @@ def test_module_entry_point():
     out = subprocess.run([sys.executable, "-m", "sb3_sail", "--help"], capture_output=True, text=True, check=True).stdout
     for command in ("train", "evaluate", "benchmark", "report"):
         assert command in out
+
+
+def test_repeated_set_options_all_apply():
+    from sb3_sail.cli import _command_line_settings, build_parser
+
+    args = build_parser().parse_args(["train", "--task", "CartPole-v1", "--set", "total_steps=2048", "--set", "n_envs=2", "gamma=0.9"])
+    settings = _command_line_settings(args)
+    assert settings["total_steps"] == 2048 and settings["n_envs"] == 2 and settings["gamma"] == 0.9
