@@ -13,6 +13,7 @@ episodes are recorded with another seed.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 from pathlib import Path
 
@@ -34,6 +35,7 @@ def main() -> None:
     parser.add_argument(
         "--store-every", type=int, default=1, help="store every N-th pair only (for files too large in full, e.g. Humanoid's 80 trajectories)"
     )
+    parser.add_argument("--note", default=None, help="a caveat to store in the metadata (e.g. an expert that falls)")
     args = parser.parse_args()
 
     env_id = resolve_env_id(args.env)
@@ -62,9 +64,13 @@ def main() -> None:
             "expert_eval_episodes": args.eval_episodes,
             "expert_return_mean": float(np.mean(evaluation.returns)),
             "expert_return_std": float(np.std(evaluation.returns)),
+            "expert_episode_length_mean": float(np.mean(evaluation.lengths)),
             **extra,
+            **({"note": args.note} if args.note else {}),
         },
     )
+    # Kept before subsampling, which shortens the stored trajectories.
+    demos = dataclasses.replace(demos, metadata={**demos.metadata, "episode_lengths": demos.lengths.tolist()})
     if args.store_every > 1:
         # The paper's protocol keeps every 20th pair: store just that, and say so in the metadata.
         demos = demos.subsample(args.store_every, seed=args.seed)
@@ -72,8 +78,10 @@ def main() -> None:
     demos.save(args.out)
     print(
         f"{env_id}: {demos.n_trajectories} episodes, {len(demos)} pairs -> {args.out}\n"
-        f"expert return over {args.eval_episodes} episodes: {np.mean(evaluation.returns):.1f} ± {np.std(evaluation.returns):.1f}; "
-        f"recorded episodes: {np.mean(demos.returns):.1f} ± {np.std(demos.returns):.1f}"
+        f"expert return over {args.eval_episodes} episodes: {np.mean(evaluation.returns):.1f} ± {np.std(evaluation.returns):.1f} "
+        f"({np.mean(evaluation.lengths):.0f} steps on average); "
+        f"recorded episodes: {np.mean(demos.returns):.1f} ± {np.std(demos.returns):.1f}, "
+        f"{np.mean(demos.metadata['episode_lengths']):.0f} steps on average"
     )
 
 

@@ -40,13 +40,19 @@ def main() -> None:
     print("| task | expert | training budget | expert return (ours, deterministic) | paper's expert | zoo TRPO (published) | trajectories, pairs shipped |")
     print("|---|---|---|---|---|---|---|")
     for path in sorted(args.demos.glob("*.npz")):
-        meta = load_demos(path).metadata
+        demos = load_demos(path)
+        meta = demos.metadata
         task = meta["env_id"].split("-")[0]
         budget = meta.get("expert_budget", "none (scripted)")
         ours = f"{meta['expert_return_mean']:.1f} ± {meta['expert_return_std']:.1f} ({meta['expert_eval_episodes']} ep.)"
+        if demos.terminal.any() and "expert_episode_length_mean" in meta and not task.startswith("LunarLander"):
+            ours += f", falls after {meta['expert_episode_length_mean']:.0f} steps on average"
+        stored = f"{meta['n_episodes']}, {sum(demos.lengths)}"
+        if meta.get("subsample_every", 1) > 1:
+            stored += f" (every {meta['subsample_every']}th pair)"
         print(
             f"| {meta['env_id']} | {meta['expert']} | {budget} | {ours} | {PAPER_EXPERT.get(task, '-')} | "
-            f"{ZOO_TRPO.get(task, '-')} | {meta['n_episodes']}, {sum(load_demos(path).lengths)} |"
+            f"{ZOO_TRPO.get(task, '-')} | {stored} |"
         )
 
 

@@ -3,6 +3,7 @@
 from pathlib import Path
 
 import gymnasium as gym
+import numpy as np
 import pytest
 
 from sb3_sail import load_demos, resolve_env_id
@@ -39,7 +40,7 @@ def test_lunar_lander_heuristic_demos_land():
     assert demos.n_trajectories >= 10
 
 
-LOCOMOTION = [p for p in DEMOS if p.stem.split("-")[0] in ("Hopper", "HalfCheetah", "Walker2d", "Ant", "Humanoid")]
+LOCOMOTION = [p for p in DEMOS if p.stem.split("-")[0] in ("Hopper", "HalfCheetah", "Walker2d", "Ant")]
 
 
 @pytest.mark.parametrize("path", LOCOMOTION, ids=[p.stem for p in LOCOMOTION])
@@ -48,3 +49,19 @@ def test_locomotion_experts_do_not_fall(path):
     demos = load_demos(path)
     assert demos.n_trajectories >= 8 and set(demos.lengths.tolist()) == {1000}
     assert not demos.terminal.any()
+
+
+def test_humanoid_demos_follow_the_protocol_and_say_that_the_expert_falls():
+    path = next((p for p in DEMOS if p.stem.startswith("Humanoid")), None)
+    if path is None:
+        pytest.skip("no Humanoid demonstrations shipped")
+    demos = load_demos(path)
+    # The paper's 80 trajectories, stored as the protocol uses them: every 20th pair.
+    assert demos.n_trajectories >= 80 and demos.metadata["subsample_every"] == 20
+    lengths = np.asarray(demos.metadata["episode_lengths"])
+    assert len(lengths) == demos.n_trajectories
+    assert np.all(np.abs(demos.lengths - lengths / 20) <= 1)
+    # An episode that ends before the 1000-step limit is a fall, and the file must say so.
+    assert np.array_equal(demos.terminal, lengths < 1000)
+    if demos.terminal.any():
+        assert "falls" in demos.metadata["note"]
