@@ -186,8 +186,9 @@ def variant_table(summaries: dict[str, dict[str, MethodSummary]], field: str = "
         for task in columns.values():
             paper = PAPER_RESULTS.get(task, {}).get(method)
             summary, mark = summaries[task].get(method), ""
-            if summary is None and method == "bc" and "bc" in summaries.get("LunarLander", {}):
-                # BC never steps the environment: every variant has the default's policy
+            if summary is None and method == "bc" and paper is not None and "bc" in summaries.get("LunarLander", {}):
+                # BC never steps the environment: a variant's policy is the default's. Shown only
+                # where the paper has a BC number (no-terminal), as its Table 2 does.
                 summary, mark, footnote = summaries["LunarLander"]["bc"], " †", True
             ours = _pm(getattr(summary, field)) + mark if summary is not None else "-"
             cells.append(ours + (f" · paper {_pm(paper)}" if paper is not None and field == "best" else ""))

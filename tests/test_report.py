@@ -116,6 +116,7 @@ def test_variant_table_in_the_papers_layout():
     assert rows["SAIL-b"][0] == "240.0 ± 10.0 · paper 263.0 ± 18.1" and rows["SAIL-b"][1].startswith("-")
     assert rows["SAIL-b"][2].startswith("200.0 ± 10.0 · paper 256.8 ± 21.0")
     assert rows["BC"][2].startswith("150.0 ± 10.0 † · paper 100.4")  # BC's default policy, marked
+    assert rows["BC"][1] == "-"  # the paper has no BC on goal-terminal
     assert rows["GAIL + AS"][1].startswith("100.0 ± 10.0 · paper 110.2 ± 119.2")
     assert "paper" not in variant_table(summaries, "seeds_best")
 
