@@ -76,17 +76,21 @@ def main() -> None:
     parser.add_argument("--write", type=Path, default=None, help="also write the table to this file")
     args = parser.parse_args()
 
+    crash_steps = [c for _, _, c in episodes(gym.make(training_env_id(RunSpec.for_task("LunarLander", "gail"))), lambda obs: NO_OP, args.episodes, args.seed)]
     lines = [
         f"Learned return of a crash and of a landing, per run (`python benchmarks/crash_reward.py {args.root}`): "
         f"{args.episodes} no-op episodes (the lander free-falls and crashes) and {args.episodes} episodes of gymnasium's "
         f"heuristic (it lands), seeds {args.seed}-{args.seed + args.episodes - 1}, in the environment the run trained on, "
-        "under the run's best-policy reward snapshot. Sum: the undiscounted learned return; disc.: discounted by the run's gamma.",
+        "under the run's best-policy reward snapshot (finished runs). Sum: the undiscounted learned return; disc.: discounted by the run's gamma. "
+        f"The no-op lander crashes at steps {', '.join(map(str, crash_steps))}.",
         "",
         "| run | no-op: length, crashes | heuristic: length, crashes | no-op sum | heuristic sum | no-op disc. | heuristic disc. | disc. ratio no-op / heuristic |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for snapshot in sorted(args.root.glob("LunarLander*/*/seed_*/best/reward.pt")):
         run = snapshot.parent.parent
+        if not (run / "result.json").exists():
+            continue  # unfinished: its best snapshot may still change
         spec = RunSpec.from_dict(json.loads((run / "spec.json").read_text()))
         model = SAILReward.load(snapshot)
         env = training_env(spec)
