@@ -17,6 +17,13 @@ learns a reward for that state from expert trajectories that terminated, padded 
 - ``SAILReward(..., absorbing=True)`` does that padding itself and ignores the action in the
   absorbing state (its action features are set to 0, for expert and agent alike), so the
   learned reward of the absorbing state is ``r(s_a)``.
+- What the reward model learns from (``absorbing_pairs``): ``"time-limit"`` (default) pads the
+  expert's trajectories to the time limit and trains on every absorbing pair of the agent's
+  rollouts, so both sides weigh the absorbing state by the time spent in it; ``"once"`` keeps one
+  absorbing pair per terminated trajectory on both sides, as Discriminator-Actor-Critic's replay
+  buffers do, so that an expert that ends early does not make the absorbing state most of its
+  data. The agent's episodes run on to the time limit either way; only the discriminator's and
+  the support estimate's data differ.
 
 The time limit must be known and the environment must have terminal states: the technique
 does not apply to LunarLander's ``no-terminal`` variant, which is refused.
@@ -32,7 +39,10 @@ from gymnasium import spaces
 
 from sb3_sail.demos import Demonstrations
 
-__all__ = ["AbsorbingStateWrapper", "absorbing_observation_space", "is_absorbing", "pad_absorbing"]
+__all__ = ["ABSORBING_PAIRS", "AbsorbingStateWrapper", "absorbing_observation_space", "is_absorbing", "pad_absorbing"]
+
+#: What the reward model learns from in the absorbing state (see the module's docstring)
+ABSORBING_PAIRS = ("time-limit", "once")
 
 #: ``info`` key holding the real terminal observation when the absorbing state replaces it
 TERMINAL_OBS_KEY = "terminal_observation_env"
@@ -122,7 +132,7 @@ class AbsorbingStateWrapper(gym.Wrapper):
         return np.append(np.asarray(obs, dtype=np.float32), np.float32(0.0))
 
 
-def pad_absorbing(demos: Demonstrations, max_episode_steps: int, action_space: spaces.Space) -> Demonstrations:
+def pad_absorbing(demos: Demonstrations, max_episode_steps: int, action_space: spaces.Space, once: bool = False) -> Demonstrations:
     """
     Add the absorbing indicator (0) to every observation and pad each trajectory that
     terminated with absorbing pairs (observation ``[0, ..., 0, 1]``, a zero action, which the
@@ -131,6 +141,7 @@ def pad_absorbing(demos: Demonstrations, max_episode_steps: int, action_space: s
     :param demos: full (not subsampled) expert demonstrations without the indicator
     :param max_episode_steps: the environment's time limit
     :param action_space: the environment's action space (for the padding actions' shape and dtype)
+    :param once: pad each terminated trajectory with one absorbing pair only (``absorbing_pairs="once"``)
     :return: the padded demonstrations (``terminal`` stays as recorded)
     """
     if demos.obs.ndim != 2:
@@ -144,7 +155,8 @@ def pad_absorbing(demos: Demonstrations, max_episode_steps: int, action_space: s
     for (obs, acts), length, terminal in zip(demos.trajectories(), demos.lengths, demos.terminal):
         if length > max_episode_steps:
             raise ValueError(f"A trajectory of {length} pairs is longer than the time limit of {max_episode_steps}.")
-        n_pad = max_episode_steps - int(length) if terminal else 0
+        # A trajectory that ends at the time limit was truncated there, as in AbsorbingStateWrapper.
+        n_pad = (min(1, max_episode_steps - int(length)) if once else max_episode_steps - int(length)) if terminal else 0
         obs_parts += [np.concatenate([obs, np.zeros((len(obs), 1), dtype=np.float32)], axis=1), np.repeat(pad_obs, n_pad, axis=0)]
         act_parts += [acts, np.repeat(pad_act, n_pad, axis=0)]
         lengths.append(int(length) + n_pad)
@@ -154,5 +166,5 @@ def pad_absorbing(demos: Demonstrations, max_episode_steps: int, action_space: s
         lengths=np.asarray(lengths),
         terminal=demos.terminal.copy(),
         returns=None if demos.returns is None else demos.returns.copy(),
-        metadata={**demos.metadata, "absorbing_padding": max_episode_steps},
+        metadata={**demos.metadata, "absorbing_padding": "once" if once else max_episode_steps},
     )

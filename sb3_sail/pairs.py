@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from sb3_sail.absorbing import is_absorbing
+
 __all__ = ["PairBuffer"]
 
 
@@ -14,16 +16,29 @@ class PairBuffer:
 
     Recording is off until a callback turns it on for its training run, so a wrapper used
     without one (to evaluate, or to inspect a learned reward) does not accumulate memory.
+
+    :param first_absorbing_only: leave out the absorbing pairs after the first of each episode
+        (``absorbing_pairs="once"``); each call of :meth:`add` must then hold one pair per
+        environment, in the same order every step
     """
 
-    def __init__(self) -> None:
+    def __init__(self, first_absorbing_only: bool = False) -> None:
         self.enabled = False
+        self.first_absorbing_only = first_absorbing_only
+        self._was_absorbing: np.ndarray | None = None  # per environment, at its previous pair
         self._obs: list[np.ndarray] = []
         self._acts: list[np.ndarray] = []
         self._marks: list[int] = []  # where each marked segment (a rollout) starts in _obs
 
     def add(self, obs: np.ndarray, acts: np.ndarray) -> None:
         """:param obs: shape ``(n, *obs_shape)``; :param acts: shape ``(n, *act_shape)``"""
+        if self.first_absorbing_only:
+            # An episode's first absorbing pair follows an ordinary one; the next episode starts
+            # with an ordinary observation, so the per-environment state needs no reset.
+            now = is_absorbing(obs)
+            keep = ~(now & self._was_absorbing) if self._was_absorbing is not None else np.ones(len(now), bool)
+            self._was_absorbing = now
+            obs, acts = np.asarray(obs)[keep], np.asarray(acts)[keep]
         if not self.enabled:
             return
         self._obs.append(np.array(obs, copy=True))

@@ -24,7 +24,7 @@ import torch as th
 import torch.nn.functional as F
 from gymnasium import spaces
 
-from sb3_sail.absorbing import is_absorbing, pad_absorbing
+from sb3_sail.absorbing import ABSORBING_PAIRS, is_absorbing, pad_absorbing
 from sb3_sail.demos import Demonstrations
 from sb3_sail.discriminator import Discriminator
 from sb3_sail.inference import NumpyReward
@@ -107,6 +107,10 @@ class SAILReward:
         the indicator) are padded to the time limit (:func:`~sb3_sail.absorbing.pad_absorbing`),
         and the action is ignored in the absorbing state
     :param max_episode_steps: the time limit, needed with ``absorbing=True``
+    :param absorbing_pairs: with ``absorbing=True``, ``"time-limit"`` (pad the expert's
+        trajectories to the time limit; the wrappers record every absorbing pair of the agent)
+        or ``"once"`` (one absorbing pair per terminated trajectory on both sides, as
+        Discriminator-Actor-Critic); see :mod:`sb3_sail.absorbing`
     """
 
     def __init__(
@@ -120,16 +124,19 @@ class SAILReward:
         seed: int | None = None,
         absorbing: bool = False,
         max_episode_steps: int | None = None,
+        absorbing_pairs: str = "time-limit",
         _fit: bool = True,
     ) -> None:
         if method not in METHODS:
             raise ValueError(f"Unknown method {method!r}; expected one of {', '.join(METHODS)} (bc has no reward).")
+        if absorbing_pairs not in ABSORBING_PAIRS:
+            raise ValueError(f"Unknown absorbing_pairs {absorbing_pairs!r}; expected one of {', '.join(ABSORBING_PAIRS)}.")
         check_spaces(observation_space, action_space)
-        self.absorbing, self.max_episode_steps = absorbing, max_episode_steps
+        self.absorbing, self.max_episode_steps, self.absorbing_pairs = absorbing, max_episode_steps, absorbing_pairs
         if absorbing and expert_demos.obs.ndim == 2 and expert_demos.obs.shape[1] == obs_dim(observation_space) - 1:
             if not max_episode_steps:
                 raise ValueError("absorbing=True needs max_episode_steps (the time limit) to pad the expert trajectories.")
-            expert_demos = pad_absorbing(expert_demos, max_episode_steps, action_space)
+            expert_demos = pad_absorbing(expert_demos, max_episode_steps, action_space, once=absorbing_pairs == "once")
         expert_demos.validate(observation_space, action_space)
         self.observation_space, self.action_space = observation_space, action_space
         self.method, self.seed = method, seed
@@ -149,6 +156,11 @@ class SAILReward:
                 self.red.fit(self.expert_inputs, seed=seed, lengths=expert_demos.lengths, calibrate_on=ordinary)
         self.n_disc_updates = 0
         self._numpy: NumpyReward | None = None
+
+    @property
+    def records_each_absorbing_pair(self) -> bool:
+        """:return: whether the wrappers record every absorbing pair of the agent (else only an episode's first)"""
+        return not (self.absorbing and self.absorbing_pairs == "once")
 
     @property
     def uses_discriminator(self) -> bool:
@@ -232,6 +244,7 @@ class SAILReward:
             "seed": self.seed,
             "absorbing": self.absorbing,
             "max_episode_steps": self.max_episode_steps,
+            "absorbing_pairs": self.absorbing_pairs,
             "disc_kwargs": {k: list(v) if isinstance(v, tuple) else v for k, v in self.disc_kwargs.items()},
             "red_kwargs": {k: list(v) if isinstance(v, tuple) else v for k, v in self.red_kwargs.items()},
             "observation_space": _space_to_dict(self.observation_space),
@@ -273,6 +286,7 @@ class SAILReward:
             seed=payload["seed"],
             absorbing=payload.get("absorbing", False),
             max_episode_steps=payload.get("max_episode_steps"),
+            absorbing_pairs=payload.get("absorbing_pairs", "time-limit"),
             _fit=False,
         )
         if model.red is not None:

@@ -83,7 +83,7 @@ class VecSAILWrapper(VecEnvWrapper):
             venv = VecMonitor(venv)
         super().__init__(venv)
         self.reward_model = build_reward_model(venv.observation_space, venv.action_space, expert_demos, method, reward_model, **reward_kwargs)
-        self.pairs = PairBuffer()
+        self.pairs = PairBuffer(first_absorbing_only=not self.reward_model.records_each_absorbing_pair)
         self._last_obs: np.ndarray | None = None
         self._actions: np.ndarray | None = None
 

@@ -107,7 +107,7 @@ class SAILWrapper(gym.Wrapper):
             reward_kwargs.update(absorbing=True, max_episode_steps=_absorbing_limit(env))
         super().__init__(env)
         self.reward_model = build_reward_model(env.observation_space, env.action_space, expert_demos, method, reward_model, **reward_kwargs)
-        self.pairs = PairBuffer()
+        self.pairs = PairBuffer(first_absorbing_only=not self.reward_model.records_each_absorbing_pair)
         self._last_obs: np.ndarray | None = None
 
     def reset(self, **kwargs: Any) -> tuple[Any, dict[str, Any]]:

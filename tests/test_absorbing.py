@@ -113,3 +113,42 @@ def test_trains_with_an_on_policy_algorithm(cartpole_demos):
     PPO("MlpPolicy", venv, n_steps=64, batch_size=64, policy_kwargs={"net_arch": [8]}).learn(128, callback=venv.callback(train_freq=1))
     with pytest.raises(ValueError, match="wrapper_class=AbsorbingStateWrapper"):
         VecSAILWrapper(make_vec_env("CartPole-v1", n_envs=2), cartpole_demos, absorbing=True)
+
+
+def test_padding_once_adds_one_absorbing_pair_per_terminated_trajectory():
+    obs = np.arange(28, dtype=np.float32).reshape(14, 2)
+    demos = Demonstrations.from_arrays(obs, np.ones(14, dtype=np.int64), lengths=[4, 8, 2], terminal=[True, False, True])
+    padded = pad_absorbing(demos, max_episode_steps=10, action_space=gym.spaces.Discrete(2), once=True)
+    assert padded.lengths.tolist() == [5, 8, 3] and padded.metadata["absorbing_padding"] == "once"
+    np.testing.assert_array_equal(padded.obs[4], [0, 0, 1])
+    assert is_absorbing(padded.obs).sum() == 2
+    # a trajectory that reached the time limit was truncated there: nothing to pad
+    full = Demonstrations.from_arrays(obs[:10], np.ones(10, dtype=np.int64), lengths=[10], terminal=[True])
+    assert pad_absorbing(full, 10, gym.spaces.Discrete(2), once=True).lengths.tolist() == [10]
+
+
+def test_absorbing_pairs_once_on_both_sides(cartpole_demos, tmp_path):
+    env = AbsorbingStateWrapper(gym.make("CartPole-v1"))
+    failing = Demonstrations.from_arrays(cartpole_demos.obs[:20], cartpole_demos.acts[:20], lengths=[20], terminal=[True])
+    kwargs = {"absorbing": True, "max_episode_steps": 500, "red_kwargs": FAST_RED, "seed": 0}
+    model = SAILReward(env.observation_space, env.action_space, failing, "sail-b", absorbing_pairs="once", **kwargs)
+    assert len(model.expert_demos) == 21 and not model.records_each_absorbing_pair
+    model.save(tmp_path / "r.pt")
+    assert SAILReward.load(tmp_path / "r.pt").absorbing_pairs == "once"
+    with pytest.raises(ValueError, match="Unknown absorbing_pairs 'twice'"):
+        SAILReward(env.observation_space, env.action_space, failing, "gail", absorbing_pairs="twice", **kwargs)
+
+    # The agent's side: a wrapper records every ordinary pair and the first absorbing pair of
+    # each episode, though the episode runs on to the time limit in the absorbing state.
+    wrapped = SAILWrapper(gym.make("CartPole-v1", max_episode_steps=30), failing, method="gail", absorbing=True, absorbing_pairs="once", seed=0)
+    wrapped.pairs.enabled = True
+    obs, _ = wrapped.reset(seed=0)
+    steps, ordinary = 0, 0
+    for _ in range(60):  # two episodes of 30 steps; CartPole pushed one way falls well before that
+        ordinary += not is_absorbing(obs)
+        obs, _, terminated, truncated, _ = wrapped.step(0)
+        steps += 1
+        if terminated or truncated:
+            obs, _ = wrapped.reset()
+    recorded, _ = wrapped.pairs.take()
+    assert steps == 60 and is_absorbing(recorded).sum() == 2 and len(recorded) == ordinary + 2

@@ -38,3 +38,16 @@ def test_segments_since_marks_and_dropping_old_ones():
     buf.mark()
     buf.add(np.full((1, 1), 3), np.zeros(1))
     assert buf.since_mark(2)[0].ravel().tolist() == [2, 2, 3]
+
+
+def test_first_absorbing_only_keeps_each_environments_first_absorbing_pair():
+    buffer = PairBuffer(first_absorbing_only=True)
+    buffer.enabled = True
+    ordinary, absorbing = [5.0, 0.0], [0.0, 1.0]
+    # two environments: env 0 is absorbed at step 1, env 1 at step 2; env 0 starts a new episode at step 3
+    steps = [[ordinary, ordinary], [absorbing, ordinary], [absorbing, absorbing], [ordinary, absorbing]]
+    for obs in steps:
+        buffer.add(np.array(obs), np.zeros(2))
+    obs, acts = buffer.take()
+    assert len(obs) == 6 and len(acts) == 6  # 8 pairs less env 0's second and env 1's second absorbing pair
+    assert (obs[:, 1] > 0.5).sum() == 2
