@@ -27,21 +27,18 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
-from sb3_sail import AbsorbingStateWrapper, RunSpec
+from sb3_sail import RunSpec
 from sb3_sail.reward import SAILReward
 from sb3_sail.rollouts import lunar_lander_heuristic
-from sb3_sail.runner import training_env_id
+from sb3_sail.runner import training_env_maker
 
 NO_OP = 0
 
 
-def training_env(spec: RunSpec) -> gym.Env:
-    """:return: the environment a run trained on"""
-    env = gym.make(training_env_id(spec))
-    return AbsorbingStateWrapper(env) if spec.absorbing else env
+Rollout = tuple[np.ndarray, np.ndarray, int | None]
 
 
-def episodes(env: gym.Env, policy: Callable[[np.ndarray], int], n: int, seed: int) -> list[tuple[np.ndarray, np.ndarray, int | None]]:
+def episodes(env: gym.Env, policy: Callable[[np.ndarray], int], n: int, seed: int) -> list[Rollout]:
     """:return: per episode: observations, actions, and the step at which the lander crashed (None: it did not)"""
     out = []
     for i in range(n):
@@ -58,7 +55,7 @@ def episodes(env: gym.Env, policy: Callable[[np.ndarray], int], n: int, seed: in
     return out
 
 
-def learned_returns(model: SAILReward, rollouts: list[tuple[np.ndarray, np.ndarray, int | None]], gamma: float) -> tuple[float, float]:
+def learned_returns(model: SAILReward, rollouts: list[Rollout], gamma: float) -> tuple[float, float]:
     """:return: the mean undiscounted and discounted return of the rollouts under the learned reward"""
     totals, discounted = [], []
     for obs, acts, _ in rollouts:
@@ -66,6 +63,11 @@ def learned_returns(model: SAILReward, rollouts: list[tuple[np.ndarray, np.ndarr
         totals.append(rewards.sum())
         discounted.append(np.sum(rewards * gamma ** np.arange(len(rewards))))
     return float(np.mean(totals)), float(np.mean(discounted))
+
+
+def _shape(rollouts: list[Rollout]) -> str:
+    """:return: mean length and how many crashed"""
+    return f"{np.mean([len(o) for o, _, _ in rollouts]):.0f}, {sum(c is not None for _, _, c in rollouts)}/{len(rollouts)}"
 
 
 def main() -> None:
@@ -76,7 +78,27 @@ def main() -> None:
     parser.add_argument("--write", type=Path, default=None, help="also write the table to this file")
     args = parser.parse_args()
 
-    crash_steps = [c for _, _, c in episodes(gym.make(training_env_id(RunSpec.for_task("LunarLander", "gail"))), lambda obs: NO_OP, args.episodes, args.seed)]
+    rows, crash_steps = [], []
+    for snapshot in sorted(args.root.glob("LunarLander*/*/seed_*/best/reward.pt")):
+        run = snapshot.parent.parent
+        if not (run / "result.json").exists():
+            continue  # unfinished: its best snapshot may still change
+        spec = RunSpec.from_dict(json.loads((run / "spec.json").read_text()))
+        model = SAILReward.load(snapshot)
+        env = training_env_maker(spec)()
+        heuristic = lunar_lander_heuristic(env)
+        # The heuristic reads gymnasium's 8 features, not the absorbing indicator.
+        expert = (lambda obs: heuristic(obs[:-1])) if spec.absorbing else heuristic
+        crash = episodes(env, lambda obs: NO_OP, args.episodes, args.seed)
+        land = episodes(env, expert, args.episodes, args.seed)
+        env.close()
+        crash_sum, crash_disc = learned_returns(model, crash, spec.gamma)
+        land_sum, land_disc = learned_returns(model, land, spec.gamma)
+        crash_steps = crash_steps or [c for _, _, c in crash]  # the same in every variant: same seeds and dynamics
+        rows.append(
+            f"| {run.relative_to(args.root)} | {_shape(crash)} | {_shape(land)} | {crash_sum:.1f} | {land_sum:.1f} | "
+            f"{crash_disc:.1f} | {land_disc:.1f} | {crash_disc / land_disc:.2f} |"
+        )
     lines = [
         f"Learned return of a crash and of a landing, per run (`python benchmarks/crash_reward.py {args.root}`): "
         f"{args.episodes} no-op episodes (the lander free-falls and crashes) and {args.episodes} episodes of gymnasium's "
@@ -87,30 +109,7 @@ def main() -> None:
         "| run | no-op: length, crashes | heuristic: length, crashes | no-op sum | heuristic sum | no-op disc. | heuristic disc. | disc. ratio no-op / heuristic |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    for snapshot in sorted(args.root.glob("LunarLander*/*/seed_*/best/reward.pt")):
-        run = snapshot.parent.parent
-        if not (run / "result.json").exists():
-            continue  # unfinished: its best snapshot may still change
-        spec = RunSpec.from_dict(json.loads((run / "spec.json").read_text()))
-        model = SAILReward.load(snapshot)
-        env = training_env(spec)
-        heuristic = lunar_lander_heuristic(env)
-        # The heuristic reads gymnasium's 8 features, not the absorbing indicator.
-        expert = (lambda obs: heuristic(obs[:-1])) if spec.absorbing else heuristic
-        crash = episodes(env, lambda obs: NO_OP, args.episodes, args.seed)
-        land = episodes(env, expert, args.episodes, args.seed)
-        env.close()
-        crash_sum, crash_disc = learned_returns(model, crash, spec.gamma)
-        land_sum, land_disc = learned_returns(model, land, spec.gamma)
-
-        def shape(rollouts: list[tuple[np.ndarray, np.ndarray, int | None]]) -> str:
-            return f"{np.mean([len(o) for o, _, _ in rollouts]):.0f}, {sum(c is not None for _, _, c in rollouts)}/{len(rollouts)}"
-
-        lines.append(
-            f"| {run.relative_to(args.root)} | {shape(crash)} | {shape(land)} | {crash_sum:.1f} | {land_sum:.1f} | "
-            f"{crash_disc:.1f} | {land_disc:.1f} | {crash_disc / land_disc:.2f} |"
-        )
-    text = "\n".join(lines) + "\n"
+    text = "\n".join(lines + rows) + "\n"
     print(text)
     if args.write:
         tmp = args.write.with_suffix(".tmp")

@@ -84,7 +84,8 @@ def training_env_id(spec: RunSpec) -> str:
     return variant_id(spec.variant)
 
 
-def _training_env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
+def training_env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
+    """:return: a maker of the environment a run trains on (its variant, with absorbing states if it uses them)"""
     env_id = training_env_id(spec)
     if spec.absorbing:
         return lambda: AbsorbingStateWrapper(gym.make(env_id))
@@ -365,7 +366,7 @@ def load_run_policy(folder: str | Path, which: str = "best") -> Policy:
     sub = folder / (BEST if which == "best" else CHECKPOINT)
     make_env = env_maker(spec)
     if spec.method != "bc":
-        return _on_evaluation_env(spec, load_policy(sub, ALGO_CLASSES[spec.algo], _training_env_maker(spec)))
+        return _on_evaluation_env(spec, load_policy(sub, ALGO_CLASSES[spec.algo], training_env_maker(spec)))
     from sb3_sail.bc import make_bc_policy
 
     with make_env() as probe:
