@@ -87,8 +87,8 @@ def main() -> None:
         model = SAILReward.load(snapshot)
         env = training_env_maker(spec)()
         heuristic = lunar_lander_heuristic(env)
-        # The heuristic reads gymnasium's 8 features, not the absorbing indicator.
-        expert = (lambda obs: heuristic(obs[:-1])) if spec.absorbing else heuristic
+        # The heuristic reads gymnasium's 8 features, not the crash flag or the absorbing indicator.
+        expert = lambda obs: heuristic(obs[:8])  # noqa: B023 (called in this iteration only)
         crash = episodes(env, lambda obs: NO_OP, args.episodes, args.seed)
         land = episodes(env, expert, args.episodes, args.seed)
         env.close()

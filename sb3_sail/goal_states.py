@@ -43,7 +43,11 @@ def goal_state_rewards(reward_model: SAILReward, demos: Demonstrations) -> np.nd
     if len(index) == 0:
         raise ValueError("The demonstrations have no goal state (both legs down, action no-op).")
     obs = demos.obs[index].astype(np.float32)
-    if reward_model.absorbing:  # the model's observations carry the absorbing indicator, 0 here
-        obs = np.concatenate([obs, np.zeros((len(obs), 1), np.float32)], axis=1)
+    # Features the model's observations add to gymnasium's (the crash flag, the absorbing
+    # indicator) are 0 at the expert's states, which precede any crash or termination.
+    extra = int(np.prod(reward_model.observation_space.shape)) - obs.shape[1]
+    if extra < 0:
+        raise ValueError(f"The reward model's observations have {obs.shape[1] + extra} features, fewer than the demonstrations' {obs.shape[1]}.")
+    obs = np.concatenate([obs, np.zeros((len(obs), extra), np.float32)], axis=1)
     n_actions = int(reward_model.action_space.n)
     return np.array([reward_model(obs, np.full(len(obs), action)).mean() for action in range(n_actions)])

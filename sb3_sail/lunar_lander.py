@@ -21,6 +21,10 @@ dynamics and the time limit are untouched:
   (``helipad_x1 <= x <= helipad_x2``); everything else runs to the time limit. (Leg contact is
   not required: once Box2D puts the lander to sleep, its legs can report no contact.)
 
+gymnasium's observation has no feature that tells a crashed lander from one that landed: a
+lander that falls onto its body and lies still looks like one at rest on its legs, which matters
+on the variants where a crash no longer ends the episode. :class:`CrashFlag` adds that feature.
+
 Registered ids (``sb3_sail.lunar_lander:`` imports this module first, so they also work in
 ``SubprocVecEnv`` workers)::
 
@@ -30,14 +34,18 @@ Registered ids (``sb3_sail.lunar_lander:`` imports this module first, so they al
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any, SupportsFloat
 
 import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
 
 from sb3_sail.compat import lunar_lander_id
+from sb3_sail.demos import Demonstrations
 from sb3_sail.spec import VARIANTS
 
-__all__ = ["VARIANTS", "GoalTerminal", "NoTerminal", "is_goal_landing", "variant_id"]
+__all__ = ["VARIANTS", "CrashFlag", "GoalTerminal", "NoTerminal", "add_crash_flag", "is_goal_landing", "variant_id"]
 
 _IDS = {"no-terminal": "LunarLanderNoTerminal-v0", "goal-terminal": "LunarLanderGoalTerminal-v0"}
 #: ``info`` key with what gymnasium's LunarLander said before a variant changed it
@@ -80,6 +88,44 @@ class GoalTerminal(gym.Wrapper):
         obs, reward, terminated, truncated, info = self.env.step(action)
         info[ENV_TERMINATED_KEY] = terminated
         return obs, reward, bool(terminated and is_goal_landing(self.env)), truncated, info
+
+
+class CrashFlag(gym.ObservationWrapper):
+    """
+    Append a crash indicator to LunarLander's observation: 1.0 from the step at which the
+    lander's body touched the ground (gymnasium's ``game_over``) to the end of the episode, 0.0
+    before. Rewards, termination and dynamics are untouched. On the default environment the
+    crash ends the episode, so only the last observation can carry 1.0; on the variants the
+    episode goes on, and the flag tells the crashed lander from one that landed.
+
+    Flying out of view needs no flag: the position is in the observation.
+
+    :param env: a LunarLander environment, or a wrapper of one (a variant)
+    """
+
+    def __init__(self, env: gym.Env) -> None:
+        from gymnasium.envs.box2d.lunar_lander import LunarLander
+
+        if not isinstance(env.unwrapped, LunarLander):
+            raise ValueError(f"CrashFlag is for LunarLander, got {env.unwrapped!r}.")
+        super().__init__(env)
+        box = env.observation_space
+        self.observation_space = spaces.Box(np.append(box.low, 0.0).astype(np.float32), np.append(box.high, 1.0).astype(np.float32), dtype=np.float32)
+
+    def observation(self, observation: np.ndarray) -> np.ndarray:
+        return np.append(np.asarray(observation, dtype=np.float32), np.float32(self.env.unwrapped.game_over))
+
+
+def add_crash_flag(demos: Demonstrations) -> Demonstrations:
+    """
+    :param demos: LunarLander demonstrations recorded without :class:`CrashFlag` on the default
+        environment, where a crash ends the episode, so no pair comes after one
+    :return: the same pairs with the crash indicator (0.0) appended to each observation
+    """
+    if demos.obs.ndim != 2:
+        raise ValueError(f"Expected flat LunarLander observations, got shape {demos.obs.shape[1:]}.")
+    flag = np.zeros((len(demos), 1), dtype=demos.obs.dtype)
+    return dataclasses.replace(demos, obs=np.concatenate([demos.obs, flag], axis=1))
 
 
 def _make(wrapper: type[gym.Wrapper], **kwargs: Any) -> gym.Env:

@@ -72,6 +72,10 @@ def env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
         and termination), whatever variant the run trained on, so scores compare
     """
     env_id = resolve_env_id(spec.task)
+    if spec.crash_flag:
+        from sb3_sail.lunar_lander import CrashFlag
+
+        return lambda: CrashFlag(gym.make(env_id))
     return lambda: gym.make(env_id)
 
 
@@ -84,12 +88,30 @@ def training_env_id(spec: RunSpec) -> str:
     return variant_id(spec.variant)
 
 
-def training_env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
-    """:return: a maker of the environment a run trains on (its variant, with absorbing states if it uses them)"""
-    env_id = training_env_id(spec)
+def _training_wrapper(spec: RunSpec) -> Callable[[gym.Env], gym.Env] | None:
+    """:return: what wraps each training environment: the crash flag, then absorbing states (their indicator comes last)"""
+    wrappers: list[Callable[[gym.Env], gym.Env]] = []
+    if spec.crash_flag:
+        from sb3_sail.lunar_lander import CrashFlag
+
+        wrappers.append(CrashFlag)
     if spec.absorbing:
-        return lambda: AbsorbingStateWrapper(gym.make(env_id))
-    return lambda: gym.make(env_id)
+        wrappers.append(AbsorbingStateWrapper)
+    if not wrappers:
+        return None
+
+    def wrap(env: gym.Env) -> gym.Env:
+        for wrapper in wrappers:
+            env = wrapper(env)
+        return env
+
+    return wrap
+
+
+def training_env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
+    """:return: a maker of the environment a run trains on (its variant, with the crash flag and absorbing states if it uses them)"""
+    env_id, wrap = training_env_id(spec), _training_wrapper(spec)
+    return (lambda: wrap(gym.make(env_id))) if wrap is not None else (lambda: gym.make(env_id))
 
 
 def _ordinary_state(obs: np.ndarray) -> np.ndarray:
@@ -112,7 +134,12 @@ def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
     if spec.subsample % stored:
         raise ValueError(f"{spec.demos} is stored subsampled every {stored}; subsample={spec.subsample} is not a multiple of it.")
     factor = spec.subsample // stored
-    return demos, used.subsample(factor, seed=spec.seed) if factor > 1 else used
+    used = used.subsample(factor, seed=spec.seed) if factor > 1 else used
+    if spec.crash_flag:
+        from sb3_sail.lunar_lander import add_crash_flag
+
+        demos, used = add_crash_flag(demos), add_crash_flag(used)
+    return demos, used
 
 
 def _expert_return(demos: Demonstrations) -> dict[str, Any]:
@@ -234,8 +261,7 @@ def _train_rl(
     checkpoint_every_steps: int | None,
     callback: BaseCallback | None,
 ) -> dict[str, Any] | None:
-    wrapper_class = AbsorbingStateWrapper if spec.absorbing else None
-    venv = make_vec_env(training_env_id(spec), n_envs=spec.n_envs, seed=spec.seed, vec_env_cls=DummyVecEnv, wrapper_class=wrapper_class)
+    venv = make_vec_env(training_env_id(spec), n_envs=spec.n_envs, seed=spec.seed, vec_env_cls=DummyVecEnv, wrapper_class=_training_wrapper(spec))
     checkpoint = folder / CHECKPOINT
     state = read_state(checkpoint)
     if state is not None:

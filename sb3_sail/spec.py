@@ -58,6 +58,9 @@ class RunSpec:
     :param variant: LunarLander's terminal variant to train on: ``"default"``, ``"no-terminal"``
         or ``"goal-terminal"`` (:mod:`sb3_sail.lunar_lander`); evaluation always uses the default
     :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`); not with BC or no-terminal
+    :param crash_flag: append LunarLander's crash indicator to the observations
+        (:class:`~sb3_sail.lunar_lander.CrashFlag`), in training and evaluation alike; the
+        demonstrations get 0 (they precede any crash)
     """
 
     task: str
@@ -82,6 +85,7 @@ class RunSpec:
     bc_batches: int = 10_000
     variant: str = "default"
     absorbing: bool = False
+    crash_flag: bool = False
 
     def __post_init__(self) -> None:
         for name in _INT_FIELDS:  # 2e5 from YAML or the command line is a float
@@ -110,6 +114,8 @@ class RunSpec:
             raise ValueError(f"Unknown variant {self.variant!r}; expected one of {', '.join(VARIANTS)}.")
         if self.variant != "default" and not self.task.startswith("LunarLander"):
             raise ValueError(f"The {self.variant} variant is LunarLander's; {self.task} has only the default.")
+        if self.crash_flag and not self.task.startswith("LunarLander"):
+            raise ValueError(f"crash_flag is LunarLander's crash indicator; {self.task} has none.")
         if self.absorbing and (self.method == "bc" or self.variant == "no-terminal"):
             raise ValueError(
                 "Absorbing states apply to learned rewards on environments with terminal states: "

@@ -5,7 +5,9 @@ import pytest
 
 pytest.importorskip("Box2D")
 
-from sb3_sail.lunar_lander import VARIANTS, GoalTerminal, NoTerminal, variant_id
+import numpy as np
+
+from sb3_sail.lunar_lander import VARIANTS, CrashFlag, GoalTerminal, NoTerminal, add_crash_flag, variant_id
 from sb3_sail.rollouts import lunar_lander_heuristic
 
 
@@ -85,3 +87,42 @@ def _chain(env):
     while isinstance(env, gym.Wrapper):
         yield env
         env = env.env
+
+
+def test_crash_flag_tells_a_crash_from_a_landing():
+    env = CrashFlag(gym.make(variant_id("no-terminal")))
+    assert env.observation_space.shape == (9,) and (env.observation_space.low[-1], env.observation_space.high[-1]) == (0.0, 1.0)
+    crash_at = play("default", crash, 0)["steps"]
+    obs, _ = env.reset(seed=0)
+    flags = [obs[-1]]
+    for _ in range(1000):
+        obs, _, terminated, truncated, _ = env.step(0)
+        assert obs.shape == (9,) and obs.dtype == np.float32  # (gymnasium leaves its own bounds after a crash)
+        flags.append(obs[-1])
+        if terminated or truncated:
+            break
+    # 0 until the step that crashed, 1 from there to the time limit, though the lander lies still
+    assert len(flags) == 1001 and flags.index(1.0) == crash_at and set(flags[:crash_at]) == {0.0} and set(flags[crash_at:]) == {1.0}
+
+    landing = CrashFlag(gym.make(variant_id("goal-terminal")))
+    policy, (obs, _) = heuristic(), landing.reset(seed=1)
+    while True:  # seed 1: the heuristic lands between the flags
+        assert obs[-1] == 0.0
+        obs, _, terminated, truncated, _ = landing.step(policy(obs[:-1]))
+        if terminated or truncated:
+            break
+    assert terminated and obs[-1] == 0.0
+
+
+def test_crash_flag_is_lunar_landers():
+    with pytest.raises(ValueError, match="CrashFlag is for LunarLander"):
+        CrashFlag(gym.make("CartPole-v1"))
+
+
+def test_demonstrations_get_a_zero_crash_flag(lunar_demos):
+    flagged = add_crash_flag(lunar_demos)
+    assert flagged.obs.shape == (len(lunar_demos), 9) and not flagged.obs[:, -1].any()
+    np.testing.assert_array_equal(flagged.obs[:, :8], lunar_demos.obs)
+    np.testing.assert_array_equal(flagged.acts, lunar_demos.acts)
+    np.testing.assert_array_equal(flagged.lengths, lunar_demos.lengths)
+    assert flagged.validate(CrashFlag(gym.make(variant_id("default"))).observation_space, gym.make(variant_id("default")).action_space)

@@ -63,11 +63,20 @@ def test_write_report_from_run_folders(results, tmp_path):
     path = write_report(tmp_path / "bench", tmp_path / "out", title="Test")
     text = path.read_text()
     assert text.startswith("# Test") and "3 finished runs" in text and "## Hopper-v4" in text
-    assert "3,000 environment steps per run (TRPO), 4 expert trajectories subsampled every 20 (200 pairs)" in text
+    assert "3,000 environment steps per run (TRPO), 4 expert trajectories subsampled every 20 (200 pairs); environment" in text
     for figure in ("curves.png", "histograms.png"):
         assert (tmp_path / "out" / figure).stat().st_size > 10_000
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["Hopper-v4"]["sail-b"]["best"] == [3000.0, 100.0]
+
+
+def test_report_says_when_runs_saw_the_crash_flag(results, tmp_path):
+    result = {**results[0], "spec": RunSpec.for_task("LunarLander", "gail", 0, total_steps=3000, crash_flag=True).to_dict(), "env_id": "LunarLander-v2"}
+    folder = tmp_path / "bench" / "LunarLander" / "gail" / "seed_0"
+    folder.mkdir(parents=True)
+    (folder / "result.json").write_text(json.dumps(result))
+    text = write_report(tmp_path / "bench", tmp_path / "out").read_text()
+    assert "(200 pairs); crash flag in the observation; environment return" in text
 
 
 def test_no_results(tmp_path):

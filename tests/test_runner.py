@@ -117,6 +117,30 @@ def test_lunar_lander_variants_train_there_and_evaluate_on_the_default(variant, 
     assert returns.tolist() == pytest.approx(result["best"]["returns"])
 
 
+def test_crash_flag_in_training_evaluation_and_demonstrations(lunar_demos, tmp_path):
+    from sb3_sail.runner import training_demos, training_env_maker
+
+    demos = tmp_path / "lunar.npz"
+    lunar_demos.save(demos)
+    spec = RunSpec.for_task(
+        "LunarLander", "sail", 0, demos=str(demos), n_trajectories=2, total_steps=1024, n_envs=2, eval_every=1024,
+        eval_episodes=1, final_episodes=2, variant="goal-terminal", absorbing=True, crash_flag=True, reward_kwargs={"red_kwargs": FAST_RED},
+    )
+    env = training_env_maker(spec)()
+    obs, _ = env.reset(seed=0)
+    for _ in range(200):  # no-op: the lander crashes, then lies on to the time limit
+        obs, *_ = env.step(0)
+    assert obs.shape == (10,) and (obs[8], obs[9]) == (1.0, 0.0)  # crashed, not absorbed (goal-terminal goes on)
+    assert env_maker(spec)().observation_space.shape == (9,)  # evaluation: gymnasium's LunarLander with the flag
+    _, used = training_demos(spec)
+    assert used.obs.shape[1] == 9 and not used.obs[:, 8].any()
+    result = train(spec, tmp_path / "run")
+    returns = evaluate(env_maker(spec), load_run_policy(tmp_path / "run", "best"), 2, seed=100_000)
+    assert returns.tolist() == pytest.approx(result["best"]["returns"])
+    with pytest.raises(ValueError, match="crash_flag is LunarLander's"):
+        RunSpec.for_task("CartPole-v1", "gail", demos="x.npz", crash_flag=True)
+
+
 def test_absorbing_is_refused_where_it_does_not_apply(demos_file):
     with pytest.raises(ValueError, match="not to the no-terminal variant"):
         RunSpec.for_task("LunarLander", "gail", demos="x.npz", variant="no-terminal", absorbing=True)
