@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 from collections.abc import Callable
 from pathlib import Path
 
@@ -28,6 +27,7 @@ import gymnasium as gym
 import numpy as np
 
 from sb3_sail import RunSpec
+from sb3_sail.checkpoint import atomic_text
 from sb3_sail.reward import SAILReward
 from sb3_sail.rollouts import lunar_lander_heuristic
 from sb3_sail.runner import training_env_maker
@@ -112,9 +112,7 @@ def main() -> None:
     text = "\n".join(lines + rows) + "\n"
     print(text)
     if args.write:
-        tmp = args.write.with_suffix(".tmp")
-        tmp.write_text(text)
-        os.replace(tmp, args.write)
+        atomic_text(args.write, text)
 
 
 if __name__ == "__main__":

@@ -28,11 +28,16 @@ MODEL = "model.zip"
 NORMALIZER = "vecnormalize.npz"
 
 
+def atomic_text(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file and a rename, so a reader never sees half of it."""
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
 def atomic_json(path: Path, data: Any) -> None:
     """Write ``data`` as JSON to ``path`` through a temporary file and a rename."""
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(data, indent=2))
-    os.replace(tmp, path)
+    atomic_text(path, json.dumps(data, indent=2))
 
 
 def read_state(folder: Path) -> dict[str, Any] | None:
