@@ -434,7 +434,7 @@ def _task_sections(results: Sequence[dict[str, Any]], summaries: dict[str, dict[
             f"{steps:,} environment steps per run ({spec['algo'].upper()}), {spec['n_trajectories']} expert trajectories"
             + (f" subsampled every {spec['subsample']}" if spec["subsample"] > 1 else " (full)")
             + f" ({runs[0]['demo_pairs']} pairs)"
-            + ("; crash flag in the observation" if spec.get("crash_flag") else "")
+            + ("; crash flag in the observation (the paper's numbers are without it)" if spec.get("crash_flag") else "")
             + "; environment return, deterministic policies.",
             "",
             markdown_table(task, by_method, results),

@@ -69,7 +69,8 @@ _CURVE_SEED, _FINAL_SEED, _RANDOM_SEED = 50_000, 100_000, 200_000
 def env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
     """
     :return: builds the evaluation environment: the task as gymnasium ships it (its own reward
-        and termination), whatever variant the run trained on, so scores compare
+        and termination), whatever variant the run trained on, so scores compare; with the crash
+        flag in the observation if the run has it (the policy needs it; it changes nothing else)
     """
     env_id = resolve_env_id(spec.task)
     if spec.crash_flag:

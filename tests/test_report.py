@@ -76,7 +76,7 @@ def test_report_says_when_runs_saw_the_crash_flag(results, tmp_path):
     folder.mkdir(parents=True)
     (folder / "result.json").write_text(json.dumps(result))
     text = write_report(tmp_path / "bench", tmp_path / "out").read_text()
-    assert "(200 pairs); crash flag in the observation; environment return" in text
+    assert "(200 pairs); crash flag in the observation (the paper's numbers are without it); environment return" in text
 
 
 def test_no_results(tmp_path):
