@@ -19,10 +19,7 @@ import numpy as np
 
 from sb3_sail import RunSpec
 from sb3_sail.checkpoint import atomic_text
-from sb3_sail.runner import _FINAL_SEED, env_maker, load_run_policy
-
-OUTCOMES = ("landed", "crashed", "flew out", "time limit")
-
+from sb3_sail.runner import FINAL_SEED, env_maker, load_run_policy
 
 def outcomes(run: Path, episodes: int) -> list[dict[str, Any]]:
     """:return: per episode: outcome, on the pad, length, return, final height (gymnasium's ``obs[1]``)"""
@@ -30,7 +27,7 @@ def outcomes(run: Path, episodes: int) -> list[dict[str, Any]]:
     policy, env = load_run_policy(run, "best"), env_maker(spec)()
     out = []
     for episode in range(episodes):
-        obs, _ = env.reset(seed=_FINAL_SEED + spec.seed if episode == 0 else None)
+        obs, _ = env.reset(seed=FINAL_SEED + spec.seed if episode == 0 else None)
         total, steps, terminated, truncated = 0.0, 0, False, False
         while not (terminated or truncated):
             obs, reward, terminated, truncated, _ = env.step(policy(obs))

@@ -63,7 +63,9 @@ __all__ = ["load_run_policy", "read_result", "train"]
 RESULT, SPEC, CHECKPOINT, BEST, REWARD = "result.json", "spec.json", "checkpoint", "best", "reward.pt"
 ALGO_CLASSES: dict[str, type[BaseAlgorithm]] = {"trpo": TRPO, "ppo": PPO}
 # Evaluation seeds far from the training seeds, the same for every method.
-_CURVE_SEED, _FINAL_SEED, _RANDOM_SEED = 50_000, 100_000, 200_000
+_CURVE_SEED, _RANDOM_SEED = 50_000, 200_000
+#: seed of the first episode of a run's final evaluations (plus the run's seed); the later episodes continue its RNG
+FINAL_SEED = 100_000
 
 
 def env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
@@ -241,8 +243,8 @@ def train(
         "demo_pairs": len(used),
         "expert": _expert_return(demos),
         "random": _summary(evaluate(make_env, random_policy(action_space, spec.seed), 10, _RANDOM_SEED + spec.seed)),
-        "final": _summary(evaluate(make_env, load_run_policy(folder, "final"), spec.final_episodes, _FINAL_SEED + spec.seed)),
-        "best": _summary(evaluate(make_env, load_run_policy(folder, "best"), spec.final_episodes, _FINAL_SEED + spec.seed)),
+        "final": _summary(evaluate(make_env, load_run_policy(folder, "final"), spec.final_episodes, FINAL_SEED + spec.seed)),
+        "best": _summary(evaluate(make_env, load_run_policy(folder, "best"), spec.final_episodes, FINAL_SEED + spec.seed)),
         "versions": _versions(),
         **outcome,
     }
