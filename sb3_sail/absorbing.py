@@ -156,7 +156,8 @@ def pad_absorbing(demos: Demonstrations, max_episode_steps: int, action_space: s
         if length > max_episode_steps:
             raise ValueError(f"A trajectory of {length} pairs is longer than the time limit of {max_episode_steps}.")
         # A trajectory that ends at the time limit was truncated there, as in AbsorbingStateWrapper.
-        n_pad = (min(1, max_episode_steps - int(length)) if once else max_episode_steps - int(length)) if terminal else 0
+        room = max_episode_steps - int(length) if terminal else 0
+        n_pad = min(1, room) if once else room
         obs_parts += [np.concatenate([obs, np.zeros((len(obs), 1), dtype=np.float32)], axis=1), np.repeat(pad_obs, n_pad, axis=0)]
         act_parts += [acts, np.repeat(pad_act, n_pad, axis=0)]
         lengths.append(int(length) + n_pad)

@@ -75,11 +75,15 @@ def env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
         flag in the observation if the run has it (the policy needs it; it changes nothing else)
     """
     env_id = resolve_env_id(spec.task)
-    if spec.crash_flag:
-        from sb3_sail.lunar_lander import CrashFlag
+    return lambda: _with_crash_flag(spec, gym.make(env_id))
 
-        return lambda: CrashFlag(gym.make(env_id))
-    return lambda: gym.make(env_id)
+
+def _with_crash_flag(spec: RunSpec, env: gym.Env) -> gym.Env:
+    if not spec.crash_flag:
+        return env
+    from sb3_sail.lunar_lander import CrashFlag
+
+    return CrashFlag(env)
 
 
 def training_env_id(spec: RunSpec) -> str:
@@ -91,30 +95,16 @@ def training_env_id(spec: RunSpec) -> str:
     return variant_id(spec.variant)
 
 
-def _training_wrapper(spec: RunSpec) -> Callable[[gym.Env], gym.Env] | None:
-    """:return: what wraps each training environment: the crash flag, then absorbing states (their indicator comes last)"""
-    wrappers: list[Callable[[gym.Env], gym.Env]] = []
-    if spec.crash_flag:
-        from sb3_sail.lunar_lander import CrashFlag
-
-        wrappers.append(CrashFlag)
-    if spec.absorbing:
-        wrappers.append(AbsorbingStateWrapper)
-    if not wrappers:
-        return None
-
-    def wrap(env: gym.Env) -> gym.Env:
-        for wrapper in wrappers:
-            env = wrapper(env)
-        return env
-
-    return wrap
+def _wrap_for_training(spec: RunSpec, env: gym.Env) -> gym.Env:
+    """:return: ``env`` with the run's crash flag, then its absorbing states (their indicator comes last)"""
+    env = _with_crash_flag(spec, env)
+    return AbsorbingStateWrapper(env) if spec.absorbing else env
 
 
 def training_env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
     """:return: a maker of the environment a run trains on (its variant, with the crash flag and absorbing states if it uses them)"""
-    env_id, wrap = training_env_id(spec), _training_wrapper(spec)
-    return (lambda: wrap(gym.make(env_id))) if wrap is not None else (lambda: gym.make(env_id))
+    env_id = training_env_id(spec)
+    return lambda: _wrap_for_training(spec, gym.make(env_id))
 
 
 def _ordinary_state(obs: np.ndarray) -> np.ndarray:
@@ -264,7 +254,7 @@ def _train_rl(
     checkpoint_every_steps: int | None,
     callback: BaseCallback | None,
 ) -> dict[str, Any] | None:
-    venv = make_vec_env(training_env_id(spec), n_envs=spec.n_envs, seed=spec.seed, vec_env_cls=DummyVecEnv, wrapper_class=_training_wrapper(spec))
+    venv = make_vec_env(training_env_id(spec), n_envs=spec.n_envs, seed=spec.seed, vec_env_cls=DummyVecEnv, wrapper_class=lambda env: _wrap_for_training(spec, env))
     checkpoint = folder / CHECKPOINT
     state = read_state(checkpoint)
     if state is not None:
