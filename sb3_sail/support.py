@@ -58,6 +58,7 @@ class SupportEstimator(nn.Module):
         sigma: float | str = "auto",
         calibration_quantile: float = 0.5,
         calibration_reward: float = 0.8,
+        calibration_folds: int = 1,
         epochs: int = 200,
         batch_size: int = 32,
         learning_rate: float = 1e-3,
@@ -65,6 +66,8 @@ class SupportEstimator(nn.Module):
         super().__init__()
         if not (sigma == "auto" or (isinstance(sigma, (int, float)) and sigma > 0)):
             raise ValueError(f"sigma must be a positive number or 'auto', got {sigma!r}.")
+        if not isinstance(calibration_folds, int) or calibration_folds < 1:
+            raise ValueError(f"calibration_folds must be a positive integer, got {calibration_folds!r}.")
         if not 0 < calibration_quantile <= 1 or not 0 < calibration_reward < 1:
             raise ValueError(
                 f"Need 0 < calibration_quantile <= 1 and 0 < calibration_reward < 1, got "
@@ -78,6 +81,7 @@ class SupportEstimator(nn.Module):
             sigma=sigma,
             calibration_quantile=calibration_quantile,
             calibration_reward=calibration_reward,
+            calibration_folds=calibration_folds,
             epochs=epochs,
             batch_size=batch_size,
             learning_rate=learning_rate,
@@ -155,17 +159,28 @@ class SupportEstimator(nn.Module):
     def _calibrate(self, x: th.Tensor, rng: np.random.Generator, lengths: Sequence[int] | None, eligible: np.ndarray | None) -> float:
         if len(x) < 5:
             raise ValueError(f"sigma='auto' needs at least 5 expert pairs to hold some out, got {len(x)}; pass a sigma.")
-        if lengths is not None and len(lengths) >= 3:
-            group = np.repeat(np.arange(len(lengths)), lengths)
-            out_groups = rng.permutation(len(lengths))[: max(1, int(round(0.2 * len(lengths))))]
-            mask = np.isin(group, out_groups)
-        else:
-            mask = np.zeros(len(x), bool)
-            mask[rng.permutation(len(x))[: max(1, int(round(0.2 * len(x))))]] = True
-        scored = mask if eligible is None or not (mask & eligible).any() else mask & eligible
-        held_out, kept = x[th.as_tensor(scored)], x[th.as_tensor(~mask)]
-        self._fit_predictor(kept, rng)
-        with th.no_grad():
-            errors = self.error(held_out).double().numpy()
+        errors = np.concatenate([self._held_out_errors(x, rng, mask, eligible) for mask in self._calibration_masks(len(x), rng, lengths)])
         scale = float(np.quantile(errors, self.config["calibration_quantile"]))
         return -math.log(self.config["calibration_reward"]) / max(scale, 1e-12)
+
+    def _calibration_masks(self, n: int, rng: np.random.Generator, lengths: Sequence[int] | None) -> list[np.ndarray]:
+        """:return: the held-out masks: one random 20% split, or ``calibration_folds`` folds that each hold out once"""
+        folds = self.config["calibration_folds"]
+        # Pairs of one trajectory are correlated: with 3 or more trajectories, hold out whole ones.
+        by_trajectory = lengths is not None and len(lengths) >= 3
+        units = len(lengths) if by_trajectory else n
+        group = np.repeat(np.arange(len(lengths)), lengths) if by_trajectory else np.arange(n)
+        order = rng.permutation(units)
+        if folds == 1:
+            chunks = [order[: max(1, int(round(0.2 * units)))]]
+        else:
+            chunks = [c for c in np.array_split(order, min(folds, units)) if len(c)]
+        return [np.isin(group, chunk) for chunk in chunks]
+
+    def _held_out_errors(self, x: th.Tensor, rng: np.random.Generator, mask: np.ndarray, eligible: np.ndarray | None) -> np.ndarray:
+        scored = mask if eligible is None or not (mask & eligible).any() else mask & eligible
+        held_out, kept = x[th.as_tensor(scored)], x[th.as_tensor(~mask)]
+        self._reset_predictor()
+        self._fit_predictor(kept, rng)
+        with th.no_grad():
+            return self.error(held_out).double().numpy()

@@ -1,0 +1,7 @@
+# Screening: sigma calibrated on 4 folds (each trajectory held out once), median.
+tasks: [Hopper-v4]
+seeds: [0, 1, 2, 3, 4, 5, 6, 7]
+total_steps: 150000
+final_episodes: 10
+methods: [sail-b]
+reward_kwargs: {red_kwargs: {calibration_folds: 4}}

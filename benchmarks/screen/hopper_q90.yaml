@@ -1,0 +1,7 @@
+# Screening: a less sharp support, 90% of held-out expert pairs at reward >= 0.8.
+tasks: [Hopper-v4]
+seeds: [0, 1, 2, 3, 4, 5, 6, 7]
+total_steps: 150000
+final_episodes: 10
+methods: [sail-b]
+reward_kwargs: {red_kwargs: {calibration_quantile: 0.9}}
