@@ -45,7 +45,8 @@ def grid(
     :param absorbing: with and/or without absorbing states; combinations where they do not
         apply (BC, the no-terminal variant) are left out, and so is BC on a variant other than
         the default: it never steps the environment, so it would train the default's policy again
-    :param overrides: settings for every run
+    :param overrides: settings for every run (``reward_kwargs``' ``red_kwargs`` and ``disc_kwargs``
+        only for the methods with that network)
     :return: one spec per combination, with the paper's defaults per task and ``overrides``;
         seed-major, so a grid stopped half way has every configuration on the first seeds
     """
@@ -59,19 +60,46 @@ def grid(
                             continue
                         if method == "bc" and variant != "default":
                             continue
-                        specs.append(RunSpec.for_task(task, method, seed, variant=variant, absorbing=use_absorbing, **overrides))
+                        specs.append(RunSpec.for_task(task, method, seed, variant=variant, absorbing=use_absorbing, **_for_method(method, overrides)))
     return specs
 
 
+def _for_method(method: str, settings: dict[str, Any]) -> dict[str, Any]:
+    """:return: ``settings`` without the reward kwargs of a network ``method`` does not have (a grid's settings are every method's)"""
+    reward_kwargs = dict(settings.get("reward_kwargs") or {})
+    if method in ("bc", "gail", "gail-b"):
+        reward_kwargs.pop("red_kwargs", None)
+    if method in ("bc", "red"):
+        reward_kwargs.pop("disc_kwargs", None)
+    return {**settings, "reward_kwargs": reward_kwargs} if "reward_kwargs" in settings else settings
+
+
 GRID_KEYS = ("tasks", "methods", "seeds", "variants", "absorbing")
+_GRID_TYPES: dict[str, tuple[type, ...]] = {"tasks": (str,), "methods": (str,), "seeds": (int,), "variants": (str,), "absorbing": (bool,)}
+# A run's own setting, given to a grid, is the grid of that one value.
+_SINGULAR = {"variant": "variants", "task": "tasks", "method": "methods", "seed": "seeds"}
+
+
+def _grid_values(key: str, value: Any) -> list[Any]:
+    """:return: a grid key's values as a list: one value (``seeds: 0``, ``tasks: Hopper-v4``) is a list of one"""
+    values = value if isinstance(value, (list, tuple)) else [value]
+    for v in values:
+        # bool is an int: a seed of True is refused, like an absorbing of 1
+        if not isinstance(v, _GRID_TYPES[key]) or (key == "seeds" and isinstance(v, bool)):
+            kind = " or ".join(t.__name__ for t in _GRID_TYPES[key])
+            raise ValueError(f"{key}: expected a {kind} or a list of them, got {v!r}.")
+    if not values:
+        raise ValueError(f"{key}: the list is empty.")
+    return list(values)
 
 
 def grid_from_config(config: dict[str, Any], overrides: dict[str, Any] | None = None) -> list[RunSpec]:
     """
     :param config: ``tasks`` (required), ``methods`` (default: all), ``seeds`` (default: 0, 1, 2),
-        ``variants``, ``absorbing`` (lists), and any :class:`~sb3_sail.spec.RunSpec` setting.
-        ``grids``, a list of such mappings, makes the union of several grids that share the
-        top-level keys: e.g. absorbing states for some methods only.
+        ``variants``, ``absorbing`` (lists, or one value), and any :class:`~sb3_sail.spec.RunSpec`
+        setting (``variant: no-terminal`` is ``variants: [no-terminal]``). ``grids``, a list of
+        such mappings, makes the union of several grids that share the top-level keys: e.g.
+        absorbing states for some methods only.
     :param overrides: keys that win over ``config`` and every one of its ``grids`` (the command line)
     :return: the union of the grids' specs (see :func:`grid`), each run once, seed-major
     """
@@ -81,18 +109,17 @@ def grid_from_config(config: dict[str, Any], overrides: dict[str, Any] | None = 
         raise ValueError("grids: must be a list of mappings (tasks, methods, seeds, variants, absorbing, settings).")
     specs: dict[str, RunSpec] = {}
     for block in blocks:
-        merged = {**top, **block, **(overrides or {})}
+        merged: dict[str, Any] = {}
+        for layer in (top, block, overrides or {}):
+            merged.update({_SINGULAR.get(k, k): v for k, v in layer.items()})
         if not merged.get("tasks"):
             raise ValueError("A benchmark needs tasks (--tasks, or tasks: in the config file).")
+        axes = {
+            key: _grid_values(key, merged[key]) if key in merged and merged[key] is not None else default
+            for key, default in (("methods", list(ALL_METHODS)), ("seeds", [0, 1, 2]), ("variants", ["default"]), ("absorbing", [False]))
+        }
         settings = {k: v for k, v in merged.items() if k not in GRID_KEYS}
-        for spec in grid(
-            merged["tasks"],
-            merged.get("methods") or list(ALL_METHODS),
-            merged.get("seeds") or [0, 1, 2],
-            merged.get("variants") or ["default"],
-            merged.get("absorbing") or [False],
-            **settings,
-        ):
+        for spec in grid(_grid_values("tasks", merged["tasks"]), axes["methods"], axes["seeds"], axes["variants"], axes["absorbing"], **settings):
             if spec.name in specs and specs[spec.name] != spec:
                 raise ValueError(f"Two grids ask for {spec.name} with different settings.")
             specs.setdefault(spec.name, spec)

@@ -33,6 +33,23 @@ def _settings(args: argparse.Namespace) -> dict[str, Any]:
     return {**(load_yaml(args.config) if args.config else {}), **_command_line_settings(args)}
 
 
+def _run_settings(settings: dict[str, Any]) -> dict[str, Any]:
+    """
+    The settings of one run: a benchmark config's grid axes (``tasks``, ``seeds``, ...) are left
+    to ``--task`` and ``--seed``, but ``absorbing`` is also a run's setting and is kept when it
+    is one value (``--set absorbing=true``).
+    """
+    kept = {k: v for k, v in settings.items() if k not in GRID_KEYS}
+    absorbing = settings.get("absorbing")
+    if isinstance(absorbing, list) and len(absorbing) == 1:
+        absorbing = absorbing[0]
+    if isinstance(absorbing, list):
+        raise ValueError(f"absorbing: one run takes true or false, got {absorbing!r} (a list is a benchmark's grid).")
+    if absorbing is not None:
+        kept["absorbing"] = absorbing
+    return kept
+
+
 def _command_line_settings(args: argparse.Namespace) -> dict[str, Any]:
     """Settings of --demos, --steps, then --set."""
     settings: dict[str, Any] = {}
@@ -58,7 +75,7 @@ def _add_settings(parser: argparse.ArgumentParser) -> None:
 def _train(args: argparse.Namespace) -> int:
     from sb3_sail.runner import train
 
-    settings = {k: v for k, v in _settings(args).items() if k not in GRID_KEYS}
+    settings = _run_settings(_settings(args))
     spec = RunSpec.for_task(args.task, args.method, args.seed, **settings)
     out = args.out or Path("runs") / spec.name
     print(f"{spec.name} -> {out}")
@@ -76,7 +93,7 @@ def _result_line(result: dict[str, Any]) -> str:
         f"{RunSpec.from_dict(result['spec']).name}: "
         f"best policy {result['best']['mean']:.1f} ± {result['best']['std']:.1f}, "
         f"final policy {result['final']['mean']:.1f} ± {result['final']['std']:.1f} ({episodes} episodes); "
-        f"expert {result['expert']['mean']:.1f} ± {result['expert']['std']:.1f}"
+        + (f"expert {result['expert']['mean']:.1f} ± {result['expert']['std']:.1f}" if result["expert"]["mean"] is not None else "expert unknown")
     )
 
 

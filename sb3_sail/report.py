@@ -114,7 +114,7 @@ def summarize(results: Sequence[dict[str, Any]]) -> dict[str, dict[str, MethodSu
         best_means = np.array([r["best"]["mean"] for r in runs])
         final_means = np.array([r["final"]["mean"] for r in runs])
         top = runs[int(np.argmax(best_means))]
-        expert = float(np.mean([r["expert"]["mean"] for r in runs]))
+        expert = _expert_mean(runs)
         random = float(np.mean([r["random"]["mean"] for r in runs]))
         out.setdefault(task, {})[method] = MethodSummary(
             task=task,
@@ -125,14 +125,20 @@ def summarize(results: Sequence[dict[str, Any]]) -> dict[str, dict[str, MethodSu
             best_seed_final=(top["final"]["mean"], top["final"]["std"]),
             seeds_best=(float(best_means.mean()), float(best_means.std())),
             seeds_final=(float(final_means.mean()), float(final_means.std())),
-            normalized=(top["best"]["mean"] - random) / (expert - random) if expert != random else float("nan"),
+            normalized=(top["best"]["mean"] - random) / (expert - random) if np.isfinite(expert) and expert != random else float("nan"),
             steps=int(top["spec"]["total_steps"]) if method != "bc" else 0,
         )
     return out
 
 
-def _pm(pair: tuple[float, float]) -> str:
-    return f"{pair[0]:.1f} ± {pair[1]:.1f}"
+def _expert_mean(runs: Sequence[dict[str, Any]]) -> float:
+    """:return: the expert's mean return over ``runs``, NaN where a run's demonstrations had none"""
+    means = [r["expert"]["mean"] for r in runs]
+    return float("nan") if any(m is None for m in means) else float(np.mean(means))
+
+
+def _pm(pair: tuple[float | None, float | None]) -> str:
+    return "unknown" if pair[0] is None or pair[1] is None else f"{pair[0]:.1f} ± {pair[1]:.1f}"
 
 
 def markdown_table(task: str, summaries: dict[str, MethodSummary], results: Sequence[dict[str, Any]]) -> str:
@@ -250,7 +256,8 @@ def plot_curves(results: Sequence[dict[str, Any]], path: str | Path) -> Path:
             mean, std = values.mean(axis=0), values.std(axis=0)
             ax.plot(steps, mean, color=color, ls=style, label=f"{METHOD_LABELS[method]} ({len(group)} seeds)")
             ax.fill_between(steps, mean - std, mean + std, color=color, alpha=0.2)
-        ax.axhline(runs[0]["expert"]["mean"], color="k", ls=":", lw=1, label="expert")
+        if runs[0]["expert"]["mean"] is not None:
+            ax.axhline(runs[0]["expert"]["mean"], color="k", ls=":", lw=1, label="expert")
         ax.set_title(task)
         ax.set_xlabel("environment steps")
         ax.set_ylabel("return (evaluation)")
@@ -275,7 +282,8 @@ def plot_histograms(results: Sequence[dict[str, Any]], path: str | Path) -> Path
                 continue
             top = _best_run(runs, summaries[task][method])
             ax.hist(top["best"]["returns"], bins=bins, histtype="step", lw=1.5, color=f"C{i % 10}", label=METHOD_LABELS[method])
-        ax.axvline(runs[0]["expert"]["mean"], color="k", ls=":", lw=1, label="expert mean")
+        if runs[0]["expert"]["mean"] is not None:
+            ax.axvline(runs[0]["expert"]["mean"], color="k", ls=":", lw=1, label="expert mean")
         ax.set_title(f"{task}: best policy, {len(top['best']['returns'])} runs")
         ax.set_xlabel("return")
         ax.set_ylabel("episodes")

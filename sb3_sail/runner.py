@@ -135,10 +135,17 @@ def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
     return demos, used
 
 
-def _expert_return(demos: Demonstrations) -> dict[str, Any]:
+def expert_return(demos: Demonstrations) -> dict[str, Any]:
+    """
+    :return: the expert's return: ``mean``, ``std``, ``episodes`` from the file's metadata (an
+        evaluation of the expert) or its ``returns``; all ``None`` when the file has neither
+        (the format makes ``returns`` optional), so scores are not normalised
+    """
     meta = demos.metadata
     if "expert_return_mean" in meta:
         return {"mean": meta["expert_return_mean"], "std": meta["expert_return_std"], "episodes": meta.get("expert_eval_episodes")}
+    if demos.returns is None:
+        return {"mean": None, "std": None, "episodes": None}
     return {"mean": float(np.mean(demos.returns)), "std": float(np.std(demos.returns)), "episodes": demos.n_trajectories}
 
 
@@ -216,6 +223,10 @@ def train(
     if finished is not None:
         return finished
     demos, used = training_demos(spec)
+    # Known before training, so a file without returns cannot fail the run at its end.
+    expert = expert_return(demos)
+    if expert["mean"] is None:
+        print(f"{spec.demos} has no returns: the expert's score is unknown, results are not normalised")
     start = time.monotonic()
     if spec.method == "bc":
         outcome = _train_bc(spec, folder, used)
@@ -231,7 +242,7 @@ def train(
         "env_id": resolve_env_id(spec.task),
         "train_env_id": training_env_id(spec),
         "demo_pairs": len(used),
-        "expert": _expert_return(demos),
+        "expert": expert,
         "random": _summary(evaluate(make_env, random_policy(action_space, spec.seed), 10, _RANDOM_SEED + spec.seed)),
         "final": _summary(evaluate(make_env, load_run_policy(folder, "final"), spec.final_episodes, FINAL_SEED + spec.seed)),
         "best": _summary(evaluate(make_env, load_run_policy(folder, "best"), spec.final_episodes, FINAL_SEED + spec.seed)),

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -95,8 +96,29 @@ class RunSpec:
             elif not isinstance(value, int) or isinstance(value, bool):
                 raise ValueError(f"{name} must be an integer, got {value!r}.")
         for name in ("gamma", "disc_lr"):
-            if not isinstance(getattr(self, name), (int, float)):
-                raise ValueError(f"{name} must be a number, got {getattr(self, name)!r}.")
+            value = getattr(self, name)
+            if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
+                raise ValueError(f"{name} must be a number, got {value!r}.")
+        if not 0 < self.gamma <= 1:
+            raise ValueError(f"gamma must be in (0, 1], got {self.gamma}.")
+        if self.disc_lr <= 0:
+            raise ValueError(f"disc_lr must be > 0, got {self.disc_lr}.")
+        for name in ("normalize", "absorbing", "crash_flag"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name} must be true or false, got {getattr(self, name)!r}.")
+        for name in ("task", "method", "demos", "algo", "variant"):
+            if not isinstance(getattr(self, name), str):
+                raise ValueError(f"{name} must be a string, got {getattr(self, name)!r}.")
+        for name in ("algo_kwargs", "reward_kwargs"):
+            if not isinstance(getattr(self, name), dict):
+                raise ValueError(f"{name} must be a mapping, e.g. {name}={{key: value}}, got {getattr(self, name)!r}.")
+        unknown_reward = set(self.reward_kwargs) - {"red_kwargs", "disc_kwargs", "absorbing_pairs"}
+        if unknown_reward:
+            raise ValueError(f"reward_kwargs: unknown key(s) {', '.join(sorted(unknown_reward))}; expected red_kwargs, disc_kwargs, absorbing_pairs.")
+        if self.method in ("gail", "gail-b") and self.reward_kwargs.get("red_kwargs"):
+            raise ValueError(f"reward_kwargs: red_kwargs given, but {self.method} has no support estimator.")
+        if self.method in ("red", "bc") and self.reward_kwargs.get("disc_kwargs"):
+            raise ValueError(f"reward_kwargs: disc_kwargs given, but {self.method} has no discriminator.")
         if self.method not in ALL_METHODS:
             raise ValueError(f"Unknown method {self.method!r}; expected one of {', '.join(ALL_METHODS)}.")
         if self.algo not in ALGOS:

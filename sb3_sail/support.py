@@ -66,6 +66,11 @@ class SupportEstimator(nn.Module):
         super().__init__()
         if not (sigma == "auto" or (isinstance(sigma, (int, float)) and sigma > 0)):
             raise ValueError(f"sigma must be a positive number or 'auto', got {sigma!r}.")
+        for name, value in (("epochs", epochs), ("batch_size", batch_size), ("output_dim", output_dim)):
+            if not isinstance(value, int) or isinstance(value, bool) or value < 1:
+                raise ValueError(f"{name} must be a positive integer, got {value!r}.")
+        if not learning_rate > 0:
+            raise ValueError(f"learning_rate must be > 0, got {learning_rate!r}.")
         if not isinstance(calibration_folds, int) or calibration_folds < 1:
             raise ValueError(f"calibration_folds must be a positive integer, got {calibration_folds!r}.")
         if not 0 < calibration_quantile <= 1 or not 0 < calibration_reward < 1:

@@ -47,7 +47,8 @@ class VecSAILWrapper(VecEnvWrapper):
     :param venv: the vectorised environment (must not be wrapped in ``VecNormalize``)
     :param expert_demos: a demonstrations file, :class:`~sb3_sail.Demonstrations` or
         ``imitation`` trajectories; not needed if ``reward_model`` is given
-    :param method: ``"sail-b"`` (default), ``"sail"``, ``"gail"``, ``"gail-b"`` or ``"red"``
+    :param method: ``"sail-b"`` (the default), ``"sail"``, ``"gail"``, ``"gail-b"`` or ``"red"``;
+        not with ``reward_model``, which has its own
     :param reward_model: an existing reward model to use
     :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`); the environments must
         be wrapped in :class:`~sb3_sail.AbsorbingStateWrapper`
@@ -59,7 +60,7 @@ class VecSAILWrapper(VecEnvWrapper):
         self,
         venv: VecEnv,
         expert_demos: DemosLike | None = None,
-        method: str = "sail-b",
+        method: str | None = None,
         reward_model: SAILReward | None = None,
         absorbing: bool = False,
         **reward_kwargs: Any,

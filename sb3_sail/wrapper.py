@@ -31,22 +31,34 @@ def build_reward_model(
     observation_space: spaces.Space,
     action_space: spaces.Space,
     expert_demos: DemosLike | None,
-    method: str,
+    method: str | None,
     reward_model: SAILReward | None,
     **reward_kwargs: Any,
 ) -> SAILReward:
-    """Use ``reward_model`` if given (it must match the spaces), else build one from the demos."""
+    """
+    Use ``reward_model`` if given (it must match the spaces; ``method`` and the reward's
+    settings are its own, so they may not be given with it), else build one from the demos
+    (``method`` ``None``: ``"sail-b"``).
+    """
     if reward_model is not None:
         if reward_model.observation_space.shape != observation_space.shape or reward_model.action_space != action_space:
             raise ValueError(
                 f"reward_model was made for {reward_model.observation_space} x {reward_model.action_space}, "
                 f"but the environment has {observation_space} x {action_space}."
             )
+        if method is not None and method != reward_model.method:
+            raise ValueError(f"method={method!r} was given with a reward_model of method {reward_model.method!r}; give one or the other.")
+        ignored = sorted(set(reward_kwargs) - {"absorbing", "max_episode_steps"})
+        if expert_demos is not None or ignored:
+            given = ", ".join((["expert_demos"] if expert_demos is not None else []) + ignored)
+            raise ValueError(f"{given} given with a reward_model, which has its own: give one or the other.")
+        if reward_kwargs.get("absorbing", False) != reward_model.absorbing:
+            raise ValueError(f"absorbing={reward_kwargs.get('absorbing', False)} does not match the reward_model's ({reward_model.absorbing}).")
         return reward_model
     if expert_demos is None:
         raise ValueError("Pass expert_demos (a path, Demonstrations or imitation trajectories) or a reward_model.")
     # SAILReward validates the demonstrations against the spaces.
-    return SAILReward(observation_space, action_space, load_demos(expert_demos), method=method, **reward_kwargs)
+    return SAILReward(observation_space, action_space, load_demos(expert_demos), method=method or "sail-b", **reward_kwargs)
 
 
 def _absorbing_limit(env: gym.Env) -> int:
@@ -81,7 +93,8 @@ class SAILWrapper(gym.Wrapper):
     :param env: the environment
     :param expert_demos: a demonstrations file, :class:`~sb3_sail.Demonstrations` or
         ``imitation`` trajectories; not needed if ``reward_model`` is given
-    :param method: ``"sail-b"`` (default), ``"sail"``, ``"gail"``, ``"gail-b"`` or ``"red"``
+    :param method: ``"sail-b"`` (the default), ``"sail"``, ``"gail"``, ``"gail-b"`` or ``"red"``;
+        not with ``reward_model``, which has its own
     :param reward_model: an existing reward model to use (e.g. loaded to resume training)
     :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`): the environment is
         wrapped in :class:`~sb3_sail.AbsorbingStateWrapper` (below this wrapper, above the
@@ -94,7 +107,7 @@ class SAILWrapper(gym.Wrapper):
         self,
         env: gym.Env,
         expert_demos: DemosLike | None = None,
-        method: str = "sail-b",
+        method: str | None = None,
         reward_model: SAILReward | None = None,
         absorbing: bool = False,
         **reward_kwargs: Any,

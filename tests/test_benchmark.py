@@ -114,3 +114,14 @@ def test_grid_file_keeps_variants_apart(cartpole_demos, tmp_path):
     (tmp_path / "grid.json").write_text(json.dumps([s.to_dict() for s in specs]))
     run_benchmark([], tmp_path, progress=False)  # an empty grid only merges grid.json
     assert len(_read_grid(tmp_path / "grid.json")) == 2
+
+
+def test_one_value_for_a_grid_key_is_a_grid_of_one():
+    from sb3_sail.benchmark import grid_from_config
+
+    specs = grid_from_config({"tasks": "CartPole-v1", "methods": "gail", "seeds": 0, "demos": "d.npz"})
+    assert [s.name for s in specs] == ["CartPole-v1/gail/seed_0"]
+    specs = grid_from_config({"tasks": ["LunarLander"], "methods": ["gail"], "seeds": [1], "absorbing": True, "variant": "goal-terminal"})
+    assert [s.name for s in specs] == ["LunarLander-goal-terminal/gail+as/seed_1"]
+    with pytest.raises(ValueError, match="seeds: expected a int"):
+        grid_from_config({"tasks": ["CartPole-v1"], "seeds": ["a"], "demos": "d.npz"})

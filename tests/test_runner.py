@@ -28,7 +28,7 @@ def tiny_spec(demos_file, method: str, **overrides) -> RunSpec:
         eval_episodes=1,
         final_episodes=2,
         bc_batches=50,
-        reward_kwargs={"red_kwargs": FAST_RED},
+        reward_kwargs={"red_kwargs": FAST_RED} if method in ("red", "sail", "sail-b") else {},
     )
     return RunSpec.for_task("CartPole-v1", method, seed=0, **{**settings, **overrides})
 
@@ -161,3 +161,26 @@ def test_demonstrations_stored_subsampled_are_not_subsampled_twice(cartpole_demo
     assert len(used) == 100
     with pytest.raises(ValueError, match="stored subsampled every 5; subsample=7"):
         training_demos(tiny_spec(stored, "gail", subsample=7))
+
+
+def test_demonstrations_without_returns_finish_with_an_unknown_expert(cartpole_demos, tmp_path, capsys):
+    demos = tmp_path / "no_returns.npz"
+    from sb3_sail import Demonstrations
+
+    d = cartpole_demos
+    Demonstrations(obs=d.obs, acts=d.acts, lengths=d.lengths, terminal=d.terminal).save(demos)
+    result = train(tiny_spec(demos, "gail", total_steps=1024), tmp_path / "run")
+    assert "expert's score is unknown" in capsys.readouterr().out
+    assert result["expert"] == {"mean": None, "std": None, "episodes": None}
+    assert (tmp_path / "run" / "result.json").exists()
+
+
+def test_absorbing_from_the_command_line_reaches_the_run(lunar_demos, tmp_path):
+    from sb3_sail.cli import main
+
+    demos = tmp_path / "lunar.npz"
+    lunar_demos.save(demos)
+    run = tmp_path / "run"
+    settings = ["n_envs=2", "n_trajectories=2", "eval_every=512", "eval_episodes=1", "final_episodes=1", "absorbing=true"]
+    assert main(["train", "--task", "LunarLander", "--method", "gail", "--demos", str(demos), "--steps", "512", "--out", str(run), "--no-progress", "--set", *settings]) == 0
+    assert json.loads((run / "spec.json").read_text())["absorbing"] is True

@@ -12,7 +12,7 @@ def test_for_task_takes_the_papers_defaults_then_overrides():
 
 
 def test_round_trip_through_json_types():
-    spec = RunSpec.for_task("Hopper-v4", "gail", reward_kwargs={"red_kwargs": {"target_arch": (8, 8)}})
+    spec = RunSpec.for_task("Hopper-v4", "sail", reward_kwargs={"red_kwargs": {"target_arch": (8, 8)}})
     again = RunSpec.from_dict(spec.to_dict())
     assert again.to_dict() == spec.to_dict() and again.reward_kwargs == {"red_kwargs": {"target_arch": [8, 8]}}
 
@@ -52,3 +52,26 @@ def test_overrides_and_yaml(tmp_path):
     path.write_text("- 1\n")
     with pytest.raises(ValueError, match="mapping"):
         load_yaml(path)
+
+
+@pytest.mark.parametrize(
+    "setting, message",
+    [
+        ({"gamma": 1.5}, "gamma must be in"),
+        ({"gamma": -1}, "gamma must be in"),
+        ({"normalize": "maybe"}, "normalize must be true or false"),
+        ({"disc_lr": 0}, "disc_lr must be > 0"),
+        ({"reward_kwargs": {"red": {}}}, "unknown key"),
+        ({"algo_kwargs": "x"}, "algo_kwargs must be a mapping"),
+    ],
+)
+def test_each_field_is_checked_with_its_name(setting, message):
+    with pytest.raises(ValueError, match=message):
+        RunSpec.for_task("CartPole-v1", "sail-b", demos="d.npz", **setting)
+
+
+def test_kwargs_of_a_network_the_method_lacks_are_refused():
+    with pytest.raises(ValueError, match="gail has no support estimator"):
+        RunSpec.for_task("CartPole-v1", "gail", demos="d.npz", reward_kwargs={"red_kwargs": {"sigma": 1.0}})
+    with pytest.raises(ValueError, match="red has no discriminator"):
+        RunSpec.for_task("CartPole-v1", "red", demos="d.npz", reward_kwargs={"disc_kwargs": {"ent_coef": 0.0}})

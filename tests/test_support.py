@@ -69,3 +69,19 @@ def test_finite_for_extreme_inputs(random_box_demos, pendulum_env):
 def test_bad_sigma():
     with pytest.raises(ValueError, match="sigma must be a positive number"):
         SupportEstimator(4, sigma=-1.0)
+
+
+@pytest.mark.parametrize("setting", [{"epochs": 0}, {"batch_size": 0}, {"learning_rate": 0.0}, {"calibration_folds": 0}])
+def test_settings_that_would_leave_the_predictor_untrained_are_refused(setting):
+    with pytest.raises(ValueError, match=next(iter(setting))):
+        SupportEstimator(4, **setting)
+
+
+def test_calibration_folds_hold_out_each_trajectory_once(random_box_demos):
+    red = SupportEstimator(4, calibration_folds=3, **FAST_RED)
+    masks = red._calibration_masks(len(random_box_demos), np.random.default_rng(0), random_box_demos.lengths)
+    assert len(masks) == 3
+    np.testing.assert_array_equal(np.sum(masks, axis=0), np.ones(len(random_box_demos)))
+    group = np.repeat(np.arange(random_box_demos.n_trajectories), random_box_demos.lengths)
+    for mask in masks:  # whole trajectories, never part of one
+        assert all(mask[group == g].all() or not mask[group == g].any() for g in np.unique(group))

@@ -93,3 +93,12 @@ def test_demos_from_a_file(cartpole_demos, tmp_path):
     cartpole_demos.take(1).save(tmp_path / "cp.npz")
     env = SAILWrapper(gym.make("CartPole-v1"), tmp_path / "cp.npz", method="gail")
     assert env.reward_model.method == "gail" and len(env.reward_model.expert_demos) == cartpole_demos.lengths[0]
+
+
+def test_reward_model_with_settings_of_its_own_is_refused(cartpole_demos):
+    model = SAILReward(gym.make("CartPole-v1").observation_space, gym.make("CartPole-v1").action_space, cartpole_demos.take(1), method="gail")
+    with pytest.raises(ValueError, match="method='sail' was given with a reward_model of method 'gail'"):
+        SAILWrapper(gym.make("CartPole-v1"), method="sail", reward_model=model)
+    with pytest.raises(ValueError, match="red_kwargs given with a reward_model"):
+        SAILWrapper(gym.make("CartPole-v1"), reward_model=model, red_kwargs={"sigma": 1.0})
+    assert SAILWrapper(gym.make("CartPole-v1"), method="gail", reward_model=model).reward_model is model

@@ -1,0 +1,102 @@
+"""
+The support trap detector (issue 16): which runs of a screening grid fell into the trap that
+catches SAIL-b on Hopper, and how many of N seeds per configuration.
+
+    python benchmarks/trap_screen.py runs/screen/hopper_default runs/screen/hopper_gail ...
+
+A run is **trapped** when, over the last quarter of its steps, its policy's action std is
+below ``--std`` (0.2) while its evaluation return stays below ``--low`` (500): the policy
+has stopped exploring before it learned to stay up. The failed Hopper runs of the 1M-step
+benchmark show it by 150k steps (``benchmarks/results/hopper_early_training.md``); the runs
+that reached the expert still had a std of 0.3-0.9 then. A run that is low without a
+collapsed std is counted as **low** (e.g. a reward that is zero everywhere).
+
+Reads each finished run's ``result.json`` (the evaluation curve, the training episodes) and
+its TensorBoard log (``train/std``, ``sail/r_red_mean``), so run it where the grid ran.
+``--write FILE`` writes the table as Markdown too.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+from episode_lengths import last_quarter, logged_scalars
+
+
+def run_row(run: Path, std_below: float, low_below: float) -> dict[str, float | str]:
+    """:return: the detector's figures for one finished run folder"""
+    result = json.loads((run / "result.json").read_text())
+    scalars = logged_scalars(run, ["train/std", "sail/r_red_mean", "sail/disc_acc_agent"])
+    curve = {int(step): mean for step, mean, _ in result["curve"]}
+    episodes = {int(step): length for step, length, _ in result["train_episodes"]}
+    std = last_quarter(scalars["train/std"])
+    eval_return = last_quarter(curve)
+    status = "ok"
+    if eval_return is not None and eval_return < low_below:
+        status = "trapped" if std is not None and std < std_below else "low"
+    return {
+        "seed": result["spec"]["seed"],
+        "sigma": result.get("sigma") or float("nan"),
+        "std": std if std is not None else float("nan"),
+        "ep_len": last_quarter(episodes) or float("nan"),
+        "r_red": last_quarter(scalars["sail/r_red_mean"]) or float("nan"),
+        "eval": eval_return if eval_return is not None else float("nan"),
+        "final": result["final"]["mean"],
+        "status": status,
+    }
+
+
+def screen(root: Path, std_below: float, low_below: float) -> list[dict[str, float | str]]:
+    """:return: one row per finished run under ``root``, by seed"""
+    rows = [run_row(f.parent, std_below, low_below) for f in sorted(root.glob("**/result.json"))]
+    return sorted(rows, key=lambda row: row["seed"])
+
+
+def table(roots: list[Path], std_below: float, low_below: float) -> str:
+    lines = [
+        "| configuration | trapped | low | ok | sigma (min-max) | std | ep len | r_red | eval (last quarter) | final |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    details = []
+    for root in roots:
+        rows = screen(root, std_below, low_below)
+        if not rows:
+            continue
+        count = {status: sum(r["status"] == status for r in rows) for status in ("trapped", "low", "ok")}
+        sigmas = np.array([r["sigma"] for r in rows], dtype=float)
+        sigma = f"{np.nanmin(sigmas):.0f}-{np.nanmax(sigmas):.0f}" if np.isfinite(sigmas).any() else "-"
+
+        def mean(key: str) -> str:
+            values = np.array([r[key] for r in rows], dtype=float)
+            return f"{np.nanmean(values):.3g}" if np.isfinite(values).any() else "-"
+
+        n = len(rows)
+        lines.append(
+            f"| {root.name} | {count['trapped']}/{n} | {count['low']}/{n} | {count['ok']}/{n} | {sigma} | "
+            f"{mean('std')} | {mean('ep_len')} | {mean('r_red')} | {mean('eval')} | {mean('final')} |"
+        )
+        details.append(f"\n{root.name}: " + ", ".join(f"seed {r['seed']} {r['status']} ({r['eval']:.0f}, std {r['std']:.2f})" for r in rows))
+    return "\n".join(lines) + "\n" + "".join(details) + "\n"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("roots", type=Path, nargs="+", help="benchmark folders, one per configuration")
+    parser.add_argument("--std", type=float, default=0.2, help="trapped: action std below this (default: %(default)s)")
+    parser.add_argument("--low", type=float, default=500.0, help="and evaluation return below this (default: %(default)s)")
+    parser.add_argument("--write", type=Path, help="also write the table to this Markdown file")
+    args = parser.parse_args()
+    text = table(args.roots, args.std, args.low)
+    print(text)
+    if args.write:
+        tmp = args.write.with_suffix(".tmp")
+        tmp.write_text(text)
+        os.replace(tmp, args.write)
+
+
+if __name__ == "__main__":
+    main()
