@@ -24,7 +24,7 @@ from tqdm.auto import tqdm
 
 from sb3_sail.checkpoint import atomic_json, read_state
 from sb3_sail.runner import changed_settings, read_result
-from sb3_sail.spec import ALL_METHODS, RunSpec
+from sb3_sail.spec import ALL_METHODS, RunSpec, uses_discriminator, uses_support
 
 __all__ = ["RunOutcome", "grid", "grid_from_config", "grid_status", "run_benchmark"]
 
@@ -67,9 +67,9 @@ def grid(
 def _for_method(method: str, settings: dict[str, Any]) -> dict[str, Any]:
     """:return: ``settings`` without the reward kwargs of a network ``method`` does not have (a grid's settings are every method's)"""
     reward_kwargs = dict(settings.get("reward_kwargs") or {})
-    if method in ("bc", "gail", "gail-b"):
+    if not uses_support(method):
         reward_kwargs.pop("red_kwargs", None)
-    if method in ("bc", "red"):
+    if not uses_discriminator(method):
         reward_kwargs.pop("disc_kwargs", None)
     return {**settings, "reward_kwargs": reward_kwargs} if "reward_kwargs" in settings else settings
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.vec_env import (
     DummyVecEnv,
     SubprocVecEnv,
@@ -78,10 +79,16 @@ class SAILCallback(BaseCallback):
         self.wrapper = wrapper
         self.reward_model = wrapper.reward_model
         self.train_freq, self.batch_size, self.epochs = train_freq, batch_size, epochs
-        self.n_rollouts = 0
         self._rollout_size = 0
 
     def _init_callback(self) -> None:
+        if isinstance(self.model, OffPolicyAlgorithm):
+            raise ValueError(
+                f"SAILCallback trains the discriminator on each rollout of an on-policy algorithm; "
+                f"{type(self.model).__name__} is off-policy: its replay buffer would keep rewards of "
+                "discriminators long gone, and each of its steps would count as a rollout. Use PPO, A2C "
+                "or sb3-contrib's TRPO."
+            )
         if _contains(self.training_env, self.wrapper):
             self.wrapper.pairs.enabled = True
             return
@@ -98,6 +105,11 @@ class SAILCallback(BaseCallback):
             "wrapper the model trains on (model = PPO('MlpPolicy', env); model.learn(..., callback=env.callback()))."
         )
 
+    @property
+    def n_rollouts(self) -> int:
+        """:return: the rollouts the reward model has been trained from or scored, resumed runs included (the ``n_G`` phase)"""
+        return self.reward_model.n_rollouts
+
     def _on_rollout_start(self) -> None:
         self.wrapper.pairs.mark()
 
@@ -111,7 +123,7 @@ class SAILCallback(BaseCallback):
         obs, acts = self.wrapper.pairs.since_mark()
         if len(obs) == 0:
             return
-        self.n_rollouts += 1
+        self.reward_model.n_rollouts += 1
         self._rollout_size = len(obs)
         parts = self.reward_model.components(obs, acts)
         self.logger.record("sail/reward_mean", float(np.mean(parts["reward"])))
@@ -120,7 +132,7 @@ class SAILCallback(BaseCallback):
         if not self.reward_model.uses_discriminator:  # red: nothing to train
             self.wrapper.pairs.clear()
             return
-        if self.n_rollouts % self.train_freq != 0:
+        if self.reward_model.n_rollouts % self.train_freq != 0:
             if self.rollouts is not None:
                 self.wrapper.pairs.keep_last(self.rollouts)  # older pairs will not be used
             return

@@ -2,15 +2,18 @@
 Atomic checkpoints of SB3 models, their ``VecNormalize`` statistics and anything else a run
 needs to resume, so a job stopped at any moment loses at most the time since the last one.
 
-A checkpoint folder holds ``model.zip``, ``vecnormalize.npz`` (plain arrays, no pickle) and
-``state.json``. Each file is written to a temporary name and renamed; ``state.json`` is written
-last, so a folder with a ``state.json`` always holds a complete checkpoint.
+A checkpoint folder holds ``model.zip``, ``vecnormalize.npz`` (plain arrays, no pickle),
+whatever else the caller writes (a reward model) and ``state.json``. A checkpoint is one
+generation: it is written whole into ``NAME.new/`` (``state.json`` last), which then replaces
+``NAME/`` by renames, so no reader ever sees files of two generations side by side. A stop
+between the renames leaves ``NAME.new/`` or ``NAME.old/``, which :func:`read_state` puts back.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import shutil
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -21,7 +24,7 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecNormalize, unwrap_vec_wrapper
 
-__all__ = ["CheckpointCallback", "atomic_json", "load_policy", "normalizer_stats", "read_state", "restore_normalizer", "save_checkpoint"]
+__all__ = ["RunCheckpointCallback", "atomic_json", "load_policy", "normalizer_stats", "read_state", "recover", "restore_normalizer", "save_checkpoint"]
 
 STATE = "state.json"
 MODEL = "model.zip"
@@ -40,8 +43,29 @@ def atomic_json(path: Path, data: Any) -> None:
     atomic_text(path, json.dumps(data, indent=2))
 
 
+def _sibling(folder: Path, suffix: str) -> Path:
+    return folder.with_name(folder.name + suffix)
+
+
+def recover(folder: Path) -> None:
+    """Finish a swap of generations that a stop interrupted (see the module docstring)."""
+    folder = Path(folder)
+    new, old = _sibling(folder, ".new"), _sibling(folder, ".old")
+    if not (folder / STATE).exists():
+        for candidate in (new, old):  # the newer complete generation first
+            if (candidate / STATE).exists():
+                if folder.exists():
+                    shutil.rmtree(folder)
+                os.replace(candidate, folder)
+                break
+    for leftover in (new, old):
+        if leftover.exists():
+            shutil.rmtree(leftover)
+
+
 def read_state(folder: Path) -> dict[str, Any] | None:
     """:return: the ``state.json`` of a checkpoint folder, ``None`` if there is no complete checkpoint"""
+    recover(folder)
     path = Path(folder) / STATE
     return json.loads(path.read_text()) if path.exists() else None
 
@@ -78,30 +102,40 @@ def restore_normalizer(venv: VecNormalize, folder: Path) -> bool:
 def save_checkpoint(model: BaseAlgorithm, folder: Path, extra: Callable[[Path], None] | None = None, **state: Any) -> None:
     """
     Save ``model``, its ``VecNormalize`` statistics (if any), whatever ``extra(folder)`` writes,
-    and finally ``state.json`` with the step count and ``state``.
+    and finally ``state.json`` with the step count and ``state``, as one generation that
+    replaces the folder's previous one.
 
     :param model: the algorithm
-    :param folder: the checkpoint folder (created)
-    :param extra: writes more files into the folder (atomically), before ``state.json``
+    :param folder: the checkpoint folder
+    :param extra: writes more files into the folder it is given (the new generation's)
     :param state: JSON-serialisable values stored in ``state.json``
     """
     folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
-    model.save(folder / "model.tmp.zip")
-    os.replace(folder / "model.tmp.zip", folder / MODEL)
+    recover(folder)
+    new, old = _sibling(folder, ".new"), _sibling(folder, ".old")
+    new.mkdir(parents=True)
+    model.save(new / MODEL)
     venv = model.get_env()
     normalizer = unwrap_vec_wrapper(venv, VecNormalize) if venv is not None else None
     if normalizer is not None:
-        np.savez(folder / "vecnormalize.tmp.npz", **normalizer_stats(normalizer))
-        os.replace(folder / "vecnormalize.tmp.npz", folder / NORMALIZER)
+        np.savez(new / NORMALIZER, **normalizer_stats(normalizer))
     if extra is not None:
-        extra(folder)
-    atomic_json(folder / STATE, {"num_timesteps": int(model.num_timesteps), **state})
+        extra(new)
+    atomic_json(new / STATE, {"num_timesteps": int(model.num_timesteps), **state})
+    if folder.exists():
+        os.replace(folder, old)
+    os.replace(new, folder)
+    if old.exists():
+        shutil.rmtree(old)
 
 
-class CheckpointCallback(BaseCallback):
+class RunCheckpointCallback(BaseCallback):
     """
-    Save a checkpoint every ``every_s`` seconds (or ``every_steps`` steps) and at the end.
+    Save a checkpoint (:func:`save_checkpoint`) every ``every_s`` seconds (or ``every_steps``
+    steps) and at the end, always between rollouts: after the policy update of the last
+    rollout and before the next one starts, so a run resumed from it makes the same policy
+    and discriminator updates as one never stopped. (SB3's ``CheckpointCallback`` saves
+    models only, every so many calls, and may save in the middle of a rollout.)
 
     :param folder: the checkpoint folder
     :param every_s: seconds between checkpoints
@@ -129,6 +163,11 @@ class CheckpointCallback(BaseCallback):
         self._last_steps = self.num_timesteps
 
     def _on_step(self) -> bool:
+        return True
+
+    def _on_rollout_start(self) -> None:
+        if self.num_timesteps == self._last_steps:
+            return  # nothing new since the last checkpoint (or the start)
         due = (
             self.num_timesteps - self._last_steps >= self.every_steps
             if self.every_steps is not None
@@ -136,7 +175,6 @@ class CheckpointCallback(BaseCallback):
         )
         if due:
             self.save()
-        return True
 
     def _on_training_end(self) -> None:
         self.save()

@@ -32,6 +32,11 @@ __all__ = ["Demonstrations", "load_demos"]
 PathLike = Union[str, "os.PathLike[str]"]
 
 
+def _as_float32(x: np.ndarray) -> np.ndarray:
+    with np.errstate(over="ignore"):
+        return x.astype(np.float32)
+
+
 def _first_bad(values: np.ndarray) -> int | None:
     bad = ~np.isfinite(values.reshape(len(values), -1)).all(axis=1)
     return int(np.argmax(bad)) if bad.any() else None
@@ -216,14 +221,17 @@ class Demonstrations:
             )
         if not np.issubdtype(obs.dtype, np.number) or np.issubdtype(obs.dtype, np.complexfloating):
             raise ValueError(f"Demonstration observations must be real numbers, got dtype {obs.dtype}.")
-        bad = _first_bad(obs.astype(np.float64))
+        # checked as the reward networks get them: float32, where 1e300 is inf
+        bad = _first_bad(_as_float32(obs))
         if bad is not None:
-            raise ValueError(f"Demonstration observations contain NaN or inf at pair {bad} ({self._where(bad)}).")
+            raise ValueError(
+                f"Demonstration observations contain NaN, inf or a value beyond float32's range at pair {bad} ({self._where(bad)})."
+            )
         if not np.issubdtype(acts.dtype, np.number) or np.issubdtype(acts.dtype, np.complexfloating):
             raise ValueError(f"Demonstration actions must be real numbers, got dtype {acts.dtype}.")
-        bad = _first_bad(acts.astype(np.float64))
+        bad = _first_bad(_as_float32(acts))
         if bad is not None:
-            raise ValueError(f"Demonstration actions contain NaN or inf at pair {bad} ({self._where(bad)}).")
+            raise ValueError(f"Demonstration actions contain NaN, inf or a value beyond float32's range at pair {bad} ({self._where(bad)}).")
         if isinstance(action_space, spaces.Discrete):
             if acts.shape[1:] not in ((), (1,)):
                 raise ValueError(f"Discrete actions must have shape (N,) or (N, 1), got {acts.shape}.")

@@ -23,7 +23,7 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import VecNormalize
 
 from sb3_sail.checkpoint import (
-    CheckpointCallback,
+    RunCheckpointCallback,
     load_policy,
     read_state,
     restore_normalizer,
@@ -125,7 +125,7 @@ def train_expert(
         print(f"resuming {env_id} from {done} steps")
     else:
         model = TRPO("MlpPolicy", venv, n_steps=spec["batch"] // n_envs, seed=seed, device="cpu", **spec["kwargs"])
-    checkpoints = CheckpointCallback(folder / CHECKPOINT, checkpoint_every_s, checkpoint_every_steps)
+    checkpoints = RunCheckpointCallback(folder / CHECKPOINT, checkpoint_every_s, checkpoint_every_steps)
     remaining = total_steps - model.num_timesteps
     if remaining > 0:
         callbacks: list[BaseCallback] = [checkpoints]

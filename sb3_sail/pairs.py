@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from sb3_sail.absorbing import is_absorbing
@@ -22,8 +24,13 @@ class PairBuffer:
         environment, in the same order every step
     """
 
+    #: pairs served with recording off (no callback) before :meth:`add` warns, once
+    WARN_UNRECORDED = 10_000
+
     def __init__(self, first_absorbing_only: bool = False) -> None:
         self.enabled = False
+        self.unrecorded = 0  # pairs rewarded while no callback was recording
+        self.needs_callback = False  # set by a wrapper whose reward has a discriminator to train
         self.first_absorbing_only = first_absorbing_only
         self._was_absorbing: np.ndarray | None = None  # per environment, at its previous pair
         self._obs: list[np.ndarray] = []
@@ -40,9 +47,21 @@ class PairBuffer:
             self._was_absorbing = now
             obs, acts = np.asarray(obs)[keep], np.asarray(acts)[keep]
         if not self.enabled:
+            self._count_unrecorded(len(obs))
             return
         self._obs.append(np.array(obs, copy=True))
         self._acts.append(np.array(acts, copy=True))
+
+    def _count_unrecorded(self, n: int) -> None:
+        self.unrecorded += n
+        if self.needs_callback and self.unrecorded >= self.WARN_UNRECORDED > self.unrecorded - n:
+            warnings.warn(
+                f"A SAIL reward wrapper has rewarded {self.unrecorded} steps without its callback: its "
+                "discriminator is never trained and the reward stays random. Train with "
+                "model.learn(..., callback=env.callback()) (with your callbacks: CallbackList([env.callback(), ...])).",
+                UserWarning,
+                stacklevel=4,
+            )
 
     def __len__(self) -> int:
         return sum(len(o) for o in self._obs)

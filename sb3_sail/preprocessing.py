@@ -11,6 +11,8 @@ from __future__ import annotations
 import numpy as np
 from gymnasium import spaces
 
+_F32_MAX = float(np.finfo(np.float32).max)
+
 __all__ = ["action_dim", "check_spaces", "obs_dim", "pair_features", "preprocess_actions", "preprocess_obs"]
 
 
@@ -43,9 +45,14 @@ def preprocess_obs(observation_space: spaces.Box, obs: np.ndarray) -> np.ndarray
     """
     :param observation_space: the environment's observation space
     :param obs: observations, shape ``(N, *observation_space.shape)``
-    :return: float32 array of shape ``(N, obs_dim)``
+    :return: float32 array of shape ``(N, obs_dim)``; finite values beyond float32's range are
+        clipped to it instead of becoming inf (NaN and inf stay what they are)
     """
-    obs = np.asarray(obs, dtype=np.float32)
+    obs = np.asarray(obs)
+    if obs.dtype != np.float32:
+        wide = obs.astype(np.float64)
+        with np.errstate(invalid="ignore"):
+            obs = np.where(np.isfinite(wide), np.clip(wide, -_F32_MAX, _F32_MAX), wide).astype(np.float32)
     return obs.reshape(len(obs), -1)
 
 

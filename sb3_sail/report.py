@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from sb3_sail.checkpoint import atomic_json
+from sb3_sail.spec import METHOD_LABELS as RUN_METHOD_LABELS
 from sb3_sail.spec import RunSpec
 
 __all__ = [
@@ -63,7 +64,7 @@ PAPER_RESULTS: dict[str, dict[str, tuple[float, float]]] = {
     },
 }
 
-METHOD_LABELS = {"bc": "BC", "red": "RED", "gail": "GAIL", "gail-b": "GAIL-b", "sail": "SAIL", "sail-b": "SAIL-b"}
+METHOD_LABELS = dict(RUN_METHOD_LABELS)
 METHOD_LABELS.update({f"{m}+as": f"{label} + AS" for m, label in list(METHOD_LABELS.items()) if m != "bc"})
 #: Methods in the paper's order, then with absorbing states
 METHOD_ORDER = tuple(METHOD_LABELS)

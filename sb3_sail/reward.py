@@ -1,17 +1,6 @@
 """
-The learned reward of SAIL and of the methods it is compared with.
-
-Let ``l(s, a)`` be the discriminator's logit, expert is high, so the paper's ``D = sigmoid(-l)``:
-
-=========== ====================== ===========================
-method      reward                 computed as
-=========== ====================== ===========================
-``gail``    ``-log D``             ``softplus(l)``
-``gail-b``  ``1 - D``              ``sigmoid(l)``
-``red``     ``r_red``              ``exp(-sigma * err(s, a))``
-``sail``    ``r_red * (-log D)``   ``r_red * softplus(l)``
-``sail-b``  ``r_red * (1 - D)``    ``r_red * sigmoid(l)``
-=========== ====================== ===========================
+The learned reward of SAIL and of the methods it is compared with (:mod:`sb3_sail.methods`
+defines each method's formula).
 """
 
 from __future__ import annotations
@@ -21,54 +10,35 @@ from typing import Any
 
 import numpy as np
 import torch as th
-import torch.nn.functional as F
 from gymnasium import spaces
 
 from sb3_sail.absorbing import ABSORBING_PAIRS, is_absorbing, pad_absorbing
 from sb3_sail.demos import Demonstrations
 from sb3_sail.discriminator import Discriminator
 from sb3_sail.inference import NumpyReward
+from sb3_sail.methods import METHODS, get_method
 from sb3_sail.preprocessing import action_dim, check_spaces, obs_dim, pair_features
 from sb3_sail.support import SupportEstimator
 
 __all__ = ["METHODS", "SAILReward", "combine", "combine_numpy"]
 
-METHODS = ("gail", "gail-b", "red", "sail", "sail-b")
-_USES_RED = {"red", "sail", "sail-b"}
-_USES_DISC = {"gail", "gail-b", "sail", "sail-b"}
 _FORMAT = "sb3-sail-reward/1"
 
 
 def combine_numpy(method: str, logits: np.ndarray | None, r_red: np.ndarray | None) -> np.ndarray:
     """:func:`combine` in numpy, with the same stable forms."""
-    if method in ("gail", "sail"):
-        adversarial = np.logaddexp(0.0, logits)  # softplus
-    elif method in ("gail-b", "sail-b"):
-        adversarial = 0.5 * (1.0 + np.tanh(0.5 * logits))  # sigmoid, no overflow in exp
-    else:
-        return r_red
-    return adversarial if method.startswith("gail") else r_red * adversarial
+    return get_method(method).numpy(logits, r_red)
 
 
 def combine(method: str, logits: th.Tensor | None, r_red: th.Tensor | None) -> th.Tensor:
     """
     The reward of ``method`` from the discriminator's logits (expert is high) and ``r_red``.
 
-    :param method: one of :data:`METHODS`
-    :param logits: shape ``(N,)``; may be ``None`` for ``red``
-    :param r_red: shape ``(N,)``; may be ``None`` for ``gail`` and ``gail-b``
+    :param method: one of :data:`~sb3_sail.methods.METHODS`
+    :param logits: shape ``(N,)``; may be ``None`` without a discriminator
+    :param r_red: shape ``(N,)``; may be ``None`` without the support estimate
     """
-    if method == "gail":
-        return F.softplus(logits)
-    if method == "gail-b":
-        return th.sigmoid(logits)
-    if method == "red":
-        return r_red
-    if method == "sail":
-        return r_red * F.softplus(logits)
-    if method == "sail-b":
-        return r_red * th.sigmoid(logits)
-    raise ValueError(f"Unknown method {method!r}; expected one of {', '.join(METHODS)} (bc has no reward).")
+    return get_method(method).torch(logits, r_red)
 
 
 def _space_to_dict(space: spaces.Space) -> dict[str, Any]:
@@ -96,7 +66,8 @@ class SAILReward:
     :param observation_space: the environment's observation space (``Box``)
     :param action_space: the environment's action space (``Box`` or ``Discrete``)
     :param expert_demos: expert demonstrations (validated against the spaces)
-    :param method: one of ``"gail"``, ``"gail-b"``, ``"red"``, ``"sail"``, ``"sail-b"``
+    :param method: a name of :data:`~sb3_sail.methods.METHODS`: ``"sail-b"``, ``"sail"``, ``"gail"``,
+        ``"gail-b"`` or ``"red"``
     :param disc_kwargs: keyword arguments of :class:`~sb3_sail.discriminator.Discriminator`
         (``net_arch``, ``learning_rate`` i.e. the paper's ``l_D``, ``ent_coef``)
     :param red_kwargs: keyword arguments of :class:`~sb3_sail.support.SupportEstimator`
@@ -127,8 +98,11 @@ class SAILReward:
         absorbing_pairs: str = "time-limit",
         _fit: bool = True,
     ) -> None:
-        if method not in METHODS:
-            raise ValueError(f"Unknown method {method!r}; expected one of {', '.join(METHODS)} (bc has no reward).")
+        spec = get_method(method)
+        if red_kwargs and not spec.uses_support:
+            raise ValueError(f"red_kwargs given, but {method} has no support estimator.")
+        if disc_kwargs and not spec.uses_discriminator:
+            raise ValueError(f"disc_kwargs given, but {method} has no discriminator.")
         if absorbing_pairs not in ABSORBING_PAIRS:
             raise ValueError(f"Unknown absorbing_pairs {absorbing_pairs!r}; expected one of {', '.join(ABSORBING_PAIRS)}.")
         check_spaces(observation_space, action_space)
@@ -149,12 +123,14 @@ class SAILReward:
         with th.random.fork_rng():
             if seed is not None:
                 th.manual_seed(seed)
-            self.red = SupportEstimator(in_obs + in_act, **self.red_kwargs) if method in _USES_RED else None
-            self.disc = Discriminator(in_obs, in_act, **self.disc_kwargs) if method in _USES_DISC else None
+            self.red = SupportEstimator(in_obs + in_act, **self.red_kwargs) if spec.uses_support else None
+            self.disc = Discriminator(in_obs, in_act, **self.disc_kwargs) if spec.uses_discriminator else None
             if self.red is not None and _fit:
                 ordinary = ~is_absorbing(expert_demos.obs) if absorbing else None
                 self.red.fit(self.expert_inputs, seed=seed, lengths=expert_demos.lengths, calibrate_on=ordinary)
         self.n_disc_updates = 0
+        # rollouts the callback has seen: saved, so a resumed run keeps the n_G phase
+        self.n_rollouts = 0
         self._numpy: NumpyReward | None = None
 
     @property
@@ -224,16 +200,24 @@ class SAILReward:
         :param acts: actions the environment received, shape ``(N, *act_shape)``
         :param batch_size: agent pairs per gradient step; ``None``: all in one step
         :param epochs: passes over the agent pairs
-        :return: statistics: ``disc_loss``, ``disc_acc_agent``, ``disc_acc_expert``, ``disc_entropy``
+        :return: statistics: ``disc_loss``, ``disc_acc_agent``, ``disc_acc_expert``, ``disc_entropy``,
+            and ``disc_nonfinite_pairs``, the agent pairs left out because they hold NaN or inf
+            (with no finite pair left, the update is skipped)
         """
         if self.disc is None:
             return {}
         if len(obs) == 0:
             raise ValueError("train_discriminator needs at least one agent pair.")
-        stats = self.disc.train_on(self.features(obs, acts), self.expert_inputs, self.rng, batch_size, epochs)
+        x = self.features(obs, acts)
+        # One NaN or inf would corrupt the running normaliser, and every reward after it, for good.
+        finite = th.isfinite(x).all(dim=1)
+        skipped = int((~finite).sum())
+        if skipped == len(x):
+            return {"disc_nonfinite_pairs": float(skipped)}
+        stats = self.disc.train_on(x[finite], self.expert_inputs, self.rng, batch_size, epochs)
         self.n_disc_updates += 1
         self._numpy = None  # the weights changed
-        return stats
+        return {**stats, "disc_nonfinite_pairs": float(skipped)}
 
     # ------------------------------------------------------------------ persistence
     def save(self, path: str | os.PathLike) -> None:
@@ -259,6 +243,7 @@ class SAILReward:
             "disc": None if self.disc is None else self.disc.state_dict(),
             "disc_optimizer": None if self.disc is None else self.disc.optimizer.state_dict(),
             "n_disc_updates": self.n_disc_updates,
+            "n_rollouts": self.n_rollouts,
             "rng": self.rng.bit_generator.state,
         }
         path = os.fspath(path)
@@ -295,6 +280,7 @@ class SAILReward:
             model.disc.load_state_dict(payload["disc"])
             model.disc.optimizer.load_state_dict(payload["disc_optimizer"])
         model.n_disc_updates = payload["n_disc_updates"]
+        model.n_rollouts = payload.get("n_rollouts", 0)
         model._numpy = None
         model.rng.bit_generator.state = payload["rng"]
         return model

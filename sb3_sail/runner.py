@@ -36,7 +36,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
 from sb3_sail.absorbing import AbsorbingStateWrapper
 from sb3_sail.checkpoint import (
-    CheckpointCallback,
+    RunCheckpointCallback,
     atomic_json,
     load_policy,
     read_state,
@@ -55,7 +55,7 @@ from sb3_sail.evaluation import (
 from sb3_sail.hyperparams import PAPER_BATCH, PAPER_NET_ARCH, PAPER_TRPO
 from sb3_sail.reward import SAILReward
 from sb3_sail.rollouts import _versions
-from sb3_sail.spec import RunSpec
+from sb3_sail.spec import RunSpec, uses_discriminator
 from sb3_sail.vec_wrapper import VecSAILWrapper
 
 __all__ = ["load_run_policy", "read_result", "train"]
@@ -272,8 +272,9 @@ def _train_rl(
         sail = VecSAILWrapper(venv, reward_model=SAILReward.load(checkpoint / REWARD), absorbing=spec.absorbing)
     else:
         reward_kwargs = dict(spec.reward_kwargs)
-        disc_kwargs = {"learning_rate": spec.disc_lr, **reward_kwargs.pop("disc_kwargs", {})}
-        sail = VecSAILWrapper(venv, used, spec.method, absorbing=spec.absorbing, disc_kwargs=disc_kwargs, seed=spec.seed, **reward_kwargs)
+        if uses_discriminator(spec.method):
+            reward_kwargs["disc_kwargs"] = {"learning_rate": spec.disc_lr, **reward_kwargs.get("disc_kwargs", {})}
+        sail = VecSAILWrapper(venv, used, spec.method, absorbing=spec.absorbing, seed=spec.seed, **reward_kwargs)
     reward_model = sail.reward_model
     env: Any = VecNormalize(sail, norm_obs=True, norm_reward=False, gamma=spec.gamma) if spec.normalize else sail
     if state is not None:
@@ -315,7 +316,7 @@ def _train_rl(
             "episodes": episodes.history,
         }
 
-    checkpoints = CheckpointCallback(checkpoint, checkpoint_every_s, checkpoint_every_steps, extra=save_reward, state=run_state)
+    checkpoints = RunCheckpointCallback(checkpoint, checkpoint_every_s, checkpoint_every_steps, extra=save_reward, state=run_state)
     callbacks: list[BaseCallback] = [sail.callback(train_freq=spec.n_g, rollouts=spec.disc_rollouts), evaluations, episodes, checkpoints]
     callbacks += [callback] if callback is not None else []
     remaining = spec.total_steps - model.num_timesteps
@@ -334,6 +335,9 @@ def _train_rl(
         "train_wall_s": final["train_wall_s"],
         "previous_wall_s": wall_before,
         "sigma": reward_model.sigma,
+        # what a resumed run must match an uninterrupted one in
+        "policy_updates": int(model._n_updates),
+        "disc_updates": reward_model.n_disc_updates,
     }
 
 

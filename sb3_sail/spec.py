@@ -16,11 +16,23 @@ from typing import Any
 import yaml
 
 from sb3_sail.hyperparams import task_defaults
-from sb3_sail.reward import METHODS
+from sb3_sail.methods import METHODS, REWARD_METHODS
 
-__all__ = ["ALL_METHODS", "RunSpec", "load_yaml", "parse_overrides"]
+__all__ = ["ALL_METHODS", "METHOD_LABELS", "RunSpec", "load_yaml", "parse_overrides", "uses_discriminator", "uses_support"]
 
+#: BC (imitation's, no reward) and the reward methods, in the paper's order
 ALL_METHODS = ("bc",) + METHODS
+METHOD_LABELS = {"bc": "BC", **{name: method.label for name, method in REWARD_METHODS.items()}}
+
+
+def uses_support(method: str) -> bool:
+    """:return: whether a run of ``method`` (BC included) has a support estimator"""
+    return method in REWARD_METHODS and REWARD_METHODS[method].uses_support
+
+
+def uses_discriminator(method: str) -> bool:
+    """:return: whether a run of ``method`` (BC included) has a discriminator"""
+    return method in REWARD_METHODS and REWARD_METHODS[method].uses_discriminator
 VARIANTS = ("default", "no-terminal", "goal-terminal")  # sb3_sail.lunar_lander's, without importing Box2D
 ALGOS = ("trpo", "ppo")
 _INT_FIELDS = ("seed", "n_trajectories", "subsample", "total_steps", "n_g", "disc_rollouts", "n_envs", "eval_every", "eval_episodes", "final_episodes", "bc_batches")
@@ -112,15 +124,15 @@ class RunSpec:
         for name in ("algo_kwargs", "reward_kwargs"):
             if not isinstance(getattr(self, name), dict):
                 raise ValueError(f"{name} must be a mapping, e.g. {name}={{key: value}}, got {getattr(self, name)!r}.")
+        if self.method not in ALL_METHODS:
+            raise ValueError(f"Unknown method {self.method!r}; expected one of {', '.join(ALL_METHODS)}.")
         unknown_reward = set(self.reward_kwargs) - {"red_kwargs", "disc_kwargs", "absorbing_pairs"}
         if unknown_reward:
             raise ValueError(f"reward_kwargs: unknown key(s) {', '.join(sorted(unknown_reward))}; expected red_kwargs, disc_kwargs, absorbing_pairs.")
-        if self.method in ("gail", "gail-b") and self.reward_kwargs.get("red_kwargs"):
+        if not uses_support(self.method) and self.reward_kwargs.get("red_kwargs"):
             raise ValueError(f"reward_kwargs: red_kwargs given, but {self.method} has no support estimator.")
-        if self.method in ("red", "bc") and self.reward_kwargs.get("disc_kwargs"):
+        if not uses_discriminator(self.method) and self.reward_kwargs.get("disc_kwargs"):
             raise ValueError(f"reward_kwargs: disc_kwargs given, but {self.method} has no discriminator.")
-        if self.method not in ALL_METHODS:
-            raise ValueError(f"Unknown method {self.method!r}; expected one of {', '.join(ALL_METHODS)}.")
         if self.algo not in ALGOS:
             raise ValueError(f"Unknown algo {self.algo!r}; expected one of {', '.join(ALGOS)}.")
         for name in ("n_trajectories", "subsample", "total_steps", "n_g", "disc_rollouts", "n_envs", "eval_episodes", "final_episodes", "bc_batches"):

@@ -85,6 +85,8 @@ class VecSAILWrapper(VecEnvWrapper):
         super().__init__(venv)
         self.reward_model = build_reward_model(venv.observation_space, venv.action_space, expert_demos, method, reward_model, **reward_kwargs)
         self.pairs = PairBuffer(first_absorbing_only=not self.reward_model.records_each_absorbing_pair)
+        # a reward that was never trained and has no callback to train it: warn (see PairBuffer)
+        self.pairs.needs_callback = self.reward_model.uses_discriminator and self.reward_model.n_disc_updates == 0
         self._last_obs: np.ndarray | None = None
         self._actions: np.ndarray | None = None
 

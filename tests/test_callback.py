@@ -107,3 +107,27 @@ def test_sail_b_with_trpo_learns_to_imitate_a_scripted_expert(cartpole_demos):
     assert expert_return == 500.0
     assert random_return < 100
     assert learned_return > 0.8 * expert_return
+
+
+def test_off_policy_algorithms_are_refused(random_box_demos):
+    from stable_baselines3 import SAC
+
+    env = SAILWrapper(gym.make("Pendulum-v1"), random_box_demos, method="gail")
+    model = SAC("MlpPolicy", env, learning_starts=0, policy_kwargs={"net_arch": [8]})
+    with pytest.raises(ValueError, match="SAC is off-policy.*Use PPO, A2C or sb3-contrib's TRPO"):
+        model.learn(4, callback=env.callback())
+
+
+def test_forgetting_the_callback_warns_once(cartpole_demos):
+    env = SAILWrapper(gym.make("CartPole-v1"), cartpole_demos.take(1), method="gail", seed=0)
+    model = PPO("MlpPolicy", env, n_steps=256, batch_size=64, n_epochs=1, policy_kwargs={"net_arch": [8]})
+    with pytest.warns(UserWarning, match="without its callback") as record:
+        model.learn(env.pairs.WARN_UNRECORDED + 1024)
+    assert sum("without its callback" in str(w.message) for w in record) == 1
+
+
+def test_with_the_callback_there_is_no_warning(cartpole_demos, recwarn):
+    env = SAILWrapper(gym.make("CartPole-v1"), cartpole_demos.take(1), method="gail", seed=0)
+    model = PPO("MlpPolicy", env, n_steps=512, batch_size=64, n_epochs=1, policy_kwargs={"net_arch": [8]})
+    model.learn(env.pairs.WARN_UNRECORDED + 1024, callback=env.callback())
+    assert not [w for w in recwarn if "without its callback" in str(w.message)]

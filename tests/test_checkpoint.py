@@ -8,7 +8,7 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import VecNormalize
 
 from sb3_sail.checkpoint import (
-    CheckpointCallback,
+    RunCheckpointCallback,
     load_policy,
     read_state,
     restore_normalizer,
@@ -42,7 +42,7 @@ def test_incomplete_checkpoint(tmp_path):
 
 def test_callback_saves_every_n_steps_and_at_the_end(tmp_path):
     model = PPO("MlpPolicy", make_vec_env("CartPole-v1", n_envs=1, seed=0), n_steps=64, batch_size=64, policy_kwargs={"net_arch": [8]})
-    callback = CheckpointCallback(tmp_path, every_steps=64, state=lambda: {"k": 1})
+    callback = RunCheckpointCallback(tmp_path, every_steps=64, state=lambda: {"k": 1})
     model.learn(192, callback=callback)
-    assert callback.n_saved == 4  # at 64, 128, 192 and at the end
+    assert callback.n_saved == 3  # between rollouts at 64 and 128, and at the end (192)
     assert json.loads((tmp_path / "state.json").read_text()) == {"num_timesteps": 192, "k": 1}

@@ -122,7 +122,7 @@ def test_nan_observation_names_its_place():
     obs = np.zeros((10, 4))
     obs[7, 2] = np.nan
     bad = Demonstrations.from_arrays(obs, np.zeros(10, dtype=int), [5, 5])
-    with pytest.raises(ValueError, match=r"NaN or inf at pair 7 \(trajectory 1, step 2\)"):
+    with pytest.raises(ValueError, match=r"NaN, inf or a value beyond float32.s range at pair 7 \(trajectory 1, step 2\)"):
         bad.validate(env.observation_space, env.action_space)
 
 
@@ -130,7 +130,7 @@ def test_inf_action():
     env = gym.make("Pendulum-v1")
     acts = np.zeros((5, 1))
     acts[3] = np.inf
-    with pytest.raises(ValueError, match="actions contain NaN or inf at pair 3"):
+    with pytest.raises(ValueError, match="actions contain NaN, inf or a value beyond float32.s range at pair 3"):
         Demonstrations.from_arrays(np.zeros((5, 3)), acts).validate(env.observation_space, env.action_space)
 
 
@@ -146,3 +146,13 @@ def test_discrete_action_not_integer():
     bad = Demonstrations.from_arrays(np.zeros((5, 4)), np.array([0, 1, 0.5, 0, 1]))
     with pytest.raises(ValueError, match="not an integer"):
         bad.validate(env.observation_space, env.action_space)
+
+
+def test_values_beyond_float32_are_refused(pendulum_env):
+    from sb3_sail import Demonstrations
+
+    obs = np.zeros((4, 3))
+    obs[2, 1] = 1e300  # finite in float64, inf for the reward networks
+    demos = Demonstrations.from_arrays(obs, np.zeros((4, 1)), [4])
+    with pytest.raises(ValueError, match="beyond float32's range at pair 2"):
+        demos.validate(pendulum_env.observation_space, pendulum_env.action_space)

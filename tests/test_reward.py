@@ -5,6 +5,7 @@ import torch as th
 from conftest import FAST_RED
 
 from sb3_sail import METHODS, SAILReward
+from sb3_sail.methods import get_method
 from sb3_sail.reward import combine
 
 
@@ -14,7 +15,8 @@ def method(request):
 
 
 def make(method, demos, env, seed=0):
-    return SAILReward(env.observation_space, env.action_space, demos, method=method, red_kwargs=FAST_RED, seed=seed)
+    red_kwargs = FAST_RED if get_method(method).uses_support else None
+    return SAILReward(env.observation_space, env.action_space, demos, method=method, red_kwargs=red_kwargs, seed=seed)
 
 
 def test_each_method_equals_its_formula():
@@ -45,7 +47,7 @@ def test_bounded_methods_stay_in_unit_interval_and_all_are_finite():
 
 
 def test_unknown_method():
-    with pytest.raises(ValueError, match="expected one of gail, gail-b, red, sail, sail-b"):
+    with pytest.raises(ValueError, match="expected one of red, gail, gail-b, sail, sail-b"):
         combine("bc", None, None)
 
 
@@ -108,3 +110,17 @@ def test_gail_has_no_support_estimator(random_box_demos, pendulum_env):
     assert model.red is None and model.sigma is None and model.uses_discriminator
     red = make("red", random_box_demos, pendulum_env)
     assert red.disc is None and red.train_discriminator(random_box_demos.obs, random_box_demos.acts) == {}
+
+
+def test_non_finite_agent_pairs_are_kept_out_of_the_update(random_box_demos, pendulum_env):
+    model = make("sail-b", random_box_demos, pendulum_env)
+    rng = np.random.default_rng(0)
+    obs, acts = rng.normal(size=(64, 3)), rng.uniform(-2, 2, size=(64, 1))
+    obs[3, 0], obs[7, 1], obs[9, 2] = np.inf, np.nan, 1e39  # 1e39: finite in float64, inf in float32
+    stats = model.train_discriminator(obs, acts)
+    assert stats["disc_nonfinite_pairs"] == 2.0  # the inf and the NaN; 1e39 is clipped to float32's range
+    assert th.isfinite(model.disc.obs_norm.mean).all() and th.isfinite(model.disc.obs_norm.var).all()
+    clean = rng.normal(size=(16, 3))
+    assert np.isfinite(model(clean, rng.uniform(-2, 2, size=(16, 1)))).all()
+    assert np.isfinite(model(np.full((1, 3), 1e39), np.zeros((1, 1)))).all()  # finite input, finite reward
+    assert model.train_discriminator(np.full((2, 3), np.nan), acts[:2]) == {"disc_nonfinite_pairs": 2.0}

@@ -1,0 +1,133 @@
+"""
+The reward methods, one entry each: what a method is made of and how its reward is computed.
+
+Let ``l(s, a)`` be the discriminator's logit, expert is high, so the paper's ``D = sigmoid(-l)``
+(the probability of the *agent*). A method's reward is its adversarial term, times ``r_red``
+when it uses the support estimate:
+
+=========== ====================== ===========================
+method      reward                 computed as
+=========== ====================== ===========================
+``gail``    ``-log D``             ``softplus(l)``
+``gail-b``  ``1 - D``              ``sigmoid(l)``
+``red``     ``r_red``              ``exp(-sigma * err(s, a))``
+``sail``    ``r_red * (-log D)``   ``r_red * softplus(l)``
+``sail-b``  ``r_red * (1 - D)``    ``r_red * sigmoid(l)``
+=========== ====================== ===========================
+
+Adding a method is one entry of :data:`REWARD_METHODS`; the torch and numpy rewards, the
+wrappers, the runner, the CLI's choices and the reports' labels follow from it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import torch as th
+import torch.nn.functional as F
+
+__all__ = ["ADVERSARIAL_TERMS", "METHODS", "REWARD_METHODS", "AdversarialTerm", "RewardMethod", "get_method"]
+
+
+@dataclass(frozen=True)
+class AdversarialTerm:
+    """
+    A reward from the discriminator's logit ``l`` (expert is high), in a stable form.
+
+    :param formula: in the paper's ``D`` (agent's probability), e.g. ``"-log D"``
+    :param torch: the term on a tensor of logits
+    :param numpy: the same on an array, without overflow for any finite logit
+    """
+
+    formula: str
+    torch: Callable[[th.Tensor], th.Tensor]
+    numpy: Callable[[np.ndarray], np.ndarray]
+
+
+ADVERSARIAL_TERMS: dict[str, AdversarialTerm] = {
+    # -log D = -log sigmoid(-l) = softplus(l)
+    "-log D": AdversarialTerm("-log D", F.softplus, lambda logits: np.logaddexp(0.0, logits)),
+    # 1 - D = sigmoid(l); tanh's form has no exp to overflow
+    "1 - D": AdversarialTerm("1 - D", th.sigmoid, lambda logits: 0.5 * (1.0 + np.tanh(0.5 * logits))),
+}
+
+
+@dataclass(frozen=True)
+class RewardMethod:
+    """
+    One reward method.
+
+    :param name: the name users pass as ``method=``
+    :param label: the name in tables and figures, as the paper writes it
+    :param uses_support: the reward is multiplied by the support estimate ``r_red`` (RED)
+    :param adversarial: the key of its term in :data:`ADVERSARIAL_TERMS`, ``None`` without a
+        discriminator
+    """
+
+    name: str
+    label: str
+    uses_support: bool
+    adversarial: str | None
+
+    def __post_init__(self) -> None:
+        if self.adversarial is not None and self.adversarial not in ADVERSARIAL_TERMS:
+            raise ValueError(f"{self.name}: unknown adversarial term {self.adversarial!r}; expected one of {', '.join(ADVERSARIAL_TERMS)}.")
+        if not self.uses_support and self.adversarial is None:
+            raise ValueError(f"{self.name}: a reward needs the support estimate, a discriminator, or both.")
+
+    @property
+    def uses_discriminator(self) -> bool:
+        return self.adversarial is not None
+
+    @property
+    def formula(self) -> str:
+        """:return: the reward in the paper's notation, e.g. ``"r_red * (1 - D)"``"""
+        if self.adversarial is None:
+            return "r_red"
+        return f"r_red * ({self.adversarial})" if self.uses_support else self.adversarial
+
+    def torch(self, logits: th.Tensor | None, r_red: th.Tensor | None) -> th.Tensor:
+        """
+        :param logits: the discriminator's logits (expert is high), shape ``(N,)``; ``None`` without a discriminator
+        :param r_red: the support estimate, shape ``(N,)``; ``None`` without one
+        :return: the reward, shape ``(N,)``
+        """
+        return self._combine(logits, r_red, ADVERSARIAL_TERMS[self.adversarial].torch if self.adversarial else None)
+
+    def numpy(self, logits: np.ndarray | None, r_red: np.ndarray | None) -> np.ndarray:
+        """:meth:`torch` in numpy, with the same stable forms."""
+        return self._combine(logits, r_red, ADVERSARIAL_TERMS[self.adversarial].numpy if self.adversarial else None)
+
+    def _combine(self, logits, r_red, term):  # type: ignore[no-untyped-def]  # the same code for tensors and arrays
+        if term is not None and logits is None:
+            raise ValueError(f"{self.name} needs the discriminator's logits.")
+        if self.uses_support and r_red is None:
+            raise ValueError(f"{self.name} needs r_red, the support estimate.")
+        if term is None:
+            return r_red
+        adversarial = term(logits)
+        return r_red * adversarial if self.uses_support else adversarial
+
+
+REWARD_METHODS: dict[str, RewardMethod] = {
+    method.name: method
+    for method in (
+        RewardMethod("red", "RED", uses_support=True, adversarial=None),
+        RewardMethod("gail", "GAIL", uses_support=False, adversarial="-log D"),
+        RewardMethod("gail-b", "GAIL-b", uses_support=False, adversarial="1 - D"),
+        RewardMethod("sail", "SAIL", uses_support=True, adversarial="-log D"),
+        RewardMethod("sail-b", "SAIL-b", uses_support=True, adversarial="1 - D"),
+    )
+}
+#: the names of the reward methods, in the paper's order
+METHODS: tuple[str, ...] = tuple(REWARD_METHODS)
+
+
+def get_method(name: str) -> RewardMethod:
+    """:return: the registered method ``name``; a ``ValueError`` that lists the known ones otherwise"""
+    try:
+        return REWARD_METHODS[name]
+    except (KeyError, TypeError):
+        raise ValueError(f"Unknown method {name!r}; expected one of {', '.join(METHODS)} (bc has no reward).") from None

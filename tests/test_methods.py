@@ -1,0 +1,60 @@
+import numpy as np
+import pytest
+import torch as th
+
+from sb3_sail.methods import ADVERSARIAL_TERMS, METHODS, REWARD_METHODS, RewardMethod, get_method
+
+
+def paper_reward(method: RewardMethod, logits: np.ndarray, r_red: np.ndarray) -> np.ndarray:
+    """The method's formula written out in the paper's D (probability of the agent)."""
+    d = 1.0 / (1.0 + np.exp(logits))
+    terms = {None: 1.0, "-log D": -np.log(d), "1 - D": 1.0 - d}
+    return (r_red if method.uses_support else 1.0) * terms[method.adversarial]
+
+
+@pytest.mark.parametrize("name", METHODS)
+def test_torch_and_numpy_agree_and_match_the_formula(name):
+    method = get_method(name)
+    rng = np.random.default_rng(0)
+    logits, r_red = rng.normal(0, 3, size=500), rng.uniform(size=500)
+    expected = paper_reward(method, logits, r_red)
+    np.testing.assert_allclose(method.numpy(logits, r_red), expected, rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(method.torch(th.as_tensor(logits), th.as_tensor(r_red)).numpy(), expected, rtol=1e-6, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", METHODS)
+def test_finite_for_extreme_logits(name):
+    logits = np.array([-3e38, -1e4, -50.0, 0.0, 50.0, 1e4, 3e38], dtype=np.float32)
+    r_red = np.ones_like(logits)
+    method = get_method(name)
+    assert np.isfinite(method.numpy(logits, r_red)).all()
+    assert th.isfinite(method.torch(th.as_tensor(logits), th.as_tensor(r_red))).all()
+
+
+def test_registry_names_the_papers_methods_with_their_parts():
+    assert METHODS == ("red", "gail", "gail-b", "sail", "sail-b")
+    assert {n: (m.uses_support, m.uses_discriminator) for n, m in REWARD_METHODS.items()} == {
+        "red": (True, False), "gail": (False, True), "gail-b": (False, True), "sail": (True, True), "sail-b": (True, True),
+    }
+    assert get_method("sail-b").formula == "r_red * (1 - D)" and get_method("gail").formula == "-log D"
+
+
+def test_a_new_entry_is_a_complete_method():
+    # what adding a method takes: one entry, and its rewards follow
+    variant = RewardMethod("sail-log", "SAIL-log", uses_support=True, adversarial="-log D")
+    np.testing.assert_allclose(variant.numpy(np.zeros(2), np.full(2, 0.5)), 0.5 * np.log(2.0))
+    with pytest.raises(ValueError, match="unknown adversarial term"):
+        RewardMethod("x", "X", uses_support=True, adversarial="log(1 - D)")
+    with pytest.raises(ValueError, match="needs the support estimate, a discriminator, or both"):
+        RewardMethod("x", "X", uses_support=False, adversarial=None)
+    assert set(ADVERSARIAL_TERMS) == {"-log D", "1 - D"}
+
+
+def test_unknown_method_lists_the_known_ones():
+    with pytest.raises(ValueError, match="expected one of red, gail, gail-b, sail, sail-b"):
+        get_method("bc")
+
+
+def test_missing_inputs_are_named():
+    with pytest.raises(ValueError, match="needs r_red"):
+        get_method("sail-b").numpy(np.zeros(2), None)
