@@ -22,7 +22,7 @@ from typing import Any
 
 from tqdm.auto import tqdm
 
-from sb3_sail.checkpoint import atomic_json, read_state
+from sb3_sail.checkpoint import atomic_json, read_json, read_state
 from sb3_sail.runner import changed_settings, read_result
 from sb3_sail.spec import ALL_METHODS, RunSpec, uses_discriminator, uses_support
 
@@ -254,4 +254,4 @@ def _report(bar: tqdm, outcome: RunOutcome) -> None:
 def _read_grid(path: Path) -> list[dict[str, Any]]:
     import json
 
-    return json.loads(path.read_text()) if path.exists() else []
+    return read_json(path) if path.exists() else []

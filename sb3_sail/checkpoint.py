@@ -24,7 +24,7 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecNormalize, unwrap_vec_wrapper
 
-__all__ = ["RunCheckpointCallback", "atomic_json", "load_policy", "normalizer_stats", "read_state", "recover", "restore_normalizer", "save_checkpoint"]
+__all__ = ["RunCheckpointCallback", "atomic_json", "load_policy", "read_json", "normalizer_stats", "read_state", "recover", "restore_normalizer", "save_checkpoint"]
 
 STATE = "state.json"
 MODEL = "model.zip"
@@ -36,6 +36,14 @@ def atomic_text(path: Path, text: str) -> None:
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(text)
     os.replace(tmp, path)
+
+
+def read_json(path: str | os.PathLike[str]) -> Any:
+    """:return: the JSON of ``path``; a ``ValueError`` naming the file if it is not valid JSON"""
+    try:
+        return json.loads(Path(path).read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as error:
+        raise ValueError(f"{path}: not valid JSON, the file is corrupt ({error}).") from error
 
 
 def atomic_json(path: Path, data: Any) -> None:
@@ -67,7 +75,7 @@ def read_state(folder: Path) -> dict[str, Any] | None:
     """:return: the ``state.json`` of a checkpoint folder, ``None`` if there is no complete checkpoint"""
     recover(folder)
     path = Path(folder) / STATE
-    return json.loads(path.read_text()) if path.exists() else None
+    return read_json(path) if path.exists() else None
 
 
 def normalizer_stats(venv: VecNormalize) -> dict[str, np.ndarray]:

@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from sb3_sail.checkpoint import read_json
 from sb3_sail.benchmark import GRID_KEYS, grid_from_config, grid_status, run_benchmark
 from sb3_sail.spec import ALL_METHODS, VARIANTS, RunSpec, load_yaml, parse_overrides
 
@@ -101,7 +102,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     from sb3_sail.evaluation import evaluate
     from sb3_sail.runner import env_maker, load_run_policy
 
-    spec = RunSpec.from_dict(json.loads((args.run / "spec.json").read_text()))
+    spec = RunSpec.from_dict(read_json(_run_file(args.run, "spec.json")))
     returns = evaluate(env_maker(spec), load_run_policy(args.run, args.which), args.episodes, args.seed)
     out = args.out or args.run / f"evaluation_{args.which}.json"
     out.write_text(json.dumps({"which": args.which, "episodes": args.episodes, "seed": args.seed, "returns": returns.tolist()}, indent=2))
@@ -146,8 +147,16 @@ def _report(args: argparse.Namespace) -> int:
     return 0
 
 
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="sb3-sail", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--debug", action="store_true", help="show the traceback of an error")
     commands = parser.add_subparsers(dest="command", required=True)
 
     train = commands.add_parser("train", help="one run of one method on one task")
@@ -162,7 +171,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     evaluate = commands.add_parser("evaluate", help="deterministic episodes of a trained run's policy")
     evaluate.add_argument("run", type=Path, help="run folder of `train`")
-    evaluate.add_argument("--episodes", type=int, default=50)
+    evaluate.add_argument("--episodes", type=_positive_int, default=50)
     evaluate.add_argument("--which", choices=("best", "final"), default="best")
     evaluate.add_argument("--seed", type=int, default=0)
     evaluate.add_argument("--out", type=Path, help="JSON file of the returns (default: RUN/evaluation_<which>.json)")
@@ -192,10 +201,20 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _run_file(run: Path, name: str) -> Path:
+    """:return: ``run/name``; a ``FileNotFoundError`` that says ``run`` is no run folder otherwise"""
+    if not (run / name).is_file():
+        raise FileNotFoundError(f"{run} is not a run folder of `sb3-sail train` (no {name}).")
+    return run / name
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (ValueError, FileNotFoundError) as error:
+    # The user's errors (a file, a setting): one line. Anything else is a bug and keeps its traceback.
+    except (ValueError, FileNotFoundError, IsADirectoryError, NotADirectoryError) as error:
+        if args.debug:
+            raise
         print(f"sb3-sail {args.command}: error: {error}", file=sys.stderr)
         return 2

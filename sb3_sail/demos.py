@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import json
 import os
+import zipfile
+import zlib
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Union
@@ -281,11 +283,23 @@ class Demonstrations:
     @classmethod
     def load(cls, path: PathLike) -> Demonstrations:
         """Read the ``.npz`` format of this module's docstring (never unpickles)."""
+        if not os.path.exists(path):
+            raise FileNotFoundError(f"{path}: no such demonstrations file.")
+        if os.path.isdir(path):
+            raise ValueError(f"{path} is a directory; expected a demonstrations .npz file.")
         try:
-            with np.load(os.fspath(path), allow_pickle=False) as data:
+            data = np.load(os.fspath(path), allow_pickle=False)
+            if not isinstance(data, np.lib.npyio.NpzFile):  # a .npy file: one array
+                raise ValueError("it holds a single array (.npy); expected an .npz archive with obs, acts, lengths")
+            with data:
                 arrays = {key: data[key] for key in data.files}
-        except ValueError as error:  # numpy refuses object arrays without pickle
-            raise ValueError(f"{path}: not a demonstrations file of plain arrays ({error}).") from error
+        except ValueError as error:  # numpy refuses object arrays (pickles) without allow_pickle
+            message = str(error)
+            if "pickled data" in message or "allow_pickle" in message:
+                message = "not an .npz archive of plain arrays (numpy would need pickle to read it)"
+            raise ValueError(f"{path}: cannot read demonstrations: {message}.") from error
+        except (OSError, EOFError, zipfile.BadZipFile, zlib.error, KeyError) as error:  # empty, truncated, corrupt
+            raise ValueError(f"{path}: cannot read demonstrations: the file is empty, truncated or corrupt ({type(error).__name__}: {error}).") from error
         missing = {"obs", "acts"} - set(arrays)
         if missing:
             raise ValueError(f"{path}: missing key(s) {sorted(missing)}; found {sorted(arrays)}.")

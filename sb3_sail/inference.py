@@ -73,13 +73,15 @@ class NumpyReward:
     def logits(self, x: np.ndarray) -> np.ndarray:
         """:param x: preprocessed pairs ``(N, obs_dim + act_dim)``; :return: logits ``(N,)``"""
         obs_dim, mean, std, clip, layers = self.disc
-        obs = np.clip((x[:, :obs_dim] - mean) / std, -clip, clip)
+        with np.errstate(over="ignore"):  # values near float32's limit: inf, then clipped
+            obs = np.clip((x[:, :obs_dim] - mean) / std, -clip, clip)
         return _forward(layers, np.concatenate([obs, x[:, obs_dim:]], axis=1))[:, 0]
 
     def r_red(self, x: np.ndarray) -> np.ndarray:
         """:param x: preprocessed pairs ``(N, obs_dim + act_dim)``; :return: ``r_red`` ``(N,)``"""
         mean, std, sigma, (weight, bias, split, act_target, act_predictor), target, predictor = self.red
-        hidden = np.clip((x - mean) / std, -100.0, 100.0) @ weight + bias
+        with np.errstate(over="ignore"):
+            hidden = np.clip((x - mean) / std, -100.0, 100.0) @ weight + bias
         f = _forward(target, _activate(hidden[:, :split], act_target))
         f_hat = _forward(predictor, _activate(hidden[:, split:], act_predictor))
         return np.exp(-sigma * np.square(f_hat - f).mean(axis=1))

@@ -15,7 +15,6 @@ Every number is the environment's own return. Per task and method the table give
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from sb3_sail.checkpoint import atomic_json
+from sb3_sail.checkpoint import atomic_json, read_json
 from sb3_sail.spec import METHOD_LABELS as RUN_METHOD_LABELS
 from sb3_sail.spec import RunSpec
 
@@ -82,7 +81,7 @@ def _task_key(task: str) -> str:
 
 def load_results(root: str | Path) -> list[dict[str, Any]]:
     """:return: the results of every finished run under ``root`` (``**/result.json``), sorted by path, each with its ``folder``"""
-    return [{**json.loads(path.read_text()), "folder": str(path.parent)} for path in sorted(Path(root).glob("**/result.json"))]
+    return [{**read_json(path), "folder": str(path.parent)} for path in sorted(Path(root).glob("**/result.json"))]
 
 
 @dataclass(frozen=True)
@@ -516,4 +515,4 @@ def _goal_section(results: Sequence[dict[str, Any]], figure: Path) -> list[str]:
 
 def _expected_runs(root: Path) -> int | None:
     grid = root / "grid.json"
-    return len(json.loads(grid.read_text())) if grid.exists() else None
+    return len(read_json(grid)) if grid.exists() else None

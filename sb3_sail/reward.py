@@ -5,7 +5,9 @@ defines each method's formula).
 
 from __future__ import annotations
 
+import hashlib
 import os
+import pickle
 from typing import Any
 
 import numpy as np
@@ -52,6 +54,23 @@ def _space_from_dict(data: dict[str, Any]) -> spaces.Space:
         return spaces.Discrete(data["n"], start=data["start"])
     low, high = data["low"].numpy(), data["high"].numpy()
     return spaces.Box(low=low, high=high, dtype=low.dtype)
+
+
+def _checksum(payload: dict[str, Any]) -> str:
+    """:return: SHA-256 of every tensor of a saved reward model and of where it is (so a changed bit or a swapped tensor shows)"""
+    digest = hashlib.sha256()
+
+    def visit(value: Any, where: str) -> None:
+        if isinstance(value, th.Tensor):
+            digest.update(f"{where}:{value.dtype}:{tuple(value.shape)}".encode())
+            digest.update(value.detach().cpu().contiguous().numpy().tobytes())
+        elif isinstance(value, dict):
+            for key in sorted(value, key=str):
+                if where or key != "checksum":
+                    visit(value[key], f"{where}/{key}")
+
+    visit(payload, "")
+    return digest.hexdigest()
 
 
 class SAILReward:
@@ -246,6 +265,7 @@ class SAILReward:
             "n_rollouts": self.n_rollouts,
             "rng": self.rng.bit_generator.state,
         }
+        payload["checksum"] = _checksum(payload)
         path = os.fspath(path)
         tmp = path + ".tmp"
         th.save(payload, tmp)
@@ -254,9 +274,17 @@ class SAILReward:
     @classmethod
     def load(cls, path: str | os.PathLike) -> SAILReward:
         """Load a reward model written by :meth:`save` (with ``weights_only=True``)."""
-        payload = th.load(os.fspath(path), map_location="cpu", weights_only=True)
+        if not os.path.isfile(path):
+            raise FileNotFoundError(f"{path}: no such reward model file.")
+        try:
+            payload = th.load(os.fspath(path), map_location="cpu", weights_only=True)
+        except (EOFError, RuntimeError, pickle.UnpicklingError, OSError) as error:  # empty, truncated, not torch's
+            raise ValueError(f"{path}: cannot read the reward model: the file is empty, truncated or corrupt ({type(error).__name__}: {error}).") from error
         if not isinstance(payload, dict) or payload.get("format") != _FORMAT:
             raise ValueError(f"{path} is not an sb3-sail reward model (format {_FORMAT}).")
+        # files of earlier versions have no checksum; every file written since has one
+        if "checksum" in payload and payload["checksum"] != _checksum(payload):
+            raise ValueError(f"{path}: the reward model's weights do not match their checksum: the file is corrupt.")
         expert = payload["expert"]
         demos = Demonstrations(
             obs=expert["obs"].numpy(), acts=expert["acts"].numpy(), lengths=expert["lengths"].numpy(), terminal=expert["terminal"].numpy()

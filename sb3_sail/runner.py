@@ -16,7 +16,6 @@ A run folder holds:
 
 from __future__ import annotations
 
-import json
 import os
 import time
 import warnings
@@ -39,6 +38,7 @@ from sb3_sail.checkpoint import (
     RunCheckpointCallback,
     atomic_json,
     load_policy,
+    read_json,
     read_state,
     restore_normalizer,
     save_checkpoint,
@@ -173,15 +173,17 @@ def changed_settings(folder: str | Path, spec: RunSpec) -> list[str]:
     if not spec_file.exists():
         return []
     # Through RunSpec, so settings added in later versions take their defaults.
-    saved, wanted = RunSpec.from_dict(json.loads(spec_file.read_text())).to_dict(), spec.to_dict()
+    saved, wanted = RunSpec.from_dict(read_json(spec_file)).to_dict(), spec.to_dict()
     return sorted(k for k in set(saved) | set(wanted) if saved.get(k) != wanted.get(k))
 
 
 def _check_folder(folder: Path, spec: RunSpec) -> None:
     changed = changed_settings(folder, spec)
-    if changed:
+    # A folder whose attempt failed before its first checkpoint holds nothing to keep: it takes the new settings.
+    started = read_state(folder / CHECKPOINT) is not None or (folder / RESULT).exists() or (folder / BEST).exists()
+    if changed and started:
         raise ValueError(f"{folder} holds a run with other settings ({', '.join(changed)}); use another folder or delete it.")
-    if not (folder / SPEC).exists():
+    if changed or not (folder / SPEC).exists():
         folder.mkdir(parents=True, exist_ok=True)
         atomic_json(folder / SPEC, spec.to_dict())
 
@@ -189,7 +191,7 @@ def _check_folder(folder: Path, spec: RunSpec) -> None:
 def read_result(folder: str | Path) -> dict[str, Any] | None:
     """:return: the ``result.json`` of a run folder, ``None`` while the run is unfinished"""
     path = Path(folder) / RESULT
-    return json.loads(path.read_text()) if path.exists() else None
+    return read_json(path) if path.exists() else None
 
 
 def train(
@@ -396,7 +398,7 @@ def load_run_policy(folder: str | Path, which: str = "best") -> Policy:
     folder = Path(folder)
     if not (folder / SPEC).exists():
         raise FileNotFoundError(f"{folder} is not a run folder (no {SPEC}).")
-    spec = RunSpec.from_dict(json.loads((folder / SPEC).read_text()))
+    spec = RunSpec.from_dict(read_json(folder / SPEC))
     sub = folder / (BEST if which == "best" else CHECKPOINT)
     make_env = env_maker(spec)
     if spec.method != "bc":

@@ -191,6 +191,13 @@ class RunSpec:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> RunSpec:
+        """:return: the spec of :meth:`to_dict`'s mapping; a ``ValueError`` for anything else"""
+        if not isinstance(data, dict):
+            raise ValueError(f"A run spec is a mapping of settings, got {type(data).__name__}.")
+        fields = {f.name for f in dataclasses.fields(cls)}
+        unknown, missing = sorted(set(data) - fields), sorted({"task", "method"} - set(data))
+        if unknown or missing:
+            raise ValueError(f"Not a run spec: unknown setting(s) {unknown}, missing {missing}.")
         return cls(**data)
 
 
@@ -217,7 +224,12 @@ def parse_overrides(items: list[str]) -> dict[str, Any]:
 
 def load_yaml(path: str | Path) -> dict[str, Any]:
     """:return: the settings of a YAML file (a mapping of :class:`RunSpec` fields)"""
-    data = yaml.safe_load(Path(path).read_text()) or {}
+    if not Path(path).is_file():
+        raise FileNotFoundError(f"{path}: no such settings file.")
+    try:
+        data = yaml.safe_load(Path(path).read_text()) or {}
+    except yaml.YAMLError as error:
+        raise ValueError(f"{path}: not valid YAML: {' '.join(str(error).split())}") from error
     if not isinstance(data, dict):
         raise ValueError(f"{path} must hold a mapping of settings, got {type(data).__name__}.")
     return data

@@ -58,3 +58,57 @@ def test_repeated_set_options_all_apply():
     args = build_parser().parse_args(["train", "--task", "CartPole-v1", "--set", "total_steps=2048", "--set", "n_envs=2", "gamma=0.9"])
     settings = _command_line_settings(args)
     assert settings["total_steps"] == 2048 and settings["n_envs"] == 2 and settings["gamma"] == 0.9
+
+
+def test_user_errors_are_one_line_naming_the_file(cartpole_demos, tmp_path, capsys):
+    import numpy as np
+
+    good = tmp_path / "good.npz"
+    cartpole_demos.save(good)
+    data = good.read_bytes()
+    flipped = bytearray(data)
+    flipped[len(data) // 2] ^= 0xFF
+    cases = {
+        "empty.npz": b"",
+        "truncated.npz": data[: len(data) // 2],
+        "flipped.npz": bytes(flipped),
+        "random.npz": np.random.default_rng(0).bytes(4096),
+    }
+    for name, content in cases.items():
+        (tmp_path / name).write_bytes(content)
+    np.save(tmp_path / "one.npy", np.zeros(3))
+    (tmp_path / "a_dir").mkdir()
+    for name in [*cases, "one.npy", "a_dir"]:
+        code = main(["train", "--task", "CartPole-v1", "--method", "gail", "--demos", str(tmp_path / name), "--out", str(tmp_path / "r" / name), *TINY])
+        err = capsys.readouterr().err
+        assert code == 2, name
+        assert err.count("\n") == 1 and name in err and "Traceback" not in err, err
+    (tmp_path / "bad.yaml").write_text("tasks: [CartPole-v1\n")
+    assert main(["benchmark", "--config", str(tmp_path / "bad.yaml"), "--out", str(tmp_path / "b")]) == 2
+    assert "bad.yaml: not valid YAML" in capsys.readouterr().err
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "spec.json").write_text("{not json")
+    assert main(["evaluate", str(run)]) == 2
+    assert "spec.json: not valid JSON" in capsys.readouterr().err
+    assert main(["evaluate", str(tmp_path / "a_dir")]) == 2
+    assert "is not a run folder" in capsys.readouterr().err
+
+
+def test_evaluate_needs_at_least_one_episode(tmp_path, capsys):
+    import pytest
+
+    with pytest.raises(SystemExit) as exit_info:
+        main(["evaluate", str(tmp_path), "--episodes", "0"])
+    assert exit_info.value.code == 2 and "must be at least 1" in capsys.readouterr().err
+
+
+def test_a_failed_attempt_does_not_block_its_folder(cartpole_demos, tmp_path, capsys):
+    wrong = tmp_path / "wrong.npz"
+    wrong.write_bytes(b"")
+    good = tmp_path / "good.npz"
+    cartpole_demos.save(good)
+    run = tmp_path / "run"
+    assert main(["train", "--task", "CartPole-v1", "--method", "gail", "--demos", str(wrong), "--out", str(run), "--no-progress", *TINY]) == 2
+    assert main(["train", "--task", "CartPole-v1", "--method", "gail", "--demos", str(good), "--out", str(run), "--no-progress", *TINY]) == 0
+    assert "best policy" in capsys.readouterr().out

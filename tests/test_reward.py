@@ -124,3 +124,17 @@ def test_non_finite_agent_pairs_are_kept_out_of_the_update(random_box_demos, pen
     assert np.isfinite(model(clean, rng.uniform(-2, 2, size=(16, 1)))).all()
     assert np.isfinite(model(np.full((1, 3), 1e39), np.zeros((1, 1)))).all()  # finite input, finite reward
     assert model.train_discriminator(np.full((2, 3), np.nan), acts[:2]) == {"disc_nonfinite_pairs": 2.0}
+
+
+def test_a_corrupt_reward_file_is_refused(random_box_demos, pendulum_env, tmp_path):
+    model = make("sail-b", random_box_demos, pendulum_env)
+    path = tmp_path / "reward.pt"
+    model.save(path)
+    payload = th.load(path, weights_only=True)
+    payload["disc"]["net.0.weight"][0, 0] += 1e-3  # one changed weight, as a flipped bit would
+    th.save(payload, path)
+    with pytest.raises(ValueError, match="do not match their checksum"):
+        SAILReward.load(path)
+    path.write_bytes(b"")
+    with pytest.raises(ValueError, match="reward.pt: cannot read the reward model"):
+        SAILReward.load(path)
