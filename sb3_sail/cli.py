@@ -80,7 +80,7 @@ def _train(args: argparse.Namespace) -> int:
     spec = RunSpec.for_task(args.task, args.method, args.seed, **settings)
     out = args.out or Path("runs") / spec.name
     print(f"{spec.name} -> {out}")
-    result = train(spec, out, progress_bar=not args.no_progress, checkpoint_every_s=args.checkpoint_every)
+    result = train(spec, out, progress_bar=not args.no_progress, checkpoint_every_s=args.checkpoint_every, threads=args.threads)
     if result is None:
         print("stopped before the end; run the same command again to resume")
         return 1
@@ -166,6 +166,10 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--demos", type=Path, help="demonstrations .npz (default: examples/demos/<task>.npz)")
     train.add_argument("--out", type=Path, help="run folder (default: runs/<task>/<method>/seed_<seed>)")
     train.add_argument("--no-progress", action="store_true")
+    train.add_argument(
+        "--threads", type=int, default=1,
+        help="torch threads (default: %(default)s: the networks are small, and runs side by side do not slow each other; 0: torch's default)",
+    )
     _add_settings(train)
     train.set_defaults(func=_train)
 

@@ -30,6 +30,7 @@ from sb3_sail.checkpoint import (
     save_checkpoint,
 )
 from sb3_sail.compat import resolve_env_id
+from sb3_sail.threads import DEFAULT_THREADS, torch_threads
 
 __all__ = ["EXPERT_HYPERPARAMS", "SaveBest", "expert_folder", "load_expert", "train_expert"]
 
@@ -84,6 +85,7 @@ def train_expert(
     callback: BaseCallback | None = None,
     eval_every: int | None = 50_000,
     eval_episodes: int = 5,
+    threads: int | None = DEFAULT_THREADS,
 ) -> TRPO:
     """
     Train (or resume training) a TRPO expert with the zoo's hyperparameters.
@@ -106,6 +108,7 @@ def train_expert(
     :param callback: another callback to run (returning False stops training, after a checkpoint)
     :param eval_every: steps between evaluations (``None``: no evaluation, no ``best``)
     :param eval_episodes: episodes per evaluation
+    :param threads: torch threads while training (restored after); ``None`` or 0: torch's setting
     """
     env_id = resolve_env_id(env_id)
     if env_id not in EXPERT_HYPERPARAMS:
@@ -132,8 +135,8 @@ def train_expert(
         if eval_every:
             callbacks.append(_best_keeper(env_id, folder, seed, eval_every // n_envs, eval_episodes))
         callbacks += [callback] if callback is not None else []
-        callbacks = CallbackList(callbacks)
-        model.learn(remaining, callback=callbacks, reset_num_timesteps=False, progress_bar=progress_bar)
+        with torch_threads(threads):
+            model.learn(remaining, callback=CallbackList(callbacks), reset_num_timesteps=False, progress_bar=progress_bar)
     return model
 
 

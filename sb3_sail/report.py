@@ -7,14 +7,17 @@ Every number is the environment's own return. Per task and method the table give
 - best seed: the seed whose best-checkpoint policy scored highest over its final evaluation
   episodes (the paper's "best policy of the seeds", 50 deterministic runs), mean ± std over
   those episodes; the same seed's final policy beside it, labelled;
-- mean over seeds: the mean ± std across seeds of each seed's evaluation mean, since the best
-  of several seeds flatters;
-- normalised: ``(R - R_random) / (R_expert - R_random)`` of the best-seed score, with the
-  expert's return from the demonstrations' metadata and a uniform random policy's.
+- mean over seeds (first, the headline): the mean ± std across seeds of each seed's evaluation
+  mean, since the best of several seeds flatters;
+- normalised: ``(R - R_random) / (R_expert - R_random)`` of the mean over seeds of the final
+  policy, with the expert's return from the demonstrations' metadata and a uniform random
+  policy's.
 """
 
 from __future__ import annotations
 
+import csv
+import io
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from sb3_sail.checkpoint import atomic_json, read_json
+from sb3_sail.checkpoint import atomic_json, atomic_text, read_json
 from sb3_sail.spec import METHOD_LABELS as RUN_METHOD_LABELS
 from sb3_sail.spec import RunSpec
 
@@ -125,7 +128,7 @@ def summarize(results: Sequence[dict[str, Any]]) -> dict[str, dict[str, MethodSu
             best_seed_final=(top["final"]["mean"], top["final"]["std"]),
             seeds_best=(float(best_means.mean()), float(best_means.std())),
             seeds_final=(float(final_means.mean()), float(final_means.std())),
-            normalized=(top["best"]["mean"] - random) / (expert - random) if np.isfinite(expert) and expert != random else float("nan"),
+            normalized=(float(final_means.mean()) - random) / (expert - random) if np.isfinite(expert) and expert != random else float("nan"),
             steps=int(top["spec"]["total_steps"]) if method != "bc" else 0,
         )
     return out
@@ -147,8 +150,8 @@ def markdown_table(task: str, summaries: dict[str, MethodSummary], results: Sequ
     episodes = runs[0]["spec"]["final_episodes"] if runs else 50
     paper = PAPER_RESULTS.get(_task_key(task), {})
     lines = [
-        f"| method | best seed, best checkpoint ({episodes} runs) | best seed, final policy | mean over seeds, best checkpoint "
-        f"| mean over seeds, final policy | normalised (best seed) | seeds | paper (best of 5) |",
+        f"| method | mean over seeds, final policy ({episodes} runs each) | normalised | mean over seeds, best checkpoint "
+        f"| best seed, best checkpoint | best seed, final policy | seeds | paper (best of 5) |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for method in METHOD_ORDER:
@@ -157,14 +160,14 @@ def markdown_table(task: str, summaries: dict[str, MethodSummary], results: Sequ
         s = summaries[method]
         paper_cell = _pm(paper[method]) if method in paper else "-"
         lines.append(
-            f"| {METHOD_LABELS[method]} | {_pm(s.best)} (seed {s.best_seed}) | {_pm(s.best_seed_final)} | {_pm(s.seeds_best)} "
-            f"| {_pm(s.seeds_final)} | {s.normalized:.2f} | {len(s.seeds)} | {paper_cell} |"
+            f"| {METHOD_LABELS[method]} | {_pm(s.seeds_final)} | {s.normalized:.2f} | {_pm(s.seeds_best)} "
+            f"| {_pm(s.best)} (seed {s.best_seed}) | {_pm(s.best_seed_final)} | {len(s.seeds)} | {paper_cell} |"
         )
     if runs:
         expert, random = runs[0]["expert"], runs[0]["random"]
         paper_expert = _pm(paper["expert"]) if "expert" in paper else "-"
-        lines.append(f"| expert | {_pm((expert['mean'], expert['std']))} ({expert.get('episodes')} runs) | | | | 1.00 | | {paper_expert} |")
-        lines.append(f"| random | {_pm((random['mean'], random['std']))} ({len(random['returns'])} runs) | | | | 0.00 | | |")
+        lines.append(f"| expert | {_pm((expert['mean'], expert['std']))} ({expert.get('episodes')} runs) | 1.00 | | | | | {paper_expert} |")
+        lines.append(f"| random | {_pm((random['mean'], random['std']))} ({len(random['returns'])} runs) | 0.00 | | | | | |")
     return "\n".join(lines)
 
 
@@ -400,11 +403,49 @@ def plot_goal_rewards(data: dict[str, dict[str, list[float]]], path: str | Path)
     return _save(fig, axes, path)
 
 
+#: the columns of ``results.csv``, one row per finished run (the project's results-as-data format)
+RESULTS_COLUMNS = (
+    "task", "variant", "method", "algo", "seed", "total_steps",
+    "final_mean", "final_std", "best_mean", "best_std", "expert_mean", "random_mean",
+)  # fmt: skip
+
+
+def results_rows(results: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+    """
+    :return: one row per run for ``results.csv``: ``method`` with ``+as`` for absorbing states,
+        ``variant`` ``default`` outside LunarLander, ``total_steps`` 0 for BC (it never steps the
+        environment), ``expert_mean`` empty where the demonstrations had no returns
+    """
+    rows = []
+    for result in results:
+        spec = RunSpec.from_dict(result["spec"])
+        rows.append({
+            "task": spec.task, "variant": spec.variant, "method": spec.method_label, "algo": "bc" if spec.method == "bc" else spec.algo,
+            "seed": spec.seed, "total_steps": 0 if spec.method == "bc" else spec.total_steps,
+            "final_mean": result["final"]["mean"], "final_std": result["final"]["std"],
+            "best_mean": result["best"]["mean"], "best_std": result["best"]["std"],
+            "expert_mean": "" if result["expert"]["mean"] is None else result["expert"]["mean"], "random_mean": result["random"]["mean"],
+        })  # fmt: skip
+    return sorted(rows, key=lambda r: (r["task"], r["variant"], METHOD_ORDER.index(r["method"]) if r["method"] in METHOD_ORDER else 99, r["seed"]))
+
+
+def write_results_csv(results: Sequence[dict[str, Any]], path: str | Path) -> Path:
+    """Write :func:`results_rows` to ``path`` (atomically)."""
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=RESULTS_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(results_rows(results))
+    path = Path(path)
+    atomic_text(path, buffer.getvalue())
+    return path
+
+
 def write_report(root: str | Path, out: str | Path, title: str = "Benchmark") -> Path:
     """
     Write ``out/README.md`` (one table per task), ``out/curves.png``, ``out/histograms.png``,
     ``out/episode_lengths.png`` (where runs recorded their training episodes), ``out/goal_rewards.png``
-    (LunarLander) and ``out/summary.json`` from the finished runs under ``root``.
+    (LunarLander), ``out/summary.json`` and ``out/results.csv`` (one row per run, :data:`RESULTS_COLUMNS`)
+    from the finished runs under ``root``.
 
     :return: the Markdown file
     """
@@ -426,6 +467,7 @@ def write_report(root: str | Path, out: str | Path, title: str = "Benchmark") ->
     path = out / "README.md"
     path.write_text("\n".join(parts))
     atomic_json(out / "summary.json", {task: {m: s.as_dict() for m, s in by.items()} for task, by in summaries.items()})
+    write_results_csv(results, out / "results.csv")
     return path
 
 

@@ -56,6 +56,7 @@ from sb3_sail.hyperparams import PAPER_BATCH, PAPER_NET_ARCH, PAPER_TRPO
 from sb3_sail.reward import SAILReward
 from sb3_sail.rollouts import _versions
 from sb3_sail.spec import RunSpec, uses_discriminator
+from sb3_sail.threads import DEFAULT_THREADS, torch_threads
 from sb3_sail.vec_wrapper import VecSAILWrapper
 
 __all__ = ["load_run_policy", "read_result", "train"]
@@ -201,6 +202,7 @@ def train(
     checkpoint_every_s: float = 600.0,
     checkpoint_every_steps: int | None = None,
     callback: BaseCallback | None = None,
+    threads: int | None = DEFAULT_THREADS,
 ) -> dict[str, Any] | None:
     """
     Run ``spec`` in ``folder``, resuming from ``folder/checkpoint`` if a previous attempt left
@@ -217,9 +219,22 @@ def train(
     :param checkpoint_every_steps: steps between checkpoints instead, if given
     :param callback: another callback; returning False stops the run after a checkpoint,
         leaving it unfinished (``None`` is returned)
+    :param threads: torch threads while the run trains and evaluates (restored after); ``None``
+        or 0: leave torch's setting (one thread per core) as it is
     :return: the result, also in ``folder/result.json``; ``None`` if stopped early
     """
-    folder = Path(folder)
+    with torch_threads(threads):
+        return _train(spec, Path(folder), progress_bar, checkpoint_every_s, checkpoint_every_steps, callback)
+
+
+def _train(
+    spec: RunSpec,
+    folder: Path,
+    progress_bar: bool,
+    checkpoint_every_s: float,
+    checkpoint_every_steps: int | None,
+    callback: BaseCallback | None,
+) -> dict[str, Any] | None:
     _check_folder(folder, spec)
     finished = read_result(folder)
     if finished is not None:

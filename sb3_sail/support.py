@@ -27,15 +27,24 @@ class SupportEstimator(nn.Module):
     fitted to it on expert pairs only. Inputs are the concatenated preprocessed ``(s, a)``,
     standardised with the expert pairs' mean and standard deviation.
 
-    ``sigma="auto"`` calibrates sigma from expert pairs the predictor has *not* seen: a predictor
-    is first fitted on a random 80% of the pairs, and sigma is set so that the
-    ``calibration_quantile`` quantile of the errors on the held-out 20% gets reward
-    ``calibration_reward``. With the defaults, half of the unseen expert pairs score at least 0.8
+    ``sigma="auto"`` calibrates sigma from expert pairs the predictor has *not* seen: the
+    trajectories are split into ``calibration_folds`` folds; for each, a predictor is fitted on
+    the other folds and scores the held-out one. Sigma is set so that the
+    ``calibration_quantile`` quantile of all the held-out errors gets reward
+    ``calibration_reward``. With the defaults, 90% of the unseen expert pairs score at least 0.8
     and the pairs the final predictor is trained on (all of them) score higher still: the
     paper's rule "expert pairs mostly get reward close to 1", without a hand-picked sigma per
     task. Unseen pairs stand for the agent's pairs that are on the expert's support but not in
     the demonstrations; calibrating on the fitted pairs instead would make sigma explode when
     the predictor memorises a few hundred subsampled pairs.
+
+    .. note::
+        Before version 0.2 the defaults were one random 20% split and the median
+        (``calibration_folds=1, calibration_quantile=0.5``). On Hopper-v4 (4 subsampled
+        trajectories, i.e. one held-out trajectory) that sigma varied 5x with the seed on the
+        same data and gave a support so sharp that exploring actions earned nothing: SAIL-b's
+        policy stopped exploring within ~40k steps, on 6 of 8 seeds. ``docs/results/mujoco``
+        has the screening; pass those two values to get the earlier calibration back.
 
     :param input_dim: size of the concatenated preprocessed (observation, action)
     :param target_arch: hidden sizes of the random target network (authors: 4 x 128)
@@ -44,6 +53,8 @@ class SupportEstimator(nn.Module):
     :param sigma: a positive float, or ``"auto"``
     :param calibration_quantile: see above
     :param calibration_reward: see above
+    :param calibration_folds: see above; folds of whole trajectories with 3 or more of them,
+        else of pairs; 1: one random 20% held out
     :param epochs: passes over the expert pairs when fitting (authors: 200)
     :param batch_size: minibatch size when fitting (authors: 32)
     :param learning_rate: Adam learning rate (authors: 1e-3)
@@ -56,9 +67,9 @@ class SupportEstimator(nn.Module):
         predictor_arch: Sequence[int] = (128,),
         output_dim: int = 128,
         sigma: float | str = "auto",
-        calibration_quantile: float = 0.5,
+        calibration_quantile: float = 0.9,
         calibration_reward: float = 0.8,
-        calibration_folds: int = 1,
+        calibration_folds: int = 4,
         epochs: int = 200,
         batch_size: int = 32,
         learning_rate: float = 1e-3,

@@ -43,15 +43,16 @@ def test_summary_numbers_equal_the_fixtures(results):
     assert gail.best_seed == 1 and gail.best == (2200.0, 200.0) and gail.best_seed_final == (400.0, 100.0)
     assert gail.seeds_best == (pytest.approx(1650.0), pytest.approx(550.0))  # seed means 1100 and 2200
     assert gail.seeds_final == (pytest.approx(650.0), pytest.approx(250.0))
-    assert gail.normalized == pytest.approx(2200.0 / 3000.0)
+    assert gail.normalized == pytest.approx(650.0 / 3000.0)  # of the mean over seeds of the final policy
 
 
 def test_table_shows_those_numbers_with_the_papers(results):
     table = markdown_table("Hopper-v4", summarize(results)["Hopper-v4"], results)
     rows = {line.split(" | ")[0].strip("| "): line for line in table.splitlines()[2:]}
     assert list(rows) == ["GAIL", "SAIL-b", "expert", "random"]  # the paper's order, then references
-    assert "2200.0 ± 200.0 (seed 1) | 400.0 ± 100.0 | 1650.0 ± 550.0 | 650.0 ± 250.0 | 0.73 | 2 | 3826.5 ± 3.2" in rows["GAIL"]
-    assert "3000.0 ± 100.0 (seed 0)" in rows["SAIL-b"] and "1.00 | 1 | 3811.6 ± 3.8" in rows["SAIL-b"]
+    # the mean over seeds of the final policy first, normalised, then the best checkpoints
+    assert "| GAIL | 650.0 ± 250.0 | 0.22 | 1650.0 ± 550.0 | 2200.0 ± 200.0 (seed 1) | 400.0 ± 100.0 | 2 | 3826.5 ± 3.2 |" in rows["GAIL"]
+    assert "| SAIL-b | 2900.0 ± 0.0 | 0.97 |" in rows["SAIL-b"] and "| 1 | 3811.6 ± 3.8 |" in rows["SAIL-b"]
 
 
 def test_write_report_from_run_folders(results, tmp_path):
@@ -68,6 +69,13 @@ def test_write_report_from_run_folders(results, tmp_path):
         assert (tmp_path / "out" / figure).stat().st_size > 10_000
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["Hopper-v4"]["sail-b"]["best"] == [3000.0, 100.0]
+    import csv
+
+    with open(tmp_path / "out" / "results.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert list(rows[0]) == "task,variant,method,algo,seed,total_steps,final_mean,final_std,best_mean,best_std,expert_mean,random_mean".split(",")
+    assert [(r["method"], r["seed"], r["final_mean"]) for r in rows] == [("gail", "0", "900.0"), ("gail", "1", "400.0"), ("sail-b", "0", "2900.0")]
+    assert rows[0]["variant"] == "default" and rows[0]["algo"] == "trpo" and rows[0]["expert_mean"] == "3000.0"
 
 
 def test_report_says_when_runs_saw_the_crash_flag(results, tmp_path):

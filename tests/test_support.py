@@ -85,3 +85,44 @@ def test_calibration_folds_hold_out_each_trajectory_once(random_box_demos):
     group = np.repeat(np.arange(random_box_demos.n_trajectories), random_box_demos.lengths)
     for mask in masks:  # whole trajectories, never part of one
         assert all(mask[group == g].all() or not mask[group == g].any() for g in np.unique(group))
+
+
+def hopper_inputs(demos):
+    from gymnasium import spaces
+
+    obs_space, act_space = spaces.Box(-np.inf, np.inf, (11,), np.float64), spaces.Box(-1.0, 1.0, (3,), np.float32)
+    o, a = pair_features(obs_space, act_space, demos.obs, demos.acts)
+    return th.from_numpy(np.concatenate([o, a], 1))
+
+
+def test_default_sigma_is_stable_across_seeds_on_the_same_demonstrations():
+    # the shipped Hopper demonstrations as the paper uses them: 4 trajectories, every 20th pair
+    from sb3_sail import load_demos
+
+    demos = load_demos("examples/demos/Hopper-v4.npz").take(4).subsample(every=20, seed=0)
+    x = hopper_inputs(demos)
+    sigmas = []
+    for seed in range(4):
+        th.manual_seed(seed)
+        sigmas.append(float(SupportEstimator(14).fit(x, seed=seed, lengths=demos.lengths).sigma))
+    # measured: 87-126 over seeds 0-5 (1.4x); one 20% split and the median gave 157-830 (5.3x)
+    assert max(sigmas) / min(sigmas) < 2.0, sigmas
+
+
+def test_default_support_pays_unseen_expert_pairs_and_not_random_ones():
+    pytest.importorskip("mujoco")
+    from sb3_sail import load_demos
+
+    env = gym.make("Hopper-v4")
+    full = load_demos("examples/demos/Hopper-v4.npz")
+    demos = full.take(4).subsample(every=20, seed=0)
+    th.manual_seed(0)
+    red = SupportEstimator(14).fit(hopper_inputs(demos), seed=0, lengths=demos.lengths)
+    random_demos = collect_demos(env, lambda obs: env.action_space.sample(), n_episodes=10, seed=1)
+    with th.no_grad():
+        unseen = red(hopper_inputs(full.select([4, 5]))).numpy()
+        random = red(hopper_inputs(random_demos)).numpy()
+    # measured: 0.98 on unseen expert trajectories, 0.29 on a random policy's pairs
+    assert unseen.mean() > 0.9
+    assert random.mean() < 0.5
+    assert auc(unseen, random) > 0.9

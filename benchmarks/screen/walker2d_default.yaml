@@ -1,0 +1,6 @@
+# Screening on Walker2d-v4 of the support trap (issue 16): today's default.
+tasks: [Walker2d-v4]
+seeds: [0, 1, 2, 3, 4, 5, 6, 7]
+total_steps: 150000
+final_episodes: 10
+methods: [sail-b]

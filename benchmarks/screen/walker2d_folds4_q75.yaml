@@ -1,0 +1,7 @@
+# Screening on Walker2d-v4: both, 4 folds and the 0.75 quantile.
+tasks: [Walker2d-v4]
+seeds: [0, 1, 2, 3, 4, 5, 6, 7]
+total_steps: 150000
+final_episodes: 10
+methods: [sail-b]
+reward_kwargs: {red_kwargs: {calibration_folds: 4, calibration_quantile: 0.75}}
