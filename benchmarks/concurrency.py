@@ -24,8 +24,28 @@ def run(task: str, steps: int, threads: int, copies: int, root: Path) -> float:
     start = time.perf_counter()
     procs = [
         subprocess.Popen(
-            [sys.executable, "-m", "sb3_sail", "train", "--task", task, "--method", "sail-b", "--seed", str(i), "--steps", str(steps),
-             "--threads", str(threads), "--no-progress", "--out", str(root / f"t{threads}-c{copies}-{i}"), "--set", "final_episodes=1", "eval_episodes=1"],
+            [
+                sys.executable,
+                "-m",
+                "sb3_sail",
+                "train",
+                "--task",
+                task,
+                "--method",
+                "sail-b",
+                "--seed",
+                str(i),
+                "--steps",
+                str(steps),
+                "--threads",
+                str(threads),
+                "--no-progress",
+                "--out",
+                str(root / f"t{threads}-c{copies}-{i}"),
+                "--set",
+                "final_episodes=1",
+                "eval_episodes=1",
+            ],
             stdout=subprocess.DEVNULL,
         )
         for i in range(copies)
@@ -47,7 +67,9 @@ def main() -> None:
             seconds[threads, copies] = run(args.task, args.steps, threads, copies, root)
             label = "1 thread" if threads == 1 else "torch's default threads"
             print(f"{copies} run(s) at once, {label}: {seconds[threads, copies]:.1f} s", flush=True)
-        print(f"two at once: torch's default threads take {seconds[0, 2] / seconds[1, 2]:.2f}x the wall time of one thread each")
+        print(
+            f"two at once: torch's default threads take {seconds[0, 2] / seconds[1, 2]:.2f}x the wall time of one thread each"
+        )
     finally:
         shutil.rmtree(root)
 

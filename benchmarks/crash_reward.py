@@ -5,7 +5,8 @@ states if it used them): the learned reward of scripted "no-op" episodes, in whi
 free-falls and crashes, against that of gymnasium's heuristic controller (the expert) on the
 same seeds, which lands.
 
-    python benchmarks/crash_reward.py benchmarks/runs/lunar_lander_study --write benchmarks/results/lunar_lander_crash_reward.md
+    python benchmarks/crash_reward.py benchmarks/runs/lunar_lander_study \
+        --write benchmarks/results/lunar_lander_crash_reward.md
 
 gymnasium's observation has no "crashed" feature: a lander that hit the ground upright and lies
 still near the pad looks like one that landed there. In the default environment a crash ends
@@ -27,10 +28,10 @@ import gymnasium as gym
 import numpy as np
 
 from sb3_sail import RunSpec
-from sb3_sail.checkpoint import atomic_text
+from sb3_sail.experiments.checkpoint import atomic_text
+from sb3_sail.experiments.runner import training_env_maker
 from sb3_sail.reward import SAILReward
 from sb3_sail.rollouts import lunar_lander_heuristic
-from sb3_sail.runner import training_env_maker
 
 NO_OP = 0
 
@@ -87,8 +88,11 @@ def main() -> None:
         model = SAILReward.load(snapshot)
         env = training_env_maker(spec)()
         heuristic = lunar_lander_heuristic(env)
+
         # The heuristic reads gymnasium's 8 features, not the crash flag or the absorbing indicator.
-        expert = lambda obs: heuristic(obs[:8])  # noqa: B023 (called in this iteration only)
+        def expert(obs):
+            return heuristic(obs[:8])  # noqa: B023 (called in this iteration only)
+
         crash = episodes(env, lambda obs: NO_OP, args.episodes, args.seed)
         land = episodes(env, expert, args.episodes, args.seed)
         env.close()
@@ -103,10 +107,12 @@ def main() -> None:
         f"Learned return of a crash and of a landing, per run (`python benchmarks/crash_reward.py {args.root}`): "
         f"{args.episodes} no-op episodes (the lander free-falls and crashes) and {args.episodes} episodes of gymnasium's "
         f"heuristic (it lands), seeds {args.seed}-{args.seed + args.episodes - 1}, in the environment the run trained on, "
-        "under the run's best-policy reward snapshot (finished runs). Sum: the undiscounted learned return; disc.: discounted by the run's gamma. "
+        "under the run's best-policy reward snapshot (finished runs). Sum: the "
+        "undiscounted learned return; disc.: discounted by the run's gamma. "
         f"The no-op lander crashes at steps {', '.join(map(str, crash_steps))}.",
         "",
-        "| run | no-op: length, crashes | heuristic: length, crashes | no-op sum | heuristic sum | no-op disc. | heuristic disc. | disc. ratio no-op / heuristic |",
+        "| run | no-op: length, crashes | heuristic: length, crashes | no-op sum | "
+        "heuristic sum | no-op disc. | heuristic disc. | disc. ratio no-op / heuristic |",
         "|---|---|---|---|---|---|---|---|",
     ]
     text = "\n".join(lines + rows) + "\n"

@@ -74,8 +74,15 @@ def main() -> None:
             continue
         series = logged_scalars(run, list(COLUMNS.values()))
         cells = [last_quarter(series[tag]) for tag in COLUMNS.values()]
-        text = ["-" if c is None else (f"{c:.0f}" if name == "ep len" else f"{c:.3f}") for name, c in zip(COLUMNS, cells)]
-        print(f"| {run.relative_to(args.root)} | " + " | ".join(text) + f" | {result['best']['mean']:.1f} | {result['final']['mean']:.1f} |")
+        text = [
+            "-" if c is None else (f"{c:.0f}" if name == "ep len" else f"{c:.3f}")
+            for name, c in zip(COLUMNS, cells, strict=True)
+        ]
+        print(
+            f"| {run.relative_to(args.root)} | "
+            + " | ".join(text)
+            + f" | {result['best']['mean']:.1f} | {result['final']['mean']:.1f} |"
+        )
 
 
 if __name__ == "__main__":

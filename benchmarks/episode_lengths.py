@@ -4,7 +4,7 @@ on the environment the agent trains on) over the last quarter of each finished r
 benchmark, next to the expert's episode length. An agent that hovers instead of landing has
 long episodes.
 
-    python benchmarks/episode_lengths.py runs/bench-lunar --demos examples/demos/LunarLander.npz
+    python benchmarks/episode_lengths.py runs/bench-lunar --demos sb3_sail/data/demos/LunarLander.npz
 
 Runs made before the runner recorded ``train_episodes`` in ``result.json`` have it only in
 their TensorBoard logs (``tb/``, which are not archived); ``--write`` copies it from there into
@@ -26,7 +26,7 @@ import numpy as np
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
 from sb3_sail import load_demos
-from sb3_sail.checkpoint import atomic_json
+from sb3_sail.experiments.checkpoint import atomic_json
 
 
 def logged_scalars(run: Path, tags: list[str]) -> dict[str, dict[int, float]]:
@@ -60,11 +60,16 @@ def main() -> None:
     parser.add_argument("root", type=Path)
     parser.add_argument("--demos", type=Path, help="the expert's demonstrations (for its episode length)")
     parser.add_argument("--tb-from", type=Path, help="read the TensorBoard logs from this benchmark folder (default: ROOT)")
-    parser.add_argument("--write", action="store_true", help="store the logged episodes as train_episodes in result.json where it is missing")
+    parser.add_argument(
+        "--write", action="store_true", help="store the logged episodes as train_episodes in result.json where it is missing"
+    )
     args = parser.parse_args()
     if args.demos:
         demos = load_demos(args.demos)
-        print(f"expert: episode length mean {demos.lengths.mean():.0f}, median {np.median(demos.lengths):.0f} ({demos.n_trajectories} episodes)")
+        print(
+            f"expert: episode length mean {demos.lengths.mean():.0f}, median "
+            f"{np.median(demos.lengths):.0f} ({demos.n_trajectories} episodes)"
+        )
     for result_file in sorted(args.root.glob("**/result.json")):  # finished runs only
         run = result_file.parent
         name = run.relative_to(args.root)
@@ -72,7 +77,9 @@ def main() -> None:
         rows = result.get("train_episodes") or logged_episodes((args.tb_from or args.root) / name)
         if not rows:
             continue
-        print(f"{name}: mean training episode length over the last quarter {last_quarter({int(r[0]): r[1] for r in rows}):.0f}")
+        print(
+            f"{name}: mean training episode length over the last quarter {last_quarter({int(r[0]): r[1] for r in rows}):.0f}"
+        )
         if args.write and "train_episodes" not in result:
             atomic_json(result_file, {**result, "train_episodes": rows})
 

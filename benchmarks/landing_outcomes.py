@@ -4,7 +4,8 @@ How each LunarLander run's best policy ends its episodes on gymnasium's LunarLan
 the time limit (hovering: the survival bias). Same episodes as the run's final evaluation of its
 best policy (seed and order), so the mean return is the first ``--episodes`` of ``result.json``'s.
 
-    python benchmarks/landing_outcomes.py benchmarks/runs/lunar_lander_study --write benchmarks/results/lunar_lander_outcomes.md
+    python benchmarks/landing_outcomes.py benchmarks/runs/lunar_lander_study \
+        --write benchmarks/results/lunar_lander_outcomes.md
 """
 
 from __future__ import annotations
@@ -18,8 +19,9 @@ from typing import Any
 import numpy as np
 
 from sb3_sail import RunSpec
-from sb3_sail.checkpoint import atomic_text
-from sb3_sail.runner import FINAL_SEED, env_maker, load_run_policy
+from sb3_sail.experiments.checkpoint import atomic_text
+from sb3_sail.experiments.runner import FINAL_SEED, env_maker, load_run_policy
+
 
 def outcomes(run: Path, episodes: int) -> list[dict[str, Any]]:
     """:return: per episode: outcome, on the pad, length, return, final height (gymnasium's ``obs[1]``)"""
@@ -54,7 +56,12 @@ def _row(label: str, episodes: list[dict[str, Any]]) -> str:
         f"{len(landed)} ({sum(e['on_pad'] for e in landed)})",
         f"{len(crashed)}" + (f" (step {np.mean([e['steps'] for e in crashed]):.0f})" if crashed else ""),
         f"{len(count('flew out'))}",
-        f"{len(flying)}" + (f" (height {np.mean([e['height'] for e in flying]):.2f}, {sum(e['on_pad'] for e in flying)} over the pad)" if flying else ""),
+        f"{len(flying)}"
+        + (
+            f" (height {np.mean([e['height'] for e in flying]):.2f}, {sum(e['on_pad'] for e in flying)} over the pad)"
+            if flying
+            else ""
+        ),
         f"{np.mean([e['return'] for e in episodes]):.1f}",
     ]
     return f"| {label} | {len(episodes)} | " + " | ".join(cells) + " |"
@@ -78,26 +85,33 @@ def main() -> None:
         per_run.append(_row(str(name), episodes))
         per_config[str(name.parent)] += episodes
     header = [
-        "| run | episodes | landed (on the pad) | crashed (mean step) | flew out | time limit (mean final height, over the pad) | mean return |",
+        "| run | episodes | landed (on the pad) | crashed (mean step) | flew "
+        "out | time limit (mean final height, over the pad) | mean return |",
         "|---|---|---|---|---|---|---|",
     ]
-    text = "\n".join(
-        [
-            f"How the best policies end their episodes on gymnasium's LunarLander (`python benchmarks/landing_outcomes.py {args.root}`): "
-            f"the first {args.episodes} episodes of each run's final evaluation of its best policy. Landed: came to rest uncrashed, "
-            "which ends gymnasium's episode; time limit: still flying after 1000 steps (height 0 is the pad's level, with the legs just touching).",
-            "",
-            "Per configuration, all seeds together:",
-            "",
-            *header,
-            *(_row(config, episodes) for config, episodes in sorted(per_config.items())),
-            "",
-            "Per run:",
-            "",
-            *header,
-            *per_run,
-        ]
-    ) + "\n"
+    text = (
+        "\n".join(
+            [
+                "How the best policies end their episodes on gymnasium's "
+                f"LunarLander (`python benchmarks/landing_outcomes.py {args.root}`): "
+                f"the first {args.episodes} episodes of each run's final "
+                "evaluation of its best policy. Landed: came to rest uncrashed, "
+                "which ends gymnasium's episode; time limit: still flying after 1000 "
+                "steps (height 0 is the pad's level, with the legs just touching).",
+                "",
+                "Per configuration, all seeds together:",
+                "",
+                *header,
+                *(_row(config, episodes) for config, episodes in sorted(per_config.items())),
+                "",
+                "Per run:",
+                "",
+                *header,
+                *per_run,
+            ]
+        )
+        + "\n"
+    )
     print(text)
     if args.write:
         atomic_text(args.write, text)

@@ -24,7 +24,9 @@ from stable_baselines3.common.env_util import make_vec_env
 from sb3_sail import Demonstrations, VecSAILWrapper, load_demos, resolve_env_id
 from sb3_sail.rollouts import collect_demos
 
-PAPER_TRPO = dict(target_kl=0.01, cg_max_steps=10, cg_damping=0.1, gae_lambda=0.97, n_critic_updates=5, learning_rate=1e-3, gamma=0.99)
+PAPER_TRPO = dict(
+    target_kl=0.01, cg_max_steps=10, cg_damping=0.1, gae_lambda=0.97, n_critic_updates=5, learning_rate=1e-3, gamma=0.99
+)
 POLICY = dict(net_arch=dict(pi=[100, 100], vf=[100, 100]), activation_fn=th.nn.Tanh)
 
 
@@ -65,7 +67,10 @@ def main() -> None:
     demos = demos.subsample(every=20, seed=args.seed)
     th.set_num_threads(1)  # both runs alike; small networks gain nothing from more threads
     print(f"{env_id}: TRPO, {args.steps} steps per run, {len(demos)} expert pairs, torch threads=1")
-    print(f"{'n_envs':>6} {'env reward steps/s':>19} {'SAIL-b steps/s':>15} {'learn ratio':>12} {'RED fit (s, once)':>18} {'ratio incl. fit':>16}")
+    print(
+        f"{'n_envs':>6} {'env reward steps/s':>19} {'SAIL-b steps/s':>15} "
+        f"{'learn ratio':>12} {'RED fit (s, once)':>18} {'ratio incl. fit':>16}"
+    )
     for n_envs in (1, 8):
         base, sail, setup = float("inf"), float("inf"), float("inf")
         for _ in range(args.repeats):  # alternate, so drifts of the machine hit both alike

@@ -17,7 +17,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from sb3_sail.checkpoint import atomic_json
+from sb3_sail.experiments.checkpoint import atomic_json
 
 
 def _record(spec: dict[str, Any]) -> bool:
@@ -38,7 +38,7 @@ def main() -> None:
                 continue
             data = json.loads(path.read_text())
             specs = data if path.name == "grid.json" else [data["spec"] if path.name == "result.json" else data]
-            if any([_record(spec) for spec in specs]):  # noqa: C419 - record every spec, no short circuit
+            if any([_record(spec) for spec in specs]):
                 atomic_json(path, data)
                 changed += 1
     print(f"{changed} files now record disc_rollouts")

@@ -70,7 +70,7 @@ def table(roots: list[Path], std_below: float, low_below: float) -> str:
         sigmas = np.array([r["sigma"] for r in rows], dtype=float)
         sigma = f"{np.nanmin(sigmas):.0f}-{np.nanmax(sigmas):.0f}" if np.isfinite(sigmas).any() else "-"
 
-        def mean(key: str) -> str:
+        def mean(key: str, rows: list[dict[str, float | str]] = rows) -> str:
             values = np.array([r[key] for r in rows], dtype=float)
             return f"{np.nanmean(values):.3g}" if np.isfinite(values).any() else "-"
 
@@ -79,7 +79,10 @@ def table(roots: list[Path], std_below: float, low_below: float) -> str:
             f"| {root.name} | {count['trapped']}/{n} | {count['low']}/{n} | {count['ok']}/{n} | {sigma} | "
             f"{mean('std')} | {mean('ep_len')} | {mean('r_red')} | {mean('eval')} | {mean('final')} |"
         )
-        details.append(f"\n{root.name}: " + ", ".join(f"seed {r['seed']} {r['status']} ({r['eval']:.0f}, std {r['std']:.2f})" for r in rows))
+        details.append(
+            f"\n{root.name}: "
+            + ", ".join(f"seed {r['seed']} {r['status']} ({r['eval']:.0f}, std {r['std']:.2f})" for r in rows)
+        )
     return "\n".join(lines) + "\n" + "".join(details) + "\n"
 
 

@@ -3,7 +3,7 @@ SAIL-b on Ant-v4 with the paper's settings: 4 expert trajectories subsampled eve
 5,000,000 environment steps, l_D = 0.0001, n_G = 3, gamma = 0.99, TRPO as in OpenAI baselines.
 The paper (gym's -v2 task, its own expert 4821.0 ± 107.4) reports SAIL-b at 4176.3 ± 203.1.
 
-Needs examples/demos/Ant-v4.npz, which is not shipped yet (see docs/experts.md); pass --demos.
+Needs sb3_sail/data/demos/Ant-v4.npz, which is not shipped yet (see docs/experts.md); pass --demos.
 
     python examples/ant.py                  # the paper's budget
     python examples/ant.py --steps 200000   # a shorter try

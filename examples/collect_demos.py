@@ -1,8 +1,8 @@
 """
 Record expert demonstrations in sb3-sail's ``.npz`` format, with metadata.
 
-    python examples/collect_demos.py --env LunarLander --out examples/demos/LunarLander.npz
-    python examples/collect_demos.py --env Hopper-v4 --expert experts/Hopper-v4 --out examples/demos/Hopper-v4.npz
+    python examples/collect_demos.py --env LunarLander --out sb3_sail/data/demos/LunarLander.npz
+    python examples/collect_demos.py --env Hopper-v4 --expert experts/Hopper-v4 --out sb3_sail/data/demos/Hopper-v4.npz
 
 LunarLander uses gymnasium's built-in heuristic controller; MuJoCo tasks use an expert trained
 by ``examples/train_expert.py``. The expert is first evaluated over ``--eval-episodes``
@@ -33,7 +33,10 @@ def main() -> None:
     parser.add_argument("--eval-episodes", type=int, default=50)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument(
-        "--store-every", type=int, default=1, help="store every N-th pair only (for files too large in full, e.g. Humanoid's 80 trajectories)"
+        "--store-every",
+        type=int,
+        default=1,
+        help="store every N-th pair only (for files too large in full, e.g. Humanoid's 80 trajectories)",
     )
     parser.add_argument("--note", default=None, help="a caveat to store in the metadata (e.g. an expert that falls)")
     args = parser.parse_args()
@@ -44,7 +47,7 @@ def main() -> None:
     if env_id.startswith("LunarLander"):
         policy, source = lunar_lander_heuristic(env), "gymnasium.envs.box2d.lunar_lander.heuristic"
     elif args.expert is not None:
-        from sb3_sail.experts import expert_folder, load_expert
+        from sb3_sail.experiments.experts import expert_folder, load_expert
 
         policy, source = load_expert(args.expert, env_id), "TRPO (rl-baselines3-zoo hyperparameters), examples/train_expert.py"
         folder = expert_folder(args.expert)
@@ -78,7 +81,8 @@ def main() -> None:
     demos.save(args.out)
     print(
         f"{env_id}: {demos.n_trajectories} episodes, {len(demos)} pairs -> {args.out}\n"
-        f"expert return over {args.eval_episodes} episodes: {np.mean(evaluation.returns):.1f} ± {np.std(evaluation.returns):.1f} "
+        f"expert return over {args.eval_episodes} episodes: "
+        f"{np.mean(evaluation.returns):.1f} ± {np.std(evaluation.returns):.1f} "
         f"({np.mean(evaluation.lengths):.0f} steps on average); "
         f"recorded episodes: {np.mean(demos.returns):.1f} ± {np.std(demos.returns):.1f}, "
         f"{np.mean(demos.metadata['episode_lengths']):.0f} steps on average"

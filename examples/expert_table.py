@@ -1,5 +1,5 @@
 """
-Print the Markdown table of the shipped experts from the metadata of ``examples/demos/*.npz``:
+Print the Markdown table of the shipped experts from the metadata of ``sb3_sail/data/demos/*.npz``:
 each expert's return (mean ± std over its evaluation episodes) next to the paper's expert and
 rl-baselines3-zoo's published TRPO agent.
 
@@ -37,7 +37,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--demos", type=Path, default=Path(__file__).parent / "demos")
     args = parser.parse_args()
-    print("| task | expert | training budget | expert return (ours, deterministic) | paper's expert | zoo TRPO (published) | trajectories, pairs shipped |")
+    print(
+        "| task | expert | training budget | expert return (ours, deterministic) "
+        "| paper's expert | zoo TRPO (published) | trajectories, pairs shipped |"
+    )
     print("|---|---|---|---|---|---|---|")
     for path in sorted(args.demos.glob("*.npz")):
         demos = load_demos(path)

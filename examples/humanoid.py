@@ -3,7 +3,7 @@ SAIL-b on Humanoid-v4 with the paper's settings: 80 expert trajectories subsampl
 30,000,000 environment steps, l_D = 0.0001, n_G = 5, gamma = 0.99, TRPO as in OpenAI baselines.
 The paper (gym's -v2 task, its own expert 10413.1 ± 47.0) reports SAIL-b at 10589.6 ± 52.2.
 
-Needs examples/demos/Humanoid-v4.npz, which is not shipped yet (see docs/experts.md); pass --demos.
+Needs sb3_sail/data/demos/Humanoid-v4.npz, which is not shipped yet (see docs/experts.md); pass --demos.
 
     python examples/humanoid.py                  # the paper's budget
     python examples/humanoid.py --steps 200000   # a shorter try

@@ -29,6 +29,7 @@ from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
 from sb3_sail import METHODS, VecSAILWrapper, load_demos, lunar_lander_id
+from sb3_sail.experiments.hyperparams import paper_trpo_kwargs
 from sb3_sail.rollouts import collect_demos, lunar_lander_heuristic
 
 
@@ -69,21 +70,7 @@ def main() -> None:
     if venv.reward_model.sigma is not None:
         print(f"support estimator fitted, sigma = {venv.reward_model.sigma:.4g}")
     # The paper's TRPO (OpenAI baselines' defaults): 1024 steps per batch, max KL 0.01, ...
-    model = TRPO(
-        "MlpPolicy",
-        venv,
-        n_steps=1024 // args.n_envs,
-        gamma=0.99,
-        gae_lambda=0.97,
-        target_kl=0.01,
-        cg_max_steps=10,
-        cg_damping=0.1,
-        n_critic_updates=5,
-        learning_rate=1e-3,
-        policy_kwargs=dict(net_arch=dict(pi=[100, 100], vf=[100, 100]), activation_fn=th.nn.Tanh),
-        seed=args.seed,
-        verbose=0,
-    )
+    model = TRPO("MlpPolicy", venv, seed=args.seed, verbose=0, **paper_trpo_kwargs(args.n_envs))
     start = time.time()
     model.learn(args.steps, callback=venv.callback(train_freq=3), progress_bar=not args.no_progress)
     elapsed = time.time() - start
@@ -92,7 +79,9 @@ def main() -> None:
 
     eval_env = Monitor(gym.make(env_id))  # the environment's own reward and termination
     eval_env.reset(seed=args.seed + 1)
-    returns, _ = evaluate_policy(model, eval_env, n_eval_episodes=args.eval_episodes, deterministic=True, return_episode_rewards=True)
+    returns, _ = evaluate_policy(
+        model, eval_env, n_eval_episodes=args.eval_episodes, deterministic=True, return_episode_rewards=True
+    )
     print(f"\n{'':>8} {'return over ' + str(args.eval_episodes) + ' episodes':>28}")
     print(f"{args.method:>8} {np.mean(returns):>20.1f} ± {np.std(returns):.1f}")
     print(f"{'expert':>8} {expert_mean:>20.1f} ± {expert_std:.1f}   ({demos.n_trajectories} demonstrations)")

@@ -27,8 +27,7 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import VecNormalize
 
 from sb3_sail import VecSAILWrapper, load_demos
-
-EXAMPLES = Path(__file__).parent
+from sb3_sail.experiments.hyperparams import paper_trpo_kwargs
 
 
 def run(task: str, total_steps: int, n_trajectories: int, disc_lr: float, n_g: int) -> None:
@@ -37,7 +36,7 @@ def run(task: str, total_steps: int, n_trajectories: int, disc_lr: float, n_g: i
     parser.add_argument("--steps", type=int, default=total_steps, help="environment steps (default: the paper's, %(default)s)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--n-envs", type=int, default=8)
-    parser.add_argument("--demos", type=Path, default=EXAMPLES / "demos" / f"{task}.npz")
+    parser.add_argument("--demos", default=f"shipped:{task}", help="demonstrations .npz (default: the ones the package ships)")
     parser.add_argument("--eval-episodes", type=int, default=50)
     parser.add_argument("--save", type=Path, default=None, help="folder for the policy, normaliser and reward model")
     args = parser.parse_args()
@@ -48,22 +47,17 @@ def run(task: str, total_steps: int, n_trajectories: int, disc_lr: float, n_g: i
     demos = demos.take(n_trajectories).subsample(every=20, seed=args.seed)
     print(f"{task}: {len(demos)} expert pairs from {n_trajectories} trajectories; expert return {expert:.1f}")
 
-    venv = VecSAILWrapper(make_vec_env(task, n_envs=args.n_envs, seed=args.seed), demos, method="sail-b", disc_kwargs={"learning_rate": disc_lr}, seed=args.seed)
-    venv = VecNormalize(venv, norm_obs=True, norm_reward=False)
-    model = TRPO(
-        "MlpPolicy",
-        venv,
-        n_steps=1024 // args.n_envs,  # OpenAI baselines' TRPO: 1024 steps per batch, max KL 0.01, ...
-        gamma=0.99,
-        gae_lambda=0.97,
-        target_kl=0.01,
-        cg_max_steps=10,
-        cg_damping=0.1,
-        n_critic_updates=5,
-        learning_rate=1e-3,
-        policy_kwargs=dict(net_arch=dict(pi=[100, 100], vf=[100, 100]), activation_fn=th.nn.Tanh),
+    venv = VecSAILWrapper(
+        make_vec_env(task, n_envs=args.n_envs, seed=args.seed),
+        demos,
+        method="sail-b",
+        disc_kwargs={"learning_rate": disc_lr},
         seed=args.seed,
     )
+    venv = VecNormalize(venv, norm_obs=True, norm_reward=False)
+    # OpenAI baselines' TRPO, the paper's: 1024 steps per batch, max KL 0.01, 10 CG iterations,
+    # CG damping 0.1, GAE lambda 0.97, 5 value iterations at lr 1e-3, 2 x 100 tanh networks
+    model = TRPO("MlpPolicy", venv, seed=args.seed, **paper_trpo_kwargs(args.n_envs))
     start = time.time()
     model.learn(args.steps, callback=venv.callback(train_freq=n_g), progress_bar=True)
     print(f"trained {args.steps} steps in {time.time() - start:.0f} s")

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import torch as th
 
-from sb3_sail.experts import EXPERT_HYPERPARAMS, expert_folder, train_expert
+from sb3_sail.experiments.experts import EXPERT_HYPERPARAMS, expert_folder, train_expert
 
 
 def main() -> None:
@@ -29,14 +29,23 @@ def main() -> None:
     parser.add_argument("--n-envs", type=int, default=8)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--checkpoint-every", type=float, default=600.0, help="seconds between checkpoints")
-    parser.add_argument("--eval-every", type=int, default=50_000, help="steps between evaluations that keep the best policy (0: none)")
+    parser.add_argument(
+        "--eval-every", type=int, default=50_000, help="steps between evaluations that keep the best policy (0: none)"
+    )
     parser.add_argument("--eval-episodes", type=int, default=5)
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args()
     th.set_num_threads(1)
     model = train_expert(
-        args.env, args.out, args.steps, args.n_envs, args.seed, checkpoint_every_s=args.checkpoint_every, progress_bar=not args.no_progress,
-        eval_every=args.eval_every or None, eval_episodes=args.eval_episodes,
+        args.env,
+        args.out,
+        args.steps,
+        args.n_envs,
+        args.seed,
+        checkpoint_every_s=args.checkpoint_every,
+        progress_bar=not args.no_progress,
+        eval_every=args.eval_every or None,
+        eval_episodes=args.eval_episodes,
     )
     print(f"{args.env}: {model.num_timesteps} steps; policy in {expert_folder(args.out)}")
 

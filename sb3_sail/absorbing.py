@@ -132,7 +132,9 @@ class AbsorbingStateWrapper(gym.Wrapper):
         return np.append(np.asarray(obs, dtype=np.float32), np.float32(0.0))
 
 
-def pad_absorbing(demos: Demonstrations, max_episode_steps: int, action_space: spaces.Space, once: bool = False) -> Demonstrations:
+def pad_absorbing(
+    demos: Demonstrations, max_episode_steps: int, action_space: spaces.Space, once: bool = False
+) -> Demonstrations:
     """
     Add the absorbing indicator (0) to every observation and pad each trajectory that
     terminated with absorbing pairs (observation ``[0, ..., 0, 1]``, a zero action, which the
@@ -152,13 +154,16 @@ def pad_absorbing(demos: Demonstrations, max_episode_steps: int, action_space: s
     pad_act = np.zeros((1, *demos.acts.shape[1:]), dtype=demos.acts.dtype)
     if isinstance(action_space, spaces.Discrete):
         pad_act[:] = action_space.start
-    for (obs, acts), length, terminal in zip(demos.trajectories(), demos.lengths, demos.terminal):
+    for (obs, acts), length, terminal in zip(demos.trajectories(), demos.lengths, demos.terminal, strict=False):
         if length > max_episode_steps:
             raise ValueError(f"A trajectory of {length} pairs is longer than the time limit of {max_episode_steps}.")
         # A trajectory that ends at the time limit was truncated there, as in AbsorbingStateWrapper.
         room = max_episode_steps - int(length) if terminal else 0
         n_pad = min(1, room) if once else room
-        obs_parts += [np.concatenate([obs, np.zeros((len(obs), 1), dtype=np.float32)], axis=1), np.repeat(pad_obs, n_pad, axis=0)]
+        obs_parts += [
+            np.concatenate([obs, np.zeros((len(obs), 1), dtype=np.float32)], axis=1),
+            np.repeat(pad_obs, n_pad, axis=0),
+        ]
         act_parts += [acts, np.repeat(pad_act, n_pad, axis=0)]
         lengths.append(int(length) + n_pad)
     return Demonstrations(

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
@@ -13,8 +15,9 @@ from stable_baselines3.common.vec_env import (
     VecEnvWrapper,
 )
 
-from sb3_sail.vec_wrapper import VecSAILWrapper
-from sb3_sail.wrapper import SAILWrapper
+if TYPE_CHECKING:  # the wrappers make callbacks; at run time this module needs only their attributes
+    from sb3_sail.vec_wrapper import VecSAILWrapper
+    from sb3_sail.wrapper import SAILWrapper
 
 __all__ = ["SAILCallback"]
 
@@ -70,7 +73,12 @@ class SAILCallback(BaseCallback):
         verbose: int = 0,
     ) -> None:
         super().__init__(verbose)
-        if train_freq < 1 or epochs < 1 or (batch_size is not None and batch_size < 1) or (rollouts is not None and rollouts < 1):
+        if (
+            train_freq < 1
+            or epochs < 1
+            or (batch_size is not None and batch_size < 1)
+            or (rollouts is not None and rollouts < 1)
+        ):
             raise ValueError(
                 f"Need train_freq >= 1, epochs >= 1, batch_size >= 1 or None, rollouts >= 1 or None; "
                 f"got {train_freq}, {epochs}, {batch_size}, {rollouts}."
@@ -145,4 +153,7 @@ class SAILCallback(BaseCallback):
             self.logger.record(f"sail/{key}", value)
         self.logger.record("sail/disc_updates", self.reward_model.n_disc_updates)
         if self.verbose >= 1:
-            print(f"sail: discriminator update {self.reward_model.n_disc_updates}: " + ", ".join(f"{k}={v:.3f}" for k, v in stats.items()))
+            print(
+                f"sail: discriminator update {self.reward_model.n_disc_updates}: "
+                + ", ".join(f"{k}={v:.3f}" for k, v in stats.items())
+            )

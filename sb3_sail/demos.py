@@ -29,6 +29,8 @@ from typing import Any, Union
 import numpy as np
 from gymnasium import spaces
 
+from sb3_sail.data import SHIPPED_PREFIX, shipped_demos
+
 __all__ = ["Demonstrations", "load_demos"]
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -85,7 +87,13 @@ class Demonstrations:
         returns = None if self.returns is None else np.asarray(self.returns, np.float64)
         if returns is not None and returns.shape != lengths.shape:
             raise ValueError(f"returns has shape {returns.shape}, expected {lengths.shape} (one per trajectory).")
-        for name, value in (("obs", obs), ("acts", acts), ("lengths", lengths.astype(np.int64)), ("terminal", terminal), ("returns", returns)):
+        for name, value in (
+            ("obs", obs),
+            ("acts", acts),
+            ("lengths", lengths.astype(np.int64)),
+            ("terminal", terminal),
+            ("returns", returns),
+        ):
             object.__setattr__(self, name, value)
         object.__setattr__(self, "metadata", dict(self.metadata))
 
@@ -123,7 +131,9 @@ class Demonstrations:
             if len(ends) == 0 or ends[-1] != len(dones):
                 ends = np.append(ends, len(dones))
             lengths = np.diff(np.concatenate([[0], ends]))
-            return cls.from_arrays(np.asarray(data.obs), np.asarray(data.acts), lengths, metadata={"source": "imitation.Transitions"})
+            return cls.from_arrays(
+                np.asarray(data.obs), np.asarray(data.acts), lengths, metadata={"source": "imitation.Transitions"}
+            )
         trajectories = list(data)
         if not trajectories or not all(hasattr(t, "obs") and hasattr(t, "acts") for t in trajectories):
             raise TypeError("Expected imitation's Transitions or a non-empty sequence of Trajectory objects.")
@@ -133,7 +143,9 @@ class Demonstrations:
         terminal = [bool(getattr(t, "terminal", False)) for t in trajectories]
         rews = [getattr(t, "rews", None) for t in trajectories]
         returns = None if any(r is None for r in rews) else [float(np.sum(r)) for r in rews]
-        return cls.from_arrays(obs, acts, lengths, terminal=terminal, returns=returns, metadata={"source": "imitation.Trajectory"})
+        return cls.from_arrays(
+            obs, acts, lengths, terminal=terminal, returns=returns, metadata={"source": "imitation.Trajectory"}
+        )
 
     # ------------------------------------------------------------------ access
     def __len__(self) -> int:
@@ -150,7 +162,7 @@ class Demonstrations:
 
     def trajectories(self) -> Iterator[tuple[np.ndarray, np.ndarray]]:
         """:return: ``(obs, acts)`` of each trajectory, in order"""
-        for start, length in zip(self.starts, self.lengths):
+        for start, length in zip(self.starts, self.lengths, strict=False):
             yield self.obs[start : start + length], self.acts[start : start + length]
 
     def _select(self, index: np.ndarray, lengths: np.ndarray, traj: np.ndarray, **metadata: Any) -> Demonstrations:
@@ -180,7 +192,9 @@ class Demonstrations:
         """
         traj = np.asarray(trajectories, dtype=np.int64).reshape(-1)
         if len(traj) == 0 or traj.min() < -self.n_trajectories or traj.max() >= self.n_trajectories:
-            raise ValueError(f"Trajectory indices {traj.tolist()} are empty or out of range for {self.n_trajectories} trajectories.")
+            raise ValueError(
+                f"Trajectory indices {traj.tolist()} are empty or out of range for {self.n_trajectories} trajectories."
+            )
         starts = self.starts
         index = np.concatenate([np.arange(starts[t], starts[t] + self.lengths[t]) for t in traj])
         return self._select(index, self.lengths[traj], traj)
@@ -197,13 +211,15 @@ class Demonstrations:
             raise ValueError(f"every must be >= 1, got {every}.")
         rng = np.random.default_rng(seed)
         index, lengths = [], []
-        for start, length in zip(self.starts, self.lengths):
+        for start, length in zip(self.starts, self.lengths, strict=False):
             offset = int(rng.integers(0, min(every, length)))
             kept = np.arange(start + offset, start + length, every)
             index.append(kept)
             lengths.append(len(kept))
         previous = int(self.metadata.get("subsample_every", 1))
-        return self._select(np.concatenate(index), np.asarray(lengths), np.arange(self.n_trajectories), subsample_every=previous * every)
+        return self._select(
+            np.concatenate(index), np.asarray(lengths), np.arange(self.n_trajectories), subsample_every=previous * every
+        )
 
     # ------------------------------------------------------------------ checks
     def validate(self, observation_space: spaces.Space, action_space: spaces.Space) -> Demonstrations:
@@ -227,13 +243,16 @@ class Demonstrations:
         bad = _first_bad(_as_float32(obs))
         if bad is not None:
             raise ValueError(
-                f"Demonstration observations contain NaN, inf or a value beyond float32's range at pair {bad} ({self._where(bad)})."
+                "Demonstration observations contain NaN, inf or a value "
+                f"beyond float32's range at pair {bad} ({self._where(bad)})."
             )
         if not np.issubdtype(acts.dtype, np.number) or np.issubdtype(acts.dtype, np.complexfloating):
             raise ValueError(f"Demonstration actions must be real numbers, got dtype {acts.dtype}.")
         bad = _first_bad(_as_float32(acts))
         if bad is not None:
-            raise ValueError(f"Demonstration actions contain NaN, inf or a value beyond float32's range at pair {bad} ({self._where(bad)}).")
+            raise ValueError(
+                f"Demonstration actions contain NaN, inf or a value beyond float32's range at pair {bad} ({self._where(bad)})."
+            )
         if isinstance(action_space, spaces.Discrete):
             if acts.shape[1:] not in ((), (1,)):
                 raise ValueError(f"Discrete actions must have shape (N,) or (N, 1), got {acts.shape}.")
@@ -299,7 +318,10 @@ class Demonstrations:
                 message = "not an .npz archive of plain arrays (numpy would need pickle to read it)"
             raise ValueError(f"{path}: cannot read demonstrations: {message}.") from error
         except (OSError, EOFError, zipfile.BadZipFile, zlib.error, KeyError) as error:  # empty, truncated, corrupt
-            raise ValueError(f"{path}: cannot read demonstrations: the file is empty, truncated or corrupt ({type(error).__name__}: {error}).") from error
+            raise ValueError(
+                f"{path}: cannot read demonstrations: the file is empty, "
+                f"truncated or corrupt ({type(error).__name__}: {error})."
+            ) from error
         missing = {"obs", "acts"} - set(arrays)
         if missing:
             raise ValueError(f"{path}: missing key(s) {sorted(missing)}; found {sorted(arrays)}.")
@@ -322,14 +344,17 @@ def load_demos(
     """
     Load expert demonstrations.
 
-    :param source: a path to an ``.npz`` file, a :class:`Demonstrations`, or ``imitation``'s
-        ``Transitions`` or sequence of ``Trajectory``
+    :param source: a path to an ``.npz`` file, ``"shipped:<name>"`` for the demonstrations the
+        package ships (:mod:`sb3_sail.data`, e.g. ``"shipped:Hopper-v4"``), a
+        :class:`Demonstrations`, or ``imitation``'s ``Transitions`` or sequence of ``Trajectory``
     :param observation_space: if given with ``action_space``, validate the pairs against them
     :param action_space: see ``observation_space``
     :return: the demonstrations
     """
     if isinstance(source, Demonstrations):
         demos = source
+    elif isinstance(source, str) and source.startswith(SHIPPED_PREFIX):
+        demos = Demonstrations.load(shipped_demos(source))
     elif isinstance(source, (str, os.PathLike)):
         demos = Demonstrations.load(source)
     else:

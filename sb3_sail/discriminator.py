@@ -40,7 +40,9 @@ class Discriminator(nn.Module):
         ent_coef: float = 1e-3,
     ) -> None:
         super().__init__()
-        self.config = dict(obs_dim=obs_dim, act_dim=act_dim, net_arch=list(net_arch), learning_rate=learning_rate, ent_coef=ent_coef)
+        self.config = dict(
+            obs_dim=obs_dim, act_dim=act_dim, net_arch=list(net_arch), learning_rate=learning_rate, ent_coef=ent_coef
+        )
         self.obs_dim = obs_dim
         self.obs_norm = RunningNorm(obs_dim)
         self.net = mlp(obs_dim + act_dim, net_arch, 1, nn.Tanh)
@@ -57,9 +59,9 @@ class Discriminator(nn.Module):
     def loss(self, agent: th.Tensor, expert: th.Tensor) -> tuple[th.Tensor, dict[str, float]]:
         """:return: the loss on one minibatch of agent and expert inputs, and its statistics"""
         agent_logits, expert_logits = self(agent), self(expert)
-        bce = F.binary_cross_entropy_with_logits(agent_logits, th.zeros_like(agent_logits)) + F.binary_cross_entropy_with_logits(
-            expert_logits, th.ones_like(expert_logits)
-        )
+        bce = F.binary_cross_entropy_with_logits(
+            agent_logits, th.zeros_like(agent_logits)
+        ) + F.binary_cross_entropy_with_logits(expert_logits, th.ones_like(expert_logits))
         logits = th.cat([agent_logits, expert_logits])
         # Entropy of Bernoulli(sigmoid(l)), written to stay finite for large |l|.
         entropy = ((1.0 - th.sigmoid(logits)) * logits + F.softplus(-logits)).mean()

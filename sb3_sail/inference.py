@@ -61,14 +61,27 @@ class NumpyReward:
         self.disc = None
         if disc is not None:
             std = np.sqrt(disc.obs_norm.var.numpy() + disc.obs_norm.epsilon)
-            self.disc = (disc.obs_dim, disc.obs_norm.mean.numpy().astype(np.float32), std.astype(np.float32), np.float32(disc.obs_norm.clip), _layers(disc.net))
+            self.disc = (
+                disc.obs_dim,
+                disc.obs_norm.mean.numpy().astype(np.float32),
+                std.astype(np.float32),
+                np.float32(disc.obs_norm.clip),
+                _layers(disc.net),
+            )
         self.red = None
         if red is not None:
             target, predictor = _layers(red.target), _layers(red.predictor)
             # Both networks read the same input: one matmul serves both first layers.
             (wt, bt, at), (wp, bp, ap) = target[0], predictor[0]
             first = (np.concatenate([wt, wp], axis=1), np.concatenate([bt, bp]), wt.shape[1], at, ap)
-            self.red = (red.input_mean.numpy().copy(), red.input_std.numpy().copy(), np.float32(red.sigma), first, target[1:], predictor[1:])
+            self.red = (
+                red.input_mean.numpy().copy(),
+                red.input_std.numpy().copy(),
+                np.float32(red.sigma),
+                first,
+                target[1:],
+                predictor[1:],
+            )
 
     def logits(self, x: np.ndarray) -> np.ndarray:
         """:param x: preprocessed pairs ``(N, obs_dim + act_dim)``; :return: logits ``(N,)``"""

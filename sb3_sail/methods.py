@@ -73,7 +73,9 @@ class RewardMethod:
 
     def __post_init__(self) -> None:
         if self.adversarial is not None and self.adversarial not in ADVERSARIAL_TERMS:
-            raise ValueError(f"{self.name}: unknown adversarial term {self.adversarial!r}; expected one of {', '.join(ADVERSARIAL_TERMS)}.")
+            raise ValueError(
+                f"{self.name}: unknown adversarial term {self.adversarial!r}; expected one of {', '.join(ADVERSARIAL_TERMS)}."
+            )
         if not self.uses_support and self.adversarial is None:
             raise ValueError(f"{self.name}: a reward needs the support estimate, a discriminator, or both.")
 

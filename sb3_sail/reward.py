@@ -57,7 +57,10 @@ def _space_from_dict(data: dict[str, Any]) -> spaces.Space:
 
 
 def _checksum(payload: dict[str, Any]) -> str:
-    """:return: SHA-256 of every tensor of a saved reward model and of where it is (so a changed bit or a swapped tensor shows)"""
+    """
+    :return: SHA-256 of every tensor of a saved reward model and of where it is (so a changed bit or a swapped
+        tensor shows)
+    """
     digest = hashlib.sha256()
 
     def visit(value: Any, where: str) -> None:
@@ -279,7 +282,10 @@ class SAILReward:
         try:
             payload = th.load(os.fspath(path), map_location="cpu", weights_only=True)
         except (EOFError, RuntimeError, pickle.UnpicklingError, OSError) as error:  # empty, truncated, not torch's
-            raise ValueError(f"{path}: cannot read the reward model: the file is empty, truncated or corrupt ({type(error).__name__}: {error}).") from error
+            raise ValueError(
+                f"{path}: cannot read the reward model: the file is empty, "
+                f"truncated or corrupt ({type(error).__name__}: {error})."
+            ) from error
         if not isinstance(payload, dict) or payload.get("format") != _FORMAT:
             raise ValueError(f"{path} is not an sb3-sail reward model (format {_FORMAT}).")
         # files of earlier versions have no checksum; every file written since has one
@@ -287,7 +293,10 @@ class SAILReward:
             raise ValueError(f"{path}: the reward model's weights do not match their checksum: the file is corrupt.")
         expert = payload["expert"]
         demos = Demonstrations(
-            obs=expert["obs"].numpy(), acts=expert["acts"].numpy(), lengths=expert["lengths"].numpy(), terminal=expert["terminal"].numpy()
+            obs=expert["obs"].numpy(),
+            acts=expert["acts"].numpy(),
+            lengths=expert["lengths"].numpy(),
+            terminal=expert["terminal"].numpy(),
         )
         model = cls(
             _space_from_dict(payload["observation_space"]),

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import platform
 from collections.abc import Callable
-from typing import Any, Union
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -12,9 +12,9 @@ import numpy as np
 from sb3_sail.demos import Demonstrations
 from sb3_sail.version import __version__
 
-__all__ = ["collect_demos", "lunar_lander_heuristic"]
+__all__ = ["collect_demos", "lunar_lander_heuristic", "package_versions"]
 
-Policy = Union[Callable[[np.ndarray], Any], Any]
+Policy = Callable[[np.ndarray], Any] | Any
 
 
 def _act(policy: Policy, obs: np.ndarray, deterministic: bool) -> Any:
@@ -24,7 +24,7 @@ def _act(policy: Policy, obs: np.ndarray, deterministic: bool) -> Any:
     return policy(obs)
 
 
-def _versions() -> dict[str, str]:
+def package_versions() -> dict[str, str]:
     from importlib import metadata
 
     versions = {"sb3_sail": __version__, "python": platform.python_version()}
@@ -78,10 +78,12 @@ def collect_demos(
         "deterministic": deterministic,
         "return_mean": float(np.mean(returns)),
         "return_std": float(np.std(returns)),
-        "versions": _versions(),
+        "versions": package_versions(),
         **(metadata or {}),
     }
-    return Demonstrations.from_arrays(np.stack(obs_list), np.stack(act_list), lengths, terminal=terminal, returns=returns, metadata=info)
+    return Demonstrations.from_arrays(
+        np.stack(obs_list), np.stack(act_list), lengths, terminal=terminal, returns=returns, metadata=info
+    )
 
 
 def lunar_lander_heuristic(env: gym.Env) -> Callable[[np.ndarray], int]:

@@ -31,7 +31,7 @@ class SupportEstimator(nn.Module):
     trajectories are split into ``calibration_folds`` folds; for each, a predictor is fitted on
     the other folds and scores the held-out one. Sigma is set so that the
     ``calibration_quantile`` quantile of all the held-out errors gets reward
-    ``calibration_reward``. With the defaults, 90% of the unseen expert pairs score at least 0.8
+    ``calibration_reward``. With the defaults, 75% of the unseen expert pairs score at least 0.8
     and the pairs the final predictor is trained on (all of them) score higher still: the
     paper's rule "expert pairs mostly get reward close to 1", without a hand-picked sigma per
     task. Unseen pairs stand for the agent's pairs that are on the expert's support but not in
@@ -67,7 +67,7 @@ class SupportEstimator(nn.Module):
         predictor_arch: Sequence[int] = (128,),
         output_dim: int = 128,
         sigma: float | str = "auto",
-        calibration_quantile: float = 0.9,
+        calibration_quantile: float = 0.75,
         calibration_reward: float = 0.8,
         calibration_folds: int = 4,
         epochs: int = 200,
@@ -172,10 +172,14 @@ class SupportEstimator(nn.Module):
         self.predictor.requires_grad_(False)
         return self
 
-    def _calibrate(self, x: th.Tensor, rng: np.random.Generator, lengths: Sequence[int] | None, eligible: np.ndarray | None) -> float:
+    def _calibrate(
+        self, x: th.Tensor, rng: np.random.Generator, lengths: Sequence[int] | None, eligible: np.ndarray | None
+    ) -> float:
         if len(x) < 5:
             raise ValueError(f"sigma='auto' needs at least 5 expert pairs to hold some out, got {len(x)}; pass a sigma.")
-        errors = np.concatenate([self._held_out_errors(x, rng, mask, eligible) for mask in self._calibration_masks(len(x), rng, lengths)])
+        errors = np.concatenate(
+            [self._held_out_errors(x, rng, mask, eligible) for mask in self._calibration_masks(len(x), rng, lengths)]
+        )
         scale = float(np.quantile(errors, self.config["calibration_quantile"]))
         return -math.log(self.config["calibration_reward"]) / max(scale, 1e-12)
 
@@ -188,12 +192,14 @@ class SupportEstimator(nn.Module):
         group = np.repeat(np.arange(len(lengths)), lengths) if by_trajectory else np.arange(n)
         order = rng.permutation(units)
         if folds == 1:
-            chunks = [order[: max(1, int(round(0.2 * units)))]]
+            chunks = [order[: max(1, round(0.2 * units))]]
         else:
             chunks = [c for c in np.array_split(order, min(folds, units)) if len(c)]
         return [np.isin(group, chunk) for chunk in chunks]
 
-    def _held_out_errors(self, x: th.Tensor, rng: np.random.Generator, mask: np.ndarray, eligible: np.ndarray | None) -> np.ndarray:
+    def _held_out_errors(
+        self, x: th.Tensor, rng: np.random.Generator, mask: np.ndarray, eligible: np.ndarray | None
+    ) -> np.ndarray:
         scored = mask if eligible is None or not (mask & eligible).any() else mask & eligible
         held_out, kept = x[th.as_tensor(scored)], x[th.as_tensor(~mask)]
         self._reset_predictor()

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from stable_baselines3.common.monitor import Monitor
@@ -16,12 +16,10 @@ from stable_baselines3.common.vec_env import (
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
 
 from sb3_sail.absorbing import AbsorbingStateWrapper
+from sb3_sail.callback import SAILCallback
 from sb3_sail.pairs import PairBuffer
 from sb3_sail.reward import SAILReward
 from sb3_sail.wrapper import ENV_REWARD_KEY, DemosLike, build_reward_model
-
-if TYPE_CHECKING:
-    from sb3_sail.callback import SAILCallback
 
 __all__ = ["VecSAILWrapper"]
 
@@ -83,7 +81,9 @@ class VecSAILWrapper(VecEnvWrapper):
         if unwrap_vec_wrapper(venv, VecMonitor) is None and not all(venv.env_is_wrapped(Monitor)):
             venv = VecMonitor(venv)
         super().__init__(venv)
-        self.reward_model = build_reward_model(venv.observation_space, venv.action_space, expert_demos, method, reward_model, **reward_kwargs)
+        self.reward_model = build_reward_model(
+            venv.observation_space, venv.action_space, expert_demos, method, reward_model, **reward_kwargs
+        )
         self.pairs = PairBuffer(first_absorbing_only=not self.reward_model.records_each_absorbing_pair)
         # a reward that was never trained and has no callback to train it: warn (see PairBuffer)
         self.pairs.needs_callback = self.reward_model.uses_discriminator and self.reward_model.n_disc_updates == 0
@@ -107,13 +107,11 @@ class VecSAILWrapper(VecEnvWrapper):
         # earned this reward is the previous observation and this action.
         rewards = self.reward_model(self._last_obs, self._actions).astype(np.float32)
         self.pairs.add(self._last_obs, self._actions)
-        for info, env_reward in zip(infos, env_rewards):
+        for info, env_reward in zip(infos, env_rewards, strict=False):
             info[ENV_REWARD_KEY] = float(env_reward)
         self._last_obs = obs
         return obs, rewards, dones, infos
 
     def callback(self, **kwargs: Any) -> SAILCallback:
         """:return: a :class:`~sb3_sail.SAILCallback` that trains this wrapper's discriminator"""
-        from sb3_sail.callback import SAILCallback
-
         return SAILCallback(self, **kwargs)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING, Any, SupportsFloat, Union
+from typing import Any, SupportsFloat, Union
 
 import gymnasium as gym
 import numpy as np
@@ -12,12 +12,10 @@ from stable_baselines3.common.env_util import is_wrapped
 from stable_baselines3.common.monitor import Monitor
 
 from sb3_sail.absorbing import AbsorbingStateWrapper
+from sb3_sail.callback import SAILCallback
 from sb3_sail.demos import Demonstrations, load_demos
 from sb3_sail.pairs import PairBuffer
 from sb3_sail.reward import SAILReward
-
-if TYPE_CHECKING:
-    from sb3_sail.callback import SAILCallback
 
 __all__ = ["ENV_REWARD_KEY", "SAILWrapper"]
 
@@ -47,13 +45,18 @@ def build_reward_model(
                 f"but the environment has {observation_space} x {action_space}."
             )
         if method is not None and method != reward_model.method:
-            raise ValueError(f"method={method!r} was given with a reward_model of method {reward_model.method!r}; give one or the other.")
+            raise ValueError(
+                f"method={method!r} was given with a reward_model of method {reward_model.method!r}; give one or the other."
+            )
         ignored = sorted(set(reward_kwargs) - {"absorbing", "max_episode_steps"})
         if expert_demos is not None or ignored:
             given = ", ".join((["expert_demos"] if expert_demos is not None else []) + ignored)
             raise ValueError(f"{given} given with a reward_model, which has its own: give one or the other.")
         if reward_kwargs.get("absorbing", False) != reward_model.absorbing:
-            raise ValueError(f"absorbing={reward_kwargs.get('absorbing', False)} does not match the reward_model's ({reward_model.absorbing}).")
+            raise ValueError(
+                f"absorbing={reward_kwargs.get('absorbing', False)} does "
+                f"not match the reward_model's ({reward_model.absorbing})."
+            )
         return reward_model
     if expert_demos is None:
         raise ValueError("Pass expert_demos (a path, Demonstrations or imitation trajectories) or a reward_model.")
@@ -119,7 +122,9 @@ class SAILWrapper(gym.Wrapper):
                 env = AbsorbingStateWrapper(env)
             reward_kwargs.update(absorbing=True, max_episode_steps=_absorbing_limit(env))
         super().__init__(env)
-        self.reward_model = build_reward_model(env.observation_space, env.action_space, expert_demos, method, reward_model, **reward_kwargs)
+        self.reward_model = build_reward_model(
+            env.observation_space, env.action_space, expert_demos, method, reward_model, **reward_kwargs
+        )
         self.pairs = PairBuffer(first_absorbing_only=not self.reward_model.records_each_absorbing_pair)
         # a reward that was never trained and has no callback to train it: warn (see PairBuffer)
         self.pairs.needs_callback = self.reward_model.uses_discriminator and self.reward_model.n_disc_updates == 0
@@ -143,6 +148,4 @@ class SAILWrapper(gym.Wrapper):
 
     def callback(self, **kwargs: Any) -> SAILCallback:
         """:return: a :class:`~sb3_sail.SAILCallback` that trains this wrapper's discriminator"""
-        from sb3_sail.callback import SAILCallback
-
         return SAILCallback(self, **kwargs)

@@ -48,7 +48,7 @@ def test_episode_goes_on_in_the_absorbing_state_after_a_termination():
 def test_truncation_without_termination_is_unchanged():
     env = AbsorbingStateWrapper(gym.make("CartPole-v1"))
     obs, _ = env.reset(seed=0)
-    for step in range(1, 501):
+    for step in range(1, 501):  # noqa: B007 - the last step is checked after the loop
         obs, _, terminated, truncated, _ = env.step(cartpole_expert(obs[:4]))
         assert obs[-1] == 0 and not terminated
         if truncated:
@@ -58,7 +58,7 @@ def test_truncation_without_termination_is_unchanged():
 
 def test_refuses_environments_where_it_does_not_apply():
     pytest.importorskip("Box2D")
-    from sb3_sail.lunar_lander import variant_id
+    from sb3_sail.experiments.lunar_lander import variant_id
 
     with pytest.raises(ValueError, match="no-terminal variant"):
         AbsorbingStateWrapper(gym.make(variant_id("no-terminal")))
@@ -83,7 +83,16 @@ def test_padding_of_expert_trajectories():
 def test_reward_ignores_the_action_in_the_absorbing_state_and_round_trips(cartpole_demos, tmp_path):
     env = AbsorbingStateWrapper(gym.make("CartPole-v1"))
     failing = Demonstrations.from_arrays(cartpole_demos.obs[:20], cartpole_demos.acts[:20], lengths=[20], terminal=[True])
-    model = SAILReward(env.observation_space, env.action_space, failing, "sail-b", absorbing=True, max_episode_steps=500, red_kwargs=FAST_RED, seed=0)
+    model = SAILReward(
+        env.observation_space,
+        env.action_space,
+        failing,
+        "sail-b",
+        absorbing=True,
+        max_episode_steps=500,
+        red_kwargs=FAST_RED,
+        seed=0,
+    )
     assert len(model.expert_demos) == 500  # 20 pairs + 480 absorbing ones
     absorbing = np.tile(np.array([0, 0, 0, 0, 1], dtype=np.float32), (2, 1))
     r = model(absorbing, np.array([0, 1]))
@@ -108,9 +117,16 @@ def test_trains_with_an_on_policy_algorithm(cartpole_demos):
     model.learn(512, callback=env.callback(train_freq=1))
     assert env.reward_model.n_disc_updates == 2
 
-    venv = VecSAILWrapper(make_vec_env("CartPole-v1", n_envs=2, wrapper_class=AbsorbingStateWrapper), cartpole_demos.take(2), method="gail", absorbing=True)
+    venv = VecSAILWrapper(
+        make_vec_env("CartPole-v1", n_envs=2, wrapper_class=AbsorbingStateWrapper),
+        cartpole_demos.take(2),
+        method="gail",
+        absorbing=True,
+    )
     assert venv.reward_model.max_episode_steps == 500
-    PPO("MlpPolicy", venv, n_steps=64, batch_size=64, policy_kwargs={"net_arch": [8]}).learn(128, callback=venv.callback(train_freq=1))
+    PPO("MlpPolicy", venv, n_steps=64, batch_size=64, policy_kwargs={"net_arch": [8]}).learn(
+        128, callback=venv.callback(train_freq=1)
+    )
     with pytest.raises(ValueError, match="wrapper_class=AbsorbingStateWrapper"):
         VecSAILWrapper(make_vec_env("CartPole-v1", n_envs=2), cartpole_demos, absorbing=True)
 
@@ -136,11 +152,13 @@ def test_absorbing_pairs_once_on_both_sides(cartpole_demos, tmp_path):
     model.save(tmp_path / "r.pt")
     assert SAILReward.load(tmp_path / "r.pt").absorbing_pairs == "once"
     with pytest.raises(ValueError, match="Unknown absorbing_pairs 'twice'"):
-        SAILReward(env.observation_space, env.action_space, failing, "gail", absorbing_pairs="twice", **kwargs)
+        SAILReward(env.observation_space, env.action_space, failing, "sail-b", absorbing_pairs="twice", **kwargs)
 
     # The agent's side: a wrapper records every ordinary pair and the first absorbing pair of
     # each episode, though the episode runs on to the time limit in the absorbing state.
-    wrapped = SAILWrapper(gym.make("CartPole-v1", max_episode_steps=30), failing, method="gail", absorbing=True, absorbing_pairs="once", seed=0)
+    wrapped = SAILWrapper(
+        gym.make("CartPole-v1", max_episode_steps=30), failing, method="gail", absorbing=True, absorbing_pairs="once", seed=0
+    )
     wrapped.pairs.enabled = True
     obs, _ = wrapped.reset(seed=0)
     steps, ordinary = 0, 0

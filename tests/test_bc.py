@@ -1,8 +1,8 @@
 import gymnasium as gym
 import pytest
 
-from sb3_sail.bc import make_bc_policy, make_bc_trainer
-from sb3_sail.evaluation import evaluate
+from sb3_sail.experiments.bc import make_bc_policy, make_bc_trainer
+from sb3_sail.experiments.evaluation import evaluate
 
 pytest.importorskip("imitation")
 

@@ -3,7 +3,8 @@ import json
 import pytest
 from test_runner import tiny_spec
 
-from sb3_sail.benchmark import grid, grid_status, run_benchmark
+from sb3_sail import load_demos
+from sb3_sail.experiments.benchmark import grid, grid_status, run_benchmark
 
 
 def test_restart_keeps_finished_runs_and_redoes_the_failed_one(cartpole_demos, tmp_path):
@@ -45,25 +46,41 @@ def test_worker_processes(cartpole_demos, tmp_path):
 
 def test_grid_is_seed_major_with_task_defaults():
     specs = grid(["Hopper-v4", "Ant-v4"], ["gail", "sail-b"], [0, 1], total_steps=10)
-    assert [s.name for s in specs[:4]] == ["Hopper-v4/gail/seed_0", "Hopper-v4/sail-b/seed_0", "Ant-v4/gail/seed_0", "Ant-v4/sail-b/seed_0"]
+    assert [s.name for s in specs[:4]] == [
+        "Hopper-v4/gail/seed_0",
+        "Hopper-v4/sail-b/seed_0",
+        "Ant-v4/gail/seed_0",
+        "Ant-v4/sail-b/seed_0",
+    ]
     assert {s.disc_lr for s in specs if s.task == "Ant-v4"} == {1e-4} and {s.total_steps for s in specs} == {10}
     with pytest.raises(ValueError, match="share a task, method and seed"):
         run_benchmark(specs + specs[:1], "unused")
 
 
 def test_grid_over_variants_and_absorbing_leaves_out_what_does_not_apply():
-    specs = grid(["LunarLander", "Hopper-v4"], ["bc", "gail"], [0], variants=["default", "no-terminal", "goal-terminal"], absorbing=[False, True])
+    specs = grid(
+        ["LunarLander", "Hopper-v4"],
+        ["bc", "gail"],
+        [0],
+        variants=["default", "no-terminal", "goal-terminal"],
+        absorbing=[False, True],
+    )
     names = [s.name for s in specs]
     assert names == [
-        "LunarLander/bc/seed_0", "LunarLander/gail/seed_0", "LunarLander/gail+as/seed_0",
+        "LunarLander/bc/seed_0",
+        "LunarLander/gail/seed_0",
+        "LunarLander/gail+as/seed_0",
         "LunarLander-no-terminal/gail/seed_0",
-        "LunarLander-goal-terminal/gail/seed_0", "LunarLander-goal-terminal/gail+as/seed_0",
-        "Hopper-v4/bc/seed_0", "Hopper-v4/gail/seed_0", "Hopper-v4/gail+as/seed_0",
+        "LunarLander-goal-terminal/gail/seed_0",
+        "LunarLander-goal-terminal/gail+as/seed_0",
+        "Hopper-v4/bc/seed_0",
+        "Hopper-v4/gail/seed_0",
+        "Hopper-v4/gail+as/seed_0",
     ]
 
 
 def test_config_grids_make_a_union_that_the_command_line_overrides():
-    from sb3_sail.benchmark import grid_from_config
+    from sb3_sail.experiments.benchmark import grid_from_config
 
     config = {
         "tasks": ["LunarLander"],
@@ -86,8 +103,8 @@ def test_config_grids_make_a_union_that_the_command_line_overrides():
 def test_the_papers_benchmark_configs_expand_to_valid_grids():
     from pathlib import Path
 
-    from sb3_sail.benchmark import grid_from_config
-    from sb3_sail.spec import load_yaml
+    from sb3_sail.experiments.benchmark import grid_from_config
+    from sb3_sail.experiments.spec import load_yaml
 
     root = Path(__file__).parent.parent
     configs = sorted((root / "benchmarks" / "paper").glob("*.yaml"))
@@ -95,7 +112,8 @@ def test_the_papers_benchmark_configs_expand_to_valid_grids():
     for path in configs:
         specs = grid_from_config(load_yaml(path))
         assert len({s.name for s in specs}) == len(specs) > 0
-        assert all((root / s.demos).exists() for s in specs)
+        for s in specs:
+            load_demos(s.demos)  # the shipped files are found from any directory
     assert len(grid_from_config(load_yaml(root / "benchmarks" / "paper" / "hopper.yaml"))) == 18
     # the list: 4 adversarial methods x 3 variants, + AS on 2 variants, BC and RED on default and no-terminal
     variants = grid_from_config(load_yaml(root / "benchmarks" / "paper" / "lunar_lander_variants.yaml"))
@@ -108,7 +126,7 @@ def test_the_papers_benchmark_configs_expand_to_valid_grids():
 
 
 def test_grid_file_keeps_variants_apart(cartpole_demos, tmp_path):
-    from sb3_sail.benchmark import _read_grid
+    from sb3_sail.experiments.benchmark import _read_grid
 
     specs = grid(["LunarLander"], ["gail"], [0], variants=["default", "no-terminal"], demos="x.npz")
     (tmp_path / "grid.json").write_text(json.dumps([s.to_dict() for s in specs]))
@@ -117,11 +135,13 @@ def test_grid_file_keeps_variants_apart(cartpole_demos, tmp_path):
 
 
 def test_one_value_for_a_grid_key_is_a_grid_of_one():
-    from sb3_sail.benchmark import grid_from_config
+    from sb3_sail.experiments.benchmark import grid_from_config
 
     specs = grid_from_config({"tasks": "CartPole-v1", "methods": "gail", "seeds": 0, "demos": "d.npz"})
     assert [s.name for s in specs] == ["CartPole-v1/gail/seed_0"]
-    specs = grid_from_config({"tasks": ["LunarLander"], "methods": ["gail"], "seeds": [1], "absorbing": True, "variant": "goal-terminal"})
+    specs = grid_from_config(
+        {"tasks": ["LunarLander"], "methods": ["gail"], "seeds": [1], "absorbing": True, "variant": "goal-terminal"}
+    )
     assert [s.name for s in specs] == ["LunarLander-goal-terminal/gail+as/seed_1"]
     with pytest.raises(ValueError, match="seeds: expected a int"):
         grid_from_config({"tasks": ["CartPole-v1"], "seeds": ["a"], "demos": "d.npz"})

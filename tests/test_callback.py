@@ -50,7 +50,9 @@ def test_all_rollouts_since_the_last_update_on_request(cartpole_demos):
     model = PPO("MlpPolicy", venv, n_steps=32, policy_kwargs=TINY, seed=0)
     calls = []
     original = venv.reward_model.train_discriminator
-    venv.reward_model.train_discriminator = lambda obs, acts, **kw: calls.append((len(obs), kw["batch_size"])) or original(obs, acts, **kw)
+    venv.reward_model.train_discriminator = lambda obs, acts, **kw: (
+        calls.append((len(obs), kw["batch_size"])) or original(obs, acts, **kw)
+    )
     model.learn(32 * 2 * 8, callback=venv.callback(train_freq=3, rollouts=None))
     assert calls == [(3 * 64, 64), (3 * 64, 64)]  # 3 gradient steps per update
     assert len(venv.pairs) == 2 * 64  # rollouts 7 and 8, kept for the next update
@@ -67,7 +69,9 @@ def test_episode_returns_reported_by_sb3_are_the_env_ones(cartpole_demos):
 def test_refuses_single_env_wrapper_inside_subprocvecenv(cartpole_demos):
     demos = cartpole_demos.take(1)
     outer = SAILWrapper(gym.make("CartPole-v1"), demos, red_kwargs=FAST_RED)
-    venv = make_vec_env(lambda: SAILWrapper(gym.make("CartPole-v1"), demos, red_kwargs=FAST_RED), n_envs=2, vec_env_cls=SubprocVecEnv)
+    venv = make_vec_env(
+        lambda: SAILWrapper(gym.make("CartPole-v1"), demos, red_kwargs=FAST_RED), n_envs=2, vec_env_cls=SubprocVecEnv
+    )
     try:
         model = PPO("MlpPolicy", venv, n_steps=16, policy_kwargs=TINY)
         with pytest.raises(ValueError, match="VecSAILWrapper"):
@@ -114,7 +118,7 @@ def test_off_policy_algorithms_are_refused(random_box_demos):
 
     env = SAILWrapper(gym.make("Pendulum-v1"), random_box_demos, method="gail")
     model = SAC("MlpPolicy", env, learning_starts=0, policy_kwargs={"net_arch": [8]})
-    with pytest.raises(ValueError, match="SAC is off-policy.*Use PPO, A2C or sb3-contrib's TRPO"):
+    with pytest.raises(ValueError, match=r"SAC is off-policy.*Use PPO, A2C or sb3-contrib's TRPO"):
         model.learn(4, callback=env.callback())
 
 

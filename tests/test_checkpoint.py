@@ -7,7 +7,7 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import VecNormalize
 
-from sb3_sail.checkpoint import (
+from sb3_sail.experiments.checkpoint import (
     RunCheckpointCallback,
     load_policy,
     read_state,
@@ -41,7 +41,9 @@ def test_incomplete_checkpoint(tmp_path):
 
 
 def test_callback_saves_every_n_steps_and_at_the_end(tmp_path):
-    model = PPO("MlpPolicy", make_vec_env("CartPole-v1", n_envs=1, seed=0), n_steps=64, batch_size=64, policy_kwargs={"net_arch": [8]})
+    model = PPO(
+        "MlpPolicy", make_vec_env("CartPole-v1", n_envs=1, seed=0), n_steps=64, batch_size=64, policy_kwargs={"net_arch": [8]}
+    )
     callback = RunCheckpointCallback(tmp_path, every_steps=64, state=lambda: {"k": 1})
     model.learn(192, callback=callback)
     assert callback.n_saved == 3  # between rollouts at 64 and 128, and at the end (192)

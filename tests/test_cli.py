@@ -2,16 +2,43 @@ import json
 import subprocess
 import sys
 
-from sb3_sail.cli import main
+from sb3_sail.experiments.cli import main
 
-TINY = ["--steps", "1024", "--set", "n_envs=2", "n_trajectories=2", "subsample=5", "eval_every=1024", "eval_episodes=1", "final_episodes=2"]
+TINY = [
+    "--steps",
+    "1024",
+    "--set",
+    "n_envs=2",
+    "n_trajectories=2",
+    "subsample=5",
+    "eval_every=1024",
+    "eval_episodes=1",
+    "final_episodes=2",
+]
 
 
 def test_train_evaluate_report(cartpole_demos, tmp_path, capsys):
     demos = tmp_path / "demos.npz"
     cartpole_demos.save(demos)
     run = tmp_path / "bench" / "CartPole-v1" / "gail-b" / "seed_0"
-    assert main(["train", "--task", "CartPole-v1", "--method", "gail-b", "--demos", str(demos), "--out", str(run), "--no-progress", *TINY]) == 0
+    assert (
+        main(
+            [
+                "train",
+                "--task",
+                "CartPole-v1",
+                "--method",
+                "gail-b",
+                "--demos",
+                str(demos),
+                "--out",
+                str(run),
+                "--no-progress",
+                *TINY,
+            ]
+        )
+        == 0
+    )
     assert "CartPole-v1/gail-b/seed_0: best policy" in capsys.readouterr().out
     assert json.loads((run / "spec.json").read_text())["n_envs"] == 2
 
@@ -27,20 +54,62 @@ def test_yaml_config_and_benchmark(cartpole_demos, tmp_path, capsys):
     demos = tmp_path / "demos.npz"
     cartpole_demos.save(demos)
     config = tmp_path / "grid.yaml"
-    config.write_text(f"tasks: [CartPole-v1]\nmethods: [red]\nseeds: [0, 1]\ndemos: {demos}\ntotal_steps: 1024\nn_envs: 2\nn_trajectories: 2\nfinal_episodes: 1\n")
+    config.write_text(
+        "tasks: [CartPole-v1]\nmethods: [red]\nseeds: [0, 1]\ndemos: "
+        f"{demos}\ntotal_steps: 1024\nn_envs: 2\nn_trajectories: 2\nfinal_episodes: 1\n"
+    )
     assert main(["benchmark", "--config", str(config), "--out", str(tmp_path / "b"), "--workers", "1", "--no-progress"]) == 0
     assert "2 of 2 runs finished" in capsys.readouterr().out
-    assert json.loads((tmp_path / "b" / "CartPole-v1" / "red" / "seed_1" / "result.json").read_text())["spec"]["total_steps"] == 1024
+    assert (
+        json.loads((tmp_path / "b" / "CartPole-v1" / "red" / "seed_1" / "result.json").read_text())["spec"]["total_steps"]
+        == 1024
+    )
     assert main(["status", str(tmp_path / "b")]) == 0
     assert "CartPole-v1/red/seed_0  finished" in capsys.readouterr().out
     # the command line wins over the file: one more seed, with its own budget
-    assert main(["benchmark", "--config", str(config), "--out", str(tmp_path / "b"), "--seeds", "2", "--steps", "512", "--workers", "1", "--no-progress"]) == 0
-    assert json.loads((tmp_path / "b" / "CartPole-v1" / "red" / "seed_2" / "result.json").read_text())["spec"]["total_steps"] == 512
+    assert (
+        main(
+            [
+                "benchmark",
+                "--config",
+                str(config),
+                "--out",
+                str(tmp_path / "b"),
+                "--seeds",
+                "2",
+                "--steps",
+                "512",
+                "--workers",
+                "1",
+                "--no-progress",
+            ]
+        )
+        == 0
+    )
+    assert (
+        json.loads((tmp_path / "b" / "CartPole-v1" / "red" / "seed_2" / "result.json").read_text())["spec"]["total_steps"]
+        == 512
+    )
     assert main(["status", str(tmp_path)]) == 2  # not a benchmark folder
 
 
 def test_bad_input_is_an_error_message_not_a_traceback(tmp_path, capsys):
-    assert main(["train", "--task", "CartPole-v1", "--method", "gail", "--demos", str(tmp_path / "none.npz"), "--out", str(tmp_path / "r")]) == 2
+    assert (
+        main(
+            [
+                "train",
+                "--task",
+                "CartPole-v1",
+                "--method",
+                "gail",
+                "--demos",
+                str(tmp_path / "none.npz"),
+                "--out",
+                str(tmp_path / "r"),
+            ]
+        )
+        == 2
+    )
     assert "sb3-sail train: error:" in capsys.readouterr().err
     assert main(["train", "--task", "CartPole-v1", "--demos", "x.npz", "--set", "gama=0.9"]) == 2
     assert "Unknown setting(s) gama" in capsys.readouterr().err
@@ -53,9 +122,11 @@ def test_module_entry_point():
 
 
 def test_repeated_set_options_all_apply():
-    from sb3_sail.cli import _command_line_settings, build_parser
+    from sb3_sail.experiments.cli import _command_line_settings, build_parser
 
-    args = build_parser().parse_args(["train", "--task", "CartPole-v1", "--set", "total_steps=2048", "--set", "n_envs=2", "gamma=0.9"])
+    args = build_parser().parse_args(
+        ["train", "--task", "CartPole-v1", "--set", "total_steps=2048", "--set", "n_envs=2", "gamma=0.9"]
+    )
     settings = _command_line_settings(args)
     assert settings["total_steps"] == 2048 and settings["n_envs"] == 2 and settings["gamma"] == 0.9
 
@@ -79,7 +150,20 @@ def test_user_errors_are_one_line_naming_the_file(cartpole_demos, tmp_path, caps
     np.save(tmp_path / "one.npy", np.zeros(3))
     (tmp_path / "a_dir").mkdir()
     for name in [*cases, "one.npy", "a_dir"]:
-        code = main(["train", "--task", "CartPole-v1", "--method", "gail", "--demos", str(tmp_path / name), "--out", str(tmp_path / "r" / name), *TINY])
+        code = main(
+            [
+                "train",
+                "--task",
+                "CartPole-v1",
+                "--method",
+                "gail",
+                "--demos",
+                str(tmp_path / name),
+                "--out",
+                str(tmp_path / "r" / name),
+                *TINY,
+            ]
+        )
         err = capsys.readouterr().err
         assert code == 2, name
         assert err.count("\n") == 1 and name in err and "Traceback" not in err, err
@@ -109,6 +193,40 @@ def test_a_failed_attempt_does_not_block_its_folder(cartpole_demos, tmp_path, ca
     good = tmp_path / "good.npz"
     cartpole_demos.save(good)
     run = tmp_path / "run"
-    assert main(["train", "--task", "CartPole-v1", "--method", "gail", "--demos", str(wrong), "--out", str(run), "--no-progress", *TINY]) == 2
-    assert main(["train", "--task", "CartPole-v1", "--method", "gail", "--demos", str(good), "--out", str(run), "--no-progress", *TINY]) == 0
+    assert (
+        main(
+            [
+                "train",
+                "--task",
+                "CartPole-v1",
+                "--method",
+                "gail",
+                "--demos",
+                str(wrong),
+                "--out",
+                str(run),
+                "--no-progress",
+                *TINY,
+            ]
+        )
+        == 2
+    )
+    assert (
+        main(
+            [
+                "train",
+                "--task",
+                "CartPole-v1",
+                "--method",
+                "gail",
+                "--demos",
+                str(good),
+                "--out",
+                str(run),
+                "--no-progress",
+                *TINY,
+            ]
+        )
+        == 0
+    )
     assert "best policy" in capsys.readouterr().out

@@ -9,7 +9,9 @@ from sb3_sail import Demonstrations, load_demos
 def demos() -> Demonstrations:
     obs = np.arange(60 * 4, dtype=np.float32).reshape(60, 4)
     acts = (np.arange(60) % 2).astype(np.int64)
-    return Demonstrations.from_arrays(obs, acts, [25, 20, 15], terminal=[True, False, True], returns=[1.0, 2.0, 3.0], metadata={"env_id": "CartPole-v1"})
+    return Demonstrations.from_arrays(
+        obs, acts, [25, 20, 15], terminal=[True, False, True], returns=[1.0, 2.0, 3.0], metadata={"env_id": "CartPole-v1"}
+    )
 
 
 def test_npz_round_trip_keeps_boundaries_and_metadata(demos, tmp_path):
@@ -50,7 +52,7 @@ def test_take_first_trajectories(demos):
 def test_subsample_every_k_from_random_offset_per_trajectory(demos):
     sub = demos.subsample(every=4, seed=3)
     assert sub.metadata["subsample_every"] == 4
-    for (obs, _), (full_obs, _) in zip(sub.trajectories(), demos.trajectories()):
+    for (obs, _), (full_obs, _) in zip(sub.trajectories(), demos.trajectories(), strict=False):
         rows = [int(np.flatnonzero((full_obs == o).all(axis=1))[0]) for o in obs]
         offset = rows[0]
         assert 0 <= offset < 4
@@ -130,7 +132,7 @@ def test_inf_action():
     env = gym.make("Pendulum-v1")
     acts = np.zeros((5, 1))
     acts[3] = np.inf
-    with pytest.raises(ValueError, match="actions contain NaN, inf or a value beyond float32.s range at pair 3"):
+    with pytest.raises(ValueError, match=r"actions contain NaN, inf or a value beyond float32.s range at pair 3"):
         Demonstrations.from_arrays(np.zeros((5, 3)), acts).validate(env.observation_space, env.action_space)
 
 

@@ -4,7 +4,7 @@ from conftest import cartpole_expert
 from stable_baselines3 import PPO
 from stable_baselines3.common.env_util import make_vec_env
 
-from sb3_sail.evaluation import EvalCurveCallback, evaluate, random_policy
+from sb3_sail.experiments.evaluation import EvalCurveCallback, evaluate, random_policy
 
 
 def test_evaluate_returns_the_environments_return():
@@ -13,11 +13,21 @@ def test_evaluate_returns_the_environments_return():
     rand = evaluate(lambda: gym.make("CartPole-v1"), random_policy(gym.make("CartPole-v1").action_space, 0), 5, seed=0)
     assert rand.mean() < 100
     # seeded: the same episodes again
-    assert evaluate(lambda: gym.make("CartPole-v1"), random_policy(gym.make("CartPole-v1").action_space, 0), 5, seed=0).tolist() == rand.tolist()
+    assert (
+        evaluate(lambda: gym.make("CartPole-v1"), random_policy(gym.make("CartPole-v1").action_space, 0), 5, seed=0).tolist()
+        == rand.tolist()
+    )
 
 
 def test_curve_every_n_steps_and_best_snapshots():
-    model = PPO("MlpPolicy", make_vec_env("CartPole-v1", n_envs=2, seed=0), n_steps=32, batch_size=64, policy_kwargs={"net_arch": [8]}, seed=0)
+    model = PPO(
+        "MlpPolicy",
+        make_vec_env("CartPole-v1", n_envs=2, seed=0),
+        n_steps=32,
+        batch_size=64,
+        policy_kwargs={"net_arch": [8]},
+        seed=0,
+    )
     bests = []
     callback = EvalCurveCallback(lambda: gym.make("CartPole-v1"), every=128, episodes=2, seed=0, on_best=bests.append)
     model.learn(512, callback=callback)

@@ -18,7 +18,10 @@ def test_hopper_script_trains_and_evaluates(tmp_path):
     pytest.importorskip("mujoco")
     out = subprocess.run(
         [sys.executable, str(EXAMPLES / "hopper.py"), "--steps", "1024", "--eval-episodes", "1", "--save", str(tmp_path)],
-        capture_output=True, text=True, check=True, timeout=300,
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=300,
     ).stdout
     assert "200 expert pairs from 4 trajectories" in out and "SAIL-b:" in out
     assert {p.name for p in tmp_path.iterdir()} == {"policy.zip", "vecnormalize.pkl", "reward.pt"}
@@ -30,13 +33,30 @@ def test_collect_demos_records_metadata_and_stores_subsampled(tmp_path):
 
     out = tmp_path / "demos.npz"
     subprocess.run(
-        [sys.executable, str(EXAMPLES / "collect_demos.py"), "--env", "LunarLander", "--out", str(out), "--episodes", "2",
-         "--eval-episodes", "2", "--store-every", "5", "--note", "a caveat"],
-        capture_output=True, text=True, check=True, timeout=300,
+        [
+            sys.executable,
+            str(EXAMPLES / "collect_demos.py"),
+            "--env",
+            "LunarLander",
+            "--out",
+            str(out),
+            "--episodes",
+            "2",
+            "--eval-episodes",
+            "2",
+            "--store-every",
+            "5",
+            "--note",
+            "a caveat",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=300,
     )
     demos = load_demos(out)
     meta = demos.metadata
     assert demos.n_trajectories == 2 and meta["subsample_every"] == 5 and meta["note"] == "a caveat"
     # full episode lengths survive the subsampling; the stored trajectories keep one pair in 5
-    assert all(abs(stored - full / 5) <= 1 for stored, full in zip(demos.lengths, meta["episode_lengths"]))
+    assert all(abs(stored - full / 5) <= 1 for stored, full in zip(demos.lengths, meta["episode_lengths"], strict=False))
     assert meta["expert_eval_episodes"] == 2 and meta["expert_episode_length_mean"] > 0

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from conftest import StopAt
 
-from sb3_sail.experts import (
+from sb3_sail.experiments.experts import (
     EXPERT_HYPERPARAMS,
     expert_folder,
     load_expert,
@@ -16,7 +16,9 @@ pytest.importorskip("mujoco")
 
 
 def test_resume_continues_from_the_checkpoint_step_count(tmp_path):
-    first = train_expert("Hopper-v4", tmp_path, total_steps=8192, checkpoint_every_steps=4096, callback=StopAt(4096), eval_every=None)
+    first = train_expert(
+        "Hopper-v4", tmp_path, total_steps=8192, checkpoint_every_steps=4096, callback=StopAt(4096), eval_every=None
+    )
     saved = json.loads((tmp_path / "checkpoint" / "state.json").read_text())["num_timesteps"]
     assert saved == first.num_timesteps and 4096 <= saved < 8192
 

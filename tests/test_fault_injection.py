@@ -16,16 +16,16 @@ import pytest
 import torch as th
 from test_runner import tiny_spec
 
-from sb3_sail.checkpoint import read_state
-from sb3_sail.runner import train
+from sb3_sail.experiments.checkpoint import read_state
+from sb3_sail.experiments.runner import train
 
 ROLLOUT = 1024  # TRPO's batch in the runner
 RUN = """
 import json, sys
 import torch as th
 th.set_num_threads(1)
-from sb3_sail.runner import train
-from sb3_sail.spec import RunSpec
+from sb3_sail.experiments.runner import train
+from sb3_sail.experiments.spec import RunSpec
 spec = RunSpec.from_dict(json.loads(sys.argv[1]))
 train(spec, sys.argv[2], checkpoint_every_steps=1)
 """
@@ -33,7 +33,9 @@ train(spec, sys.argv[2], checkpoint_every_steps=1)
 
 def spec_for(demos_file):
     # 6 rollouts, a discriminator update every 2: 3 updates
-    return tiny_spec(demos_file, "gail-b", total_steps=6 * ROLLOUT, n_g=2, eval_every=ROLLOUT, eval_episodes=1, final_episodes=1)
+    return tiny_spec(
+        demos_file, "gail-b", total_steps=6 * ROLLOUT, n_g=2, eval_every=ROLLOUT, eval_episodes=1, final_episodes=1
+    )
 
 
 def assert_one_generation(checkpoint):
@@ -66,7 +68,7 @@ def test_killed_and_resumed_run_makes_the_updates_of_an_uninterrupted_one(demos_
     rng = np.random.default_rng(0)
     env = {**os.environ, "OMP_NUM_THREADS": "1"}
     kills = 0
-    for attempt in range(12):
+    for _attempt in range(12):
         proc = subprocess.Popen([sys.executable, "-c", RUN, json.dumps(spec.to_dict()), str(folder)], env=env)
         if kills < 4:
             # after the imports (about 3 s), somewhere in training, its evaluations or its checkpoint writes

@@ -4,7 +4,7 @@ from conftest import FAST_RED
 from gymnasium import spaces
 
 from sb3_sail import Demonstrations, SAILReward
-from sb3_sail.goal_states import goal_state_rewards, select_goal_states
+from sb3_sail.experiments.goal_states import goal_state_rewards, select_goal_states
 
 
 def fixture_demos() -> Demonstrations:
@@ -37,13 +37,20 @@ def test_mean_reward_per_action_over_goal_states(lunar_demos):
 
 def test_goal_states_of_a_model_with_more_features(lunar_demos):
     # a model trained with the crash flag and absorbing states: both are 0 at the expert's goal states
-    from sb3_sail.lunar_lander import add_crash_flag
+    from sb3_sail.experiments.lunar_lander import add_crash_flag
 
     flagged = add_crash_flag(lunar_demos)
     space = spaces.Box(-np.inf, np.inf, (10,), np.float32)
-    model = SAILReward(space, spaces.Discrete(4), flagged, "sail", red_kwargs=FAST_RED, seed=0, absorbing=True, max_episode_steps=1000)
+    model = SAILReward(
+        space, spaces.Discrete(4), flagged, "sail", red_kwargs=FAST_RED, seed=0, absorbing=True, max_episode_steps=1000
+    )
     goal = lunar_demos.obs[select_goal_states(lunar_demos)]
     padded = np.concatenate([goal, np.zeros((len(goal), 2), np.float32)], axis=1)
     assert goal_state_rewards(model, lunar_demos)[0] == pytest.approx(model(padded, np.zeros(len(goal), np.int64)).mean())
     with pytest.raises(ValueError, match="fewer than the demonstrations'"):
-        goal_state_rewards(model, Demonstrations.from_arrays(np.concatenate([padded, padded[:, :1]], axis=1), np.zeros(len(goal), np.int64), [len(goal)]))
+        goal_state_rewards(
+            model,
+            Demonstrations.from_arrays(
+                np.concatenate([padded, padded[:, :1]], axis=1), np.zeros(len(goal), np.int64), [len(goal)]
+            ),
+        )

@@ -1,6 +1,6 @@
 import pytest
 
-from sb3_sail.hyperparams import PAPER_TRPO, TASKS, task_defaults
+from sb3_sail.experiments.hyperparams import PAPER_TRPO, TASKS, task_defaults
 
 # The paper's appendix tables: (env steps, trajectories, gamma, l_D, n_G).
 APPENDIX = {
@@ -24,7 +24,9 @@ def test_defaults_equal_the_papers_appendix(task):
 
 
 def test_trpo_is_openai_baselines():
-    assert PAPER_TRPO == dict(target_kl=0.01, cg_max_steps=10, cg_damping=0.1, gae_lambda=0.97, n_critic_updates=5, learning_rate=1e-3)
+    assert PAPER_TRPO == dict(
+        target_kl=0.01, cg_max_steps=10, cg_damping=0.1, gae_lambda=0.97, n_critic_updates=5, learning_rate=1e-3
+    )
 
 
 def test_lunar_lander_any_version_and_unknown_tasks():

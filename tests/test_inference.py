@@ -9,7 +9,15 @@ from sb3_sail.reward import combine, combine_numpy
 
 @pytest.mark.parametrize("method", METHODS)
 def test_numpy_path_equals_torch_before_and_after_training(method, random_box_demos, pendulum_env):
-    model = SAILReward(pendulum_env.observation_space, pendulum_env.action_space, random_box_demos, method=method, red_kwargs=FAST_RED, seed=0)
+    red_kwargs = FAST_RED if method in ("red", "sail", "sail-b") else None
+    model = SAILReward(
+        pendulum_env.observation_space,
+        pendulum_env.action_space,
+        random_box_demos,
+        method=method,
+        red_kwargs=red_kwargs,
+        seed=0,
+    )
     rng = np.random.default_rng(0)
     obs, acts = rng.normal(0, 3, size=(200, 3)), rng.uniform(-3, 3, size=(200, 1))
     for _ in range(3):

@@ -7,7 +7,7 @@ pytest.importorskip("Box2D")
 
 import numpy as np
 
-from sb3_sail.lunar_lander import VARIANTS, CrashFlag, GoalTerminal, NoTerminal, add_crash_flag, variant_id
+from sb3_sail.experiments.lunar_lander import VARIANTS, CrashFlag, GoalTerminal, NoTerminal, add_crash_flag, variant_id
 from sb3_sail.rollouts import lunar_lander_heuristic
 
 
@@ -20,7 +20,13 @@ def play(variant: str, policy, seed: int) -> dict:
         if info.get("env_terminated") and env_end is None:
             env_end = t
         if terminated or truncated:
-            return {"steps": t, "terminated": terminated, "x": float(obs[0]), "env_end": env_end, "game_over": env.unwrapped.game_over}
+            return {
+                "steps": t,
+                "terminated": terminated,
+                "x": float(obs[0]),
+                "env_end": env_end,
+                "game_over": env.unwrapped.game_over,
+            }
     raise AssertionError("no end")
 
 
@@ -91,7 +97,10 @@ def _chain(env):
 
 def test_crash_flag_tells_a_crash_from_a_landing():
     env = CrashFlag(gym.make(variant_id("no-terminal")))
-    assert env.observation_space.shape == (9,) and (env.observation_space.low[-1], env.observation_space.high[-1]) == (0.0, 1.0)
+    assert env.observation_space.shape == (9,) and (env.observation_space.low[-1], env.observation_space.high[-1]) == (
+        0.0,
+        1.0,
+    )
     crash_at = play("default", crash, 0)["steps"]
     obs, _ = env.reset(seed=0)
     flags = [obs[-1]]
@@ -102,7 +111,12 @@ def test_crash_flag_tells_a_crash_from_a_landing():
         if terminated or truncated:
             break
     # 0 until the step that crashed, 1 from there to the time limit, though the lander lies still
-    assert len(flags) == 1001 and flags.index(1.0) == crash_at and set(flags[:crash_at]) == {0.0} and set(flags[crash_at:]) == {1.0}
+    assert (
+        len(flags) == 1001
+        and flags.index(1.0) == crash_at
+        and set(flags[:crash_at]) == {0.0}
+        and set(flags[crash_at:]) == {1.0}
+    )
 
     landing = CrashFlag(gym.make(variant_id("goal-terminal")))
     policy, (obs, _) = heuristic(), landing.reset(seed=1)
@@ -125,4 +139,6 @@ def test_demonstrations_get_a_zero_crash_flag(lunar_demos):
     np.testing.assert_array_equal(flagged.obs[:, :8], lunar_demos.obs)
     np.testing.assert_array_equal(flagged.acts, lunar_demos.acts)
     np.testing.assert_array_equal(flagged.lengths, lunar_demos.lengths)
-    assert flagged.validate(CrashFlag(gym.make(variant_id("default"))).observation_space, gym.make(variant_id("default")).action_space)
+    assert flagged.validate(
+        CrashFlag(gym.make(variant_id("default"))).observation_space, gym.make(variant_id("default")).action_space
+    )

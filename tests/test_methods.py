@@ -34,7 +34,11 @@ def test_finite_for_extreme_logits(name):
 def test_registry_names_the_papers_methods_with_their_parts():
     assert METHODS == ("red", "gail", "gail-b", "sail", "sail-b")
     assert {n: (m.uses_support, m.uses_discriminator) for n, m in REWARD_METHODS.items()} == {
-        "red": (True, False), "gail": (False, True), "gail-b": (False, True), "sail": (True, True), "sail-b": (True, True),
+        "red": (True, False),
+        "gail": (False, True),
+        "gail-b": (False, True),
+        "sail": (True, True),
+        "sail-b": (True, True),
     }
     assert get_method("sail-b").formula == "r_red * (1 - D)" and get_method("gail").formula == "-log D"
 

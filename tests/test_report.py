@@ -3,7 +3,7 @@ import json
 import numpy as np
 import pytest
 
-from sb3_sail.report import (
+from sb3_sail.experiments.report import (
     load_results,
     markdown_table,
     summarize,
@@ -11,7 +11,7 @@ from sb3_sail.report import (
     variant_table,
     write_report,
 )
-from sb3_sail.spec import RunSpec
+from sb3_sail.experiments.spec import RunSpec
 
 
 def fake_result(method: str, seed: int, best: list[float], final: list[float], curve: list[float]) -> dict:
@@ -51,7 +51,10 @@ def test_table_shows_those_numbers_with_the_papers(results):
     rows = {line.split(" | ")[0].strip("| "): line for line in table.splitlines()[2:]}
     assert list(rows) == ["GAIL", "SAIL-b", "expert", "random"]  # the paper's order, then references
     # the mean over seeds of the final policy first, normalised, then the best checkpoints
-    assert "| GAIL | 650.0 ± 250.0 | 0.22 | 1650.0 ± 550.0 | 2200.0 ± 200.0 (seed 1) | 400.0 ± 100.0 | 2 | 3826.5 ± 3.2 |" in rows["GAIL"]
+    assert (
+        "| GAIL | 650.0 ± 250.0 | 0.22 | 1650.0 ± 550.0 | 2200.0 ± 200.0 (seed 1) | 400.0 ± 100.0 | 2 | 3826.5 ± 3.2 |"
+        in rows["GAIL"]
+    )
     assert "| SAIL-b | 2900.0 ± 0.0 | 0.97 |" in rows["SAIL-b"] and "| 1 | 3811.6 ± 3.8 |" in rows["SAIL-b"]
 
 
@@ -73,13 +76,23 @@ def test_write_report_from_run_folders(results, tmp_path):
 
     with open(tmp_path / "out" / "results.csv") as f:
         rows = list(csv.DictReader(f))
-    assert list(rows[0]) == "task,variant,method,algo,seed,total_steps,final_mean,final_std,best_mean,best_std,expert_mean,random_mean".split(",")
-    assert [(r["method"], r["seed"], r["final_mean"]) for r in rows] == [("gail", "0", "900.0"), ("gail", "1", "400.0"), ("sail-b", "0", "2900.0")]
+    assert list(
+        rows[0]
+    ) == "task,variant,method,algo,seed,total_steps,final_mean,final_std,best_mean,best_std,expert_mean,random_mean".split(",")
+    assert [(r["method"], r["seed"], r["final_mean"]) for r in rows] == [
+        ("gail", "0", "900.0"),
+        ("gail", "1", "400.0"),
+        ("sail-b", "0", "2900.0"),
+    ]
     assert rows[0]["variant"] == "default" and rows[0]["algo"] == "trpo" and rows[0]["expert_mean"] == "3000.0"
 
 
 def test_report_says_when_runs_saw_the_crash_flag(results, tmp_path):
-    result = {**results[0], "spec": RunSpec.for_task("LunarLander", "gail", 0, total_steps=3000, crash_flag=True).to_dict(), "env_id": "LunarLander-v2"}
+    result = {
+        **results[0],
+        "spec": RunSpec.for_task("LunarLander", "gail", 0, total_steps=3000, crash_flag=True).to_dict(),
+        "env_id": "LunarLander-v2",
+    }
     folder = tmp_path / "bench" / "LunarLander" / "gail" / "seed_0"
     folder.mkdir(parents=True)
     (folder / "result.json").write_text(json.dumps(result))
@@ -100,7 +113,9 @@ def test_goal_state_figure_from_reward_snapshots(lunar_demos, tmp_path):
 
     demos = tmp_path / "lunar.npz"
     lunar_demos.save(demos)
-    model = SAILReward(spaces.Box(-np.inf, np.inf, (8,), np.float32), spaces.Discrete(4), lunar_demos, "red", red_kwargs=FAST_RED, seed=0)
+    model = SAILReward(
+        spaces.Box(-np.inf, np.inf, (8,), np.float32), spaces.Discrete(4), lunar_demos, "red", red_kwargs=FAST_RED, seed=0
+    )
     result = fake_result("red", 0, [200.0, 220.0], [100.0, 120.0], [0.0, 100.0, 200.0])
     result["spec"] = RunSpec.for_task("LunarLander", "red", 0, demos=str(demos), variant="no-terminal").to_dict()
     folder = tmp_path / "bench" / "LunarLander-no-terminal" / "red" / "seed_0"
@@ -127,7 +142,9 @@ def test_variant_table_in_the_papers_layout():
     summaries = summarize(results)
     assert variant_table({"LunarLander": summaries["LunarLander"]}) is None  # one variant: no such table
     table = variant_table(summaries)
-    rows = {line.split(" | ")[0].strip("| "): line.split(" | ")[1:] for line in table.splitlines()[2:] if line.startswith("| ")}
+    rows = {
+        line.split(" | ")[0].strip("| "): line.split(" | ")[1:] for line in table.splitlines()[2:] if line.startswith("| ")
+    }
     assert table.splitlines()[0] == "| method | default | goal-terminal | no-terminal |"
     assert list(rows) == ["BC", "SAIL-b", "GAIL + AS"]
     assert rows["SAIL-b"][0] == "240.0 ± 10.0 · paper 263.0 ± 18.1" and rows["SAIL-b"][1].startswith("-")
@@ -141,16 +158,20 @@ def test_variant_table_in_the_papers_layout():
 def test_training_episodes_over_the_last_quarter(results, cartpole_demos, tmp_path):
     demos = tmp_path / "demos.npz"
     cartpole_demos.save(demos)  # 500-step episodes
-    for result, lengths in zip(results, ([100, 200, 300, 400], [100, 200, 500, 600], None)):
+    for result, lengths in zip(results, ([100, 200, 300, 400], [100, 200, 500, 600], None), strict=False):
         result["spec"]["demos"] = str(demos)
         if lengths is not None:
             result["train_episodes"] = [[1000 * (i + 1), length, 2.0 * length] for i, length in enumerate(lengths)]
     # the last quarter of 4000 steps: rows at 3000 and 4000 steps; seeds 350 and 550
-    assert training_episodes(results) == {"Hopper-v4": {"gail": (pytest.approx(450.0), pytest.approx(100.0), pytest.approx(900.0))}}
+    assert training_episodes(results) == {
+        "Hopper-v4": {"gail": (pytest.approx(450.0), pytest.approx(100.0), pytest.approx(900.0))}
+    }
     for r in results:
         folder = tmp_path / "bench" / r["spec"]["task"] / r["spec"]["method"] / f"seed_{r['spec']['seed']}"
         folder.mkdir(parents=True)
         (folder / "result.json").write_text(json.dumps(r))
     text = write_report(tmp_path / "bench", tmp_path / "out").read_text()
-    assert "| Hopper-v4 | GAIL | 450 ± 100 | 900.0 | 500 |" in text and "SAIL-b | " not in text.split("## Training episodes")[1]
+    assert (
+        "| Hopper-v4 | GAIL | 450 ± 100 | 900.0 | 500 |" in text and "SAIL-b | " not in text.split("## Training episodes")[1]
+    )
     assert (tmp_path / "out" / "episode_lengths.png").stat().st_size > 10_000

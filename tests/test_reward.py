@@ -57,7 +57,11 @@ def test_model_reward_matches_its_components(method, random_box_demos, pendulum_
     obs, acts = rng.normal(size=(50, 3)), rng.uniform(-2, 2, size=(50, 1))
     model.train_discriminator(obs, acts)
     parts = model.components(obs, acts)
-    expected = combine(method, th.as_tensor(parts.get("logits")) if "logits" in parts else None, th.as_tensor(parts.get("r_red")) if "r_red" in parts else None)
+    expected = combine(
+        method,
+        th.as_tensor(parts.get("logits")) if "logits" in parts else None,
+        th.as_tensor(parts.get("r_red")) if "r_red" in parts else None,
+    )
     np.testing.assert_allclose(parts["reward"], expected.numpy(), rtol=1e-6)
     assert parts["reward"].shape == (50,) and parts["reward"].dtype == np.float32
 
@@ -136,5 +140,5 @@ def test_a_corrupt_reward_file_is_refused(random_box_demos, pendulum_env, tmp_pa
     with pytest.raises(ValueError, match="do not match their checksum"):
         SAILReward.load(path)
     path.write_bytes(b"")
-    with pytest.raises(ValueError, match="reward.pt: cannot read the reward model"):
+    with pytest.raises(ValueError, match=r"reward\.pt: cannot read the reward model"):
         SAILReward.load(path)

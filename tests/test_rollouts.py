@@ -15,7 +15,7 @@ def test_records_every_pair_return_and_metadata():
     assert demos.metadata["return_mean"] == pytest.approx(np.mean(demos.returns))
     # Replaying the recorded actions from the same seed reproduces the recorded observations.
     obs, _ = env.reset(seed=0)
-    for o, a in zip(*next(demos.trajectories())):
+    for o, a in zip(*next(demos.trajectories()), strict=False):
         np.testing.assert_array_equal(o, obs)
         obs, *_ = env.step(int(a))
 

@@ -3,9 +3,9 @@ import json
 import pytest
 from conftest import FAST_RED, StopAt
 
-from sb3_sail.evaluation import evaluate
-from sb3_sail.runner import env_maker, load_run_policy, read_result, train
-from sb3_sail.spec import ALL_METHODS, RunSpec
+from sb3_sail.experiments.evaluation import evaluate
+from sb3_sail.experiments.runner import env_maker, load_run_policy, read_result, train
+from sb3_sail.experiments.spec import ALL_METHODS, RunSpec
 
 
 def tensorboard_scalars(folder) -> dict[str, list[tuple[int, float]]]:
@@ -60,7 +60,9 @@ def test_train_then_evaluate_each_method(method, demos_file, tmp_path):
         assert (folder / "tb").is_dir() and (folder / "best" / "reward.pt").exists()
         # the training episodes' record is what SB3 logs as rollout/ep_len_mean, ep_rew_mean
         logged = tensorboard_scalars(folder / "tb")
-        assert [row[0] for row in result["train_episodes"]] == [step for step, _ in logged["rollout/ep_len_mean"]] == [1024, 2048]
+        assert (
+            [row[0] for row in result["train_episodes"]] == [step for step, _ in logged["rollout/ep_len_mean"]] == [1024, 2048]
+        )
         assert [row[1] for row in result["train_episodes"]] == pytest.approx([v for _, v in logged["rollout/ep_len_mean"]])
         assert [row[2] for row in result["train_episodes"]] == pytest.approx([v for _, v in logged["rollout/ep_rew_mean"]])
         assert all(row[1] == row[2] for row in result["train_episodes"])  # CartPole's own reward: 1 per step
@@ -98,8 +100,19 @@ def test_lunar_lander_variants_train_there_and_evaluate_on_the_default(variant, 
     demos = tmp_path / "lunar.npz"
     lunar_demos.save(demos)
     spec = RunSpec.for_task(
-        "LunarLander", "sail-b", 0, demos=str(demos), n_trajectories=2, total_steps=1024, n_envs=2, eval_every=1024,
-        eval_episodes=1, final_episodes=2, variant=variant, absorbing=absorbing, reward_kwargs={"red_kwargs": FAST_RED},
+        "LunarLander",
+        "sail-b",
+        0,
+        demos=str(demos),
+        n_trajectories=2,
+        total_steps=1024,
+        n_envs=2,
+        eval_every=1024,
+        eval_episodes=1,
+        final_episodes=2,
+        variant=variant,
+        absorbing=absorbing,
+        reward_kwargs={"red_kwargs": FAST_RED},
     )
     assert spec.name == f"LunarLander{'' if variant == 'default' else '-' + variant}/sail-b{'+as' if absorbing else ''}/seed_0"
     result = train(spec, tmp_path / "run")
@@ -118,13 +131,25 @@ def test_lunar_lander_variants_train_there_and_evaluate_on_the_default(variant, 
 
 
 def test_crash_flag_in_training_evaluation_and_demonstrations(lunar_demos, tmp_path):
-    from sb3_sail.runner import training_demos, training_env_maker
+    from sb3_sail.experiments.runner import training_demos, training_env_maker
 
     demos = tmp_path / "lunar.npz"
     lunar_demos.save(demos)
     spec = RunSpec.for_task(
-        "LunarLander", "sail", 0, demos=str(demos), n_trajectories=2, total_steps=1024, n_envs=2, eval_every=1024,
-        eval_episodes=1, final_episodes=2, variant="goal-terminal", absorbing=True, crash_flag=True, reward_kwargs={"red_kwargs": FAST_RED},
+        "LunarLander",
+        "sail",
+        0,
+        demos=str(demos),
+        n_trajectories=2,
+        total_steps=1024,
+        n_envs=2,
+        eval_every=1024,
+        eval_episodes=1,
+        final_episodes=2,
+        variant="goal-terminal",
+        absorbing=True,
+        crash_flag=True,
+        reward_kwargs={"red_kwargs": FAST_RED},
     )
     env = training_env_maker(spec)()
     obs, _ = env.reset(seed=0)
@@ -151,7 +176,7 @@ def test_absorbing_is_refused_where_it_does_not_apply(demos_file):
 
 
 def test_demonstrations_stored_subsampled_are_not_subsampled_twice(cartpole_demos, tmp_path):
-    from sb3_sail.runner import training_demos
+    from sb3_sail.experiments.runner import training_demos
 
     stored = tmp_path / "stored.npz"
     cartpole_demos.subsample(5, seed=0).save(stored)  # metadata: subsample_every = 5
@@ -176,11 +201,31 @@ def test_demonstrations_without_returns_finish_with_an_unknown_expert(cartpole_d
 
 
 def test_absorbing_from_the_command_line_reaches_the_run(lunar_demos, tmp_path):
-    from sb3_sail.cli import main
+    from sb3_sail.experiments.cli import main
 
     demos = tmp_path / "lunar.npz"
     lunar_demos.save(demos)
     run = tmp_path / "run"
     settings = ["n_envs=2", "n_trajectories=2", "eval_every=512", "eval_episodes=1", "final_episodes=1", "absorbing=true"]
-    assert main(["train", "--task", "LunarLander", "--method", "gail", "--demos", str(demos), "--steps", "512", "--out", str(run), "--no-progress", "--set", *settings]) == 0
+    assert (
+        main(
+            [
+                "train",
+                "--task",
+                "LunarLander",
+                "--method",
+                "gail",
+                "--demos",
+                str(demos),
+                "--steps",
+                "512",
+                "--out",
+                str(run),
+                "--no-progress",
+                "--set",
+                *settings,
+            ]
+        )
+        == 0
+    )
     assert json.loads((run / "spec.json").read_text())["absorbing"] is True

@@ -1,4 +1,4 @@
-"""The demonstrations shipped in examples/demos: loadable, valid, documented."""
+"""The demonstrations shipped in sb3_sail/data/demos: loadable, valid, documented."""
 
 from pathlib import Path
 
@@ -8,8 +8,17 @@ import pytest
 
 from sb3_sail import load_demos, resolve_env_id
 
-DEMOS = sorted((Path(__file__).parent.parent / "examples" / "demos").glob("*.npz"))
-REQUIRED = {"env_id", "expert", "expert_return_mean", "expert_return_std", "expert_eval_episodes", "n_episodes", "seed", "versions"}
+DEMOS = sorted((Path(__file__).parent.parent / "sb3_sail" / "data" / "demos").glob("*.npz"))
+REQUIRED = {
+    "env_id",
+    "expert",
+    "expert_return_mean",
+    "expert_return_std",
+    "expert_eval_episodes",
+    "n_episodes",
+    "seed",
+    "versions",
+}
 
 
 def make_env(env_id: str) -> gym.Env:

@@ -1,13 +1,13 @@
 import pytest
 
-from sb3_sail.spec import RunSpec, load_yaml, parse_overrides
+from sb3_sail.experiments.spec import RunSpec, load_yaml, parse_overrides
 
 
 def test_for_task_takes_the_papers_defaults_then_overrides():
     spec = RunSpec.for_task("Ant-v4", "sail-b", seed=3, total_steps=1000)
     assert (spec.disc_lr, spec.n_g, spec.n_trajectories, spec.subsample, spec.total_steps) == (1e-4, 3, 4, 20, 1000)
     assert spec.disc_rollouts == 1  # the paper's one discriminator step on the latest rollout
-    assert spec.demos == "examples/demos/Ant-v4.npz" and spec.name == "Ant-v4/sail-b/seed_3"
+    assert spec.demos == "shipped:Ant-v4" and spec.name == "Ant-v4/sail-b/seed_3"
     assert spec.eval_interval == 50 and RunSpec.for_task("Ant-v4", "gail", eval_every=7).eval_interval == 7
 
 
@@ -75,3 +75,11 @@ def test_kwargs_of_a_network_the_method_lacks_are_refused():
         RunSpec.for_task("CartPole-v1", "gail", demos="d.npz", reward_kwargs={"red_kwargs": {"sigma": 1.0}})
     with pytest.raises(ValueError, match="red has no discriminator"):
         RunSpec.for_task("CartPole-v1", "red", demos="d.npz", reward_kwargs={"disc_kwargs": {"ent_coef": 0.0}})
+
+
+def test_yaml_reads_2e5_as_a_number_as_the_command_line_does(tmp_path):
+    path = tmp_path / "c.yaml"
+    path.write_text("total_steps: 2e5\ndisc_lr: 1e-4\ntask: Hopper-v4\n")
+    settings = load_yaml(path)
+    assert settings == {"total_steps": 200000.0, "disc_lr": 1e-4, "task": "Hopper-v4"}
+    assert RunSpec.for_task("Hopper-v4", "gail", total_steps=settings["total_steps"]).total_steps == 200_000

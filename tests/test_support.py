@@ -34,7 +34,9 @@ def test_expert_scores_high_and_random_policy_low_on_lunar_lander(lunar_demos):
     assert np.median(r_expert) > 0.5  # and so are most expert pairs of unseen episodes
     assert auc(r_train, r_random) > 0.95
     assert auc(r_expert, r_random) > 0.85
-    assert r_random.mean() < 0.5 * r_expert.mean()
+    # the calibration pays 75% of unseen expert pairs at least 0.8, so off-support pairs are
+    # ranked below, not zeroed (with the full networks: unseen expert 0.97, random policy 0.64)
+    assert r_random.mean() < 0.9 * r_expert.mean()
 
 
 def test_explicit_sigma_is_kept_and_auto_is_positive(random_box_demos, pendulum_env):
@@ -99,13 +101,13 @@ def test_default_sigma_is_stable_across_seeds_on_the_same_demonstrations():
     # the shipped Hopper demonstrations as the paper uses them: 4 trajectories, every 20th pair
     from sb3_sail import load_demos
 
-    demos = load_demos("examples/demos/Hopper-v4.npz").take(4).subsample(every=20, seed=0)
+    demos = load_demos("shipped:Hopper-v4").take(4).subsample(every=20, seed=0)
     x = hopper_inputs(demos)
     sigmas = []
     for seed in range(4):
         th.manual_seed(seed)
         sigmas.append(float(SupportEstimator(14).fit(x, seed=seed, lengths=demos.lengths).sigma))
-    # measured: 87-126 over seeds 0-5 (1.4x); one 20% split and the median gave 157-830 (5.3x)
+    # measured: 193-275 over seeds 0-5 (1.4x); one 20% split and the median gave 157-830 (5.3x)
     assert max(sigmas) / min(sigmas) < 2.0, sigmas
 
 
@@ -114,7 +116,7 @@ def test_default_support_pays_unseen_expert_pairs_and_not_random_ones():
     from sb3_sail import load_demos
 
     env = gym.make("Hopper-v4")
-    full = load_demos("examples/demos/Hopper-v4.npz")
+    full = load_demos("shipped:Hopper-v4")
     demos = full.take(4).subsample(every=20, seed=0)
     th.manual_seed(0)
     red = SupportEstimator(14).fit(hopper_inputs(demos), seed=0, lengths=demos.lengths)
@@ -122,7 +124,7 @@ def test_default_support_pays_unseen_expert_pairs_and_not_random_ones():
     with th.no_grad():
         unseen = red(hopper_inputs(full.select([4, 5]))).numpy()
         random = red(hopper_inputs(random_demos)).numpy()
-    # measured: 0.98 on unseen expert trajectories, 0.29 on a random policy's pairs
+    # measured: 0.96 on unseen expert trajectories, 0.14 on a random policy's pairs
     assert unseen.mean() > 0.9
-    assert random.mean() < 0.5
+    assert random.mean() < 0.4
     assert auc(unseen, random) > 0.9

@@ -1,7 +1,7 @@
 import pytest
 import torch as th
 
-from sb3_sail.threads import torch_threads
+from sb3_sail.experiments.threads import torch_threads
 
 
 def test_threads_are_set_inside_and_restored_after():
@@ -22,7 +22,7 @@ def test_negative_threads_are_refused():
 def test_train_runs_on_one_thread_by_default(monkeypatch, cartpole_demos, tmp_path):
     from test_runner import tiny_spec
 
-    import sb3_sail.runner as runner
+    import sb3_sail.experiments.runner as runner
 
     seen = []
     monkeypatch.setattr(runner, "_train", lambda *args: seen.append(th.get_num_threads()))

@@ -15,7 +15,9 @@ from sb3_sail import SAILReward, SAILWrapper, VecSAILWrapper
 
 @pytest.fixture
 def reward_model(random_box_demos, pendulum_env):
-    model = SAILReward(pendulum_env.observation_space, pendulum_env.action_space, random_box_demos, red_kwargs=FAST_RED, seed=0)
+    model = SAILReward(
+        pendulum_env.observation_space, pendulum_env.action_space, random_box_demos, red_kwargs=FAST_RED, seed=0
+    )
     rng = np.random.default_rng(0)
     model.train_discriminator(rng.normal(size=(64, 3)), rng.uniform(-2, 2, size=(64, 1)))
     return model
@@ -49,7 +51,7 @@ def test_works_under_subprocvecenv(reward_model):
     sub.pairs.enabled = True
     try:
         r_dummy, _ = run(dummy, 20)
-        r_sub, infos = run(sub, 20)
+        r_sub, _infos = run(sub, 20)
     finally:
         sub.close()
     np.testing.assert_allclose(r_sub, r_dummy, rtol=1e-5, atol=1e-7)

@@ -19,7 +19,7 @@ def test_learned_reward_replaces_env_reward_and_true_one_is_kept(env):
     for _ in range(5):
         action = env.action_space.sample()
         expected = env.reward_model(obs[None], np.array([action]))[0]
-        obs, reward, terminated, truncated, info = env.step(action)
+        obs, reward, _terminated, _truncated, info = env.step(action)
         assert reward == pytest.approx(float(expected))
         assert info["env_reward"] == 1.0  # CartPole's own reward
         assert reward != 1.0
@@ -75,7 +75,12 @@ def test_pairs_are_recorded_as_the_env_saw_them(env):
 
 
 def test_reward_model_can_be_given_instead_of_demos(cartpole_demos):
-    model = SAILReward(gym.make("CartPole-v1").observation_space, gym.make("CartPole-v1").action_space, cartpole_demos.take(1), red_kwargs=FAST_RED)
+    model = SAILReward(
+        gym.make("CartPole-v1").observation_space,
+        gym.make("CartPole-v1").action_space,
+        cartpole_demos.take(1),
+        red_kwargs=FAST_RED,
+    )
     env = SAILWrapper(gym.make("CartPole-v1"), reward_model=model)
     assert env.reward_model is model
     with pytest.raises(ValueError, match="was made for"):
@@ -96,7 +101,9 @@ def test_demos_from_a_file(cartpole_demos, tmp_path):
 
 
 def test_reward_model_with_settings_of_its_own_is_refused(cartpole_demos):
-    model = SAILReward(gym.make("CartPole-v1").observation_space, gym.make("CartPole-v1").action_space, cartpole_demos.take(1), method="gail")
+    model = SAILReward(
+        gym.make("CartPole-v1").observation_space, gym.make("CartPole-v1").action_space, cartpole_demos.take(1), method="gail"
+    )
     with pytest.raises(ValueError, match="method='sail' was given with a reward_model of method 'gail'"):
         SAILWrapper(gym.make("CartPole-v1"), method="sail", reward_model=model)
     with pytest.raises(ValueError, match="red_kwargs given with a reward_model"):

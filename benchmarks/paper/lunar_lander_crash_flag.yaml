@@ -1,5 +1,5 @@
 # Not in the paper: the variants of lunar_lander_variants.yaml with a crash indicator in the
-# observation (crash_flag, sb3_sail.lunar_lander.CrashFlag). gymnasium's observation cannot tell
+# observation (crash_flag, sb3_sail.experiments.lunar_lander.CrashFlag). gymnasium's observation cannot tell
 # a lander that crashed and lies still from one that landed; on no-terminal and goal-terminal a
 # crash no longer ends the episode, so the learned reward goes on paying for it. This grid checks
 # whether that is what defeats the methods there. Evaluation is on gymnasium's LunarLander, with

@@ -120,7 +120,10 @@ class EvalCurveCallback(BaseCallback):
         policy = model_policy(self.model, normalizer)
         if self.obs_transform is not None:
             transform, inner = self.obs_transform, policy
-            policy = lambda obs: inner(transform(obs))
+
+            def policy(obs):
+                return inner(transform(obs))
+
         returns = evaluate(self.make_env, policy, self.episodes, self.seed)
         mean = float(np.mean(returns))
         self.curve.append([int(self.num_timesteps), mean, float(np.std(returns))])
@@ -131,9 +134,11 @@ class EvalCurveCallback(BaseCallback):
                 self.on_best(mean)
         self.logger.record("eval/best_mean_reward", self.best)
         if self.verbose:
-            print(f"{self.num_timesteps} steps: eval return {mean:.1f} ± {self.curve[-1][2]:.1f} (best {self.best:.1f})", flush=True)
+            print(
+                f"{self.num_timesteps} steps: eval return {mean:.1f} ± {self.curve[-1][2]:.1f} (best {self.best:.1f})",
+                flush=True,
+            )
         return mean
-
 
 
 class TrainingEpisodesCallback(BaseCallback):

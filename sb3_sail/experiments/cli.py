@@ -7,7 +7,7 @@ The ``sb3-sail`` command (also ``python -m sb3_sail``)::
     sb3-sail status runs/bench
     sb3-sail report runs/bench --out docs/results/bench
 
-Settings: the paper's defaults per task (``sb3_sail.hyperparams``), then a YAML file
+Settings: the paper's defaults per task (``sb3_sail.experiments.hyperparams``), then a YAML file
 (``--config``), then the explicit options, then ``--set key=value`` (any ``RunSpec`` field).
 """
 
@@ -22,9 +22,9 @@ from typing import Any
 
 import numpy as np
 
-from sb3_sail.checkpoint import read_json
-from sb3_sail.benchmark import GRID_KEYS, grid_from_config, grid_status, run_benchmark
-from sb3_sail.spec import ALL_METHODS, VARIANTS, RunSpec, load_yaml, parse_overrides
+from sb3_sail.experiments.benchmark import GRID_KEYS, grid_from_config, grid_status, run_benchmark
+from sb3_sail.experiments.checkpoint import read_json
+from sb3_sail.experiments.spec import ALL_METHODS, VARIANTS, RunSpec, load_yaml, parse_overrides
 
 __all__ = ["main"]
 
@@ -67,20 +67,28 @@ def _add_settings(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--steps", type=int, help="environment steps per run (default: the paper's for the task)")
     # extend: a repeated --set adds its settings instead of replacing the earlier ones
     parser.add_argument(
-        "--set", nargs="*", action="extend", default=[], metavar="KEY=VALUE",
+        "--set",
+        nargs="*",
+        action="extend",
+        default=[],
+        metavar="KEY=VALUE",
         help="any RunSpec field, e.g. n_envs=4 disc_lr=1e-4 (may be repeated)",
     )
-    parser.add_argument("--checkpoint-every", type=float, default=600.0, help="seconds between checkpoints (default: %(default)s)")
+    parser.add_argument(
+        "--checkpoint-every", type=float, default=600.0, help="seconds between checkpoints (default: %(default)s)"
+    )
 
 
 def _train(args: argparse.Namespace) -> int:
-    from sb3_sail.runner import train
+    from sb3_sail.experiments.runner import train
 
     settings = _run_settings(_settings(args))
     spec = RunSpec.for_task(args.task, args.method, args.seed, **settings)
     out = args.out or Path("runs") / spec.name
     print(f"{spec.name} -> {out}")
-    result = train(spec, out, progress_bar=not args.no_progress, checkpoint_every_s=args.checkpoint_every, threads=args.threads)
+    result = train(
+        spec, out, progress_bar=not args.no_progress, checkpoint_every_s=args.checkpoint_every, threads=args.threads
+    )
     if result is None:
         print("stopped before the end; run the same command again to resume")
         return 1
@@ -94,19 +102,28 @@ def _result_line(result: dict[str, Any]) -> str:
         f"{RunSpec.from_dict(result['spec']).name}: "
         f"best policy {result['best']['mean']:.1f} ± {result['best']['std']:.1f}, "
         f"final policy {result['final']['mean']:.1f} ± {result['final']['std']:.1f} ({episodes} episodes); "
-        + (f"expert {result['expert']['mean']:.1f} ± {result['expert']['std']:.1f}" if result["expert"]["mean"] is not None else "expert unknown")
+        + (
+            f"expert {result['expert']['mean']:.1f} ± {result['expert']['std']:.1f}"
+            if result["expert"]["mean"] is not None
+            else "expert unknown"
+        )
     )
 
 
 def _evaluate(args: argparse.Namespace) -> int:
-    from sb3_sail.evaluation import evaluate
-    from sb3_sail.runner import env_maker, load_run_policy
+    from sb3_sail.experiments.evaluation import evaluate
+    from sb3_sail.experiments.runner import env_maker, load_run_policy
 
     spec = RunSpec.from_dict(read_json(_run_file(args.run, "spec.json")))
     returns = evaluate(env_maker(spec), load_run_policy(args.run, args.which), args.episodes, args.seed)
     out = args.out or args.run / f"evaluation_{args.which}.json"
-    out.write_text(json.dumps({"which": args.which, "episodes": args.episodes, "seed": args.seed, "returns": returns.tolist()}, indent=2))
-    print(f"{spec.name} ({args.which} policy): {np.mean(returns):.1f} ± {np.std(returns):.1f} over {args.episodes} episodes -> {out}")
+    out.write_text(
+        json.dumps({"which": args.which, "episodes": args.episodes, "seed": args.seed, "returns": returns.tolist()}, indent=2)
+    )
+    print(
+        f"{spec.name} ({args.which} policy): {np.mean(returns):.1f} ± "
+        f"{np.std(returns):.1f} over {args.episodes} episodes -> {out}"
+    )
     return 0
 
 
@@ -120,7 +137,9 @@ def _benchmark(args: argparse.Namespace) -> int:
     overrides = {**{k: v for k, v in given.items() if v}, **_command_line_settings(args)}
     specs = grid_from_config(config, overrides)
     print(f"{len(specs)} runs in {args.out}, {args.workers} workers")
-    outcomes = run_benchmark(specs, args.out, workers=args.workers, checkpoint_every_s=args.checkpoint_every, progress=not args.no_progress)
+    outcomes = run_benchmark(
+        specs, args.out, workers=args.workers, checkpoint_every_s=args.checkpoint_every, progress=not args.no_progress
+    )
     failed = [o for o in outcomes if o.status == "failed"]
     for outcome in failed:
         print(f"FAILED {outcome.name}: {outcome.message} (see {args.out / outcome.name / 'error.txt'})")
@@ -140,7 +159,7 @@ def _status(args: argparse.Namespace) -> int:
 
 
 def _report(args: argparse.Namespace) -> int:
-    from sb3_sail.report import write_report
+    from sb3_sail.experiments.report import write_report
 
     path = write_report(args.root, args.out or args.root / "report", title=args.title)
     print(f"report written to {path}")
@@ -155,7 +174,9 @@ def _positive_int(text: str) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="sb3-sail", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        prog="sb3-sail", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--debug", action="store_true", help="show the traceback of an error")
     commands = parser.add_subparsers(dest="command", required=True)
 
@@ -163,12 +184,17 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--task", required=True, help="environment id, e.g. Hopper-v4 or LunarLander")
     train.add_argument("--method", default="sail-b", choices=ALL_METHODS)
     train.add_argument("--seed", type=int, default=0)
-    train.add_argument("--demos", type=Path, help="demonstrations .npz (default: examples/demos/<task>.npz)")
+    train.add_argument(
+        "--demos", type=Path, help="demonstrations .npz (default: the ones the package ships for the task, shipped:<task>)"
+    )
     train.add_argument("--out", type=Path, help="run folder (default: runs/<task>/<method>/seed_<seed>)")
     train.add_argument("--no-progress", action="store_true")
     train.add_argument(
-        "--threads", type=int, default=1,
-        help="torch threads (default: %(default)s: the networks are small, and runs side by side do not slow each other; 0: torch's default)",
+        "--threads",
+        type=int,
+        default=1,
+        help="torch threads (default: %(default)s: the networks are small, and runs side by side "
+        "do not slow each other; 0: torch's default)",
     )
     _add_settings(train)
     train.set_defaults(func=_train)

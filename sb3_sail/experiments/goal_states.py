@@ -47,7 +47,10 @@ def goal_state_rewards(reward_model: SAILReward, demos: Demonstrations) -> np.nd
     # indicator) are 0 at the expert's states, which precede any crash or termination.
     extra = int(np.prod(reward_model.observation_space.shape)) - obs.shape[1]
     if extra < 0:
-        raise ValueError(f"The reward model's observations have {obs.shape[1] + extra} features, fewer than the demonstrations' {obs.shape[1]}.")
+        raise ValueError(
+            f"The reward model's observations have {obs.shape[1] + extra} "
+            f"features, fewer than the demonstrations' {obs.shape[1]}."
+        )
     obs = np.concatenate([obs, np.zeros((len(obs), extra), np.float32)], axis=1)
     n_actions = int(reward_model.action_space.n)
     return np.array([reward_model(obs, np.full(len(obs), action)).mean() for action in range(n_actions)])

@@ -1,8 +1,8 @@
 """
 A grid of runs (tasks x methods x seeds) executed by worker processes on this machine.
 
-Each run is a :class:`~sb3_sail.spec.RunSpec` in its own folder ``ROOT/task/method/seed_N``
-(see :mod:`sb3_sail.runner`). A finished run has written ``result.json`` atomically; starting
+Each run is a :class:`~sb3_sail.experiments.spec.RunSpec` in its own folder ``ROOT/task/method/seed_N``
+(see :mod:`sb3_sail.experiments.runner`). A finished run has written ``result.json`` atomically; starting
 the benchmark again skips finished runs and resumes unfinished ones from their checkpoints,
 so it can be stopped at any moment. A run that fails leaves ``error.txt`` in its folder and
 does not stop the others.
@@ -22,9 +22,9 @@ from typing import Any
 
 from tqdm.auto import tqdm
 
-from sb3_sail.checkpoint import atomic_json, read_json, read_state
-from sb3_sail.runner import changed_settings, read_result
-from sb3_sail.spec import ALL_METHODS, RunSpec, uses_discriminator, uses_support
+from sb3_sail.experiments.checkpoint import atomic_json, read_json, read_state
+from sb3_sail.experiments.runner import changed_settings, read_result
+from sb3_sail.experiments.spec import ALL_METHODS, RunSpec, uses_discriminator, uses_support
 
 __all__ = ["RunOutcome", "grid", "grid_from_config", "grid_status", "run_benchmark"]
 
@@ -39,7 +39,7 @@ def grid(
 ) -> list[RunSpec]:
     """
     :param tasks: environment ids
-    :param methods: methods of :data:`~sb3_sail.spec.ALL_METHODS`
+    :param methods: methods of :data:`~sb3_sail.experiments.spec.ALL_METHODS`
     :param seeds: seeds
     :param variants: LunarLander variants (other tasks only have ``"default"``)
     :param absorbing: with and/or without absorbing states; combinations where they do not
@@ -60,12 +60,19 @@ def grid(
                             continue
                         if method == "bc" and variant != "default":
                             continue
-                        specs.append(RunSpec.for_task(task, method, seed, variant=variant, absorbing=use_absorbing, **_for_method(method, overrides)))
+                        specs.append(
+                            RunSpec.for_task(
+                                task, method, seed, variant=variant, absorbing=use_absorbing, **_for_method(method, overrides)
+                            )
+                        )
     return specs
 
 
 def _for_method(method: str, settings: dict[str, Any]) -> dict[str, Any]:
-    """:return: ``settings`` without the reward kwargs of a network ``method`` does not have (a grid's settings are every method's)"""
+    """
+    :return: ``settings`` without the reward kwargs of a network ``method`` does not have (a grid's settings are
+        every method's)
+    """
     reward_kwargs = dict(settings.get("reward_kwargs") or {})
     if not uses_support(method):
         reward_kwargs.pop("red_kwargs", None)
@@ -75,7 +82,13 @@ def _for_method(method: str, settings: dict[str, Any]) -> dict[str, Any]:
 
 
 GRID_KEYS = ("tasks", "methods", "seeds", "variants", "absorbing")
-_GRID_TYPES: dict[str, tuple[type, ...]] = {"tasks": (str,), "methods": (str,), "seeds": (int,), "variants": (str,), "absorbing": (bool,)}
+_GRID_TYPES: dict[str, tuple[type, ...]] = {
+    "tasks": (str,),
+    "methods": (str,),
+    "seeds": (int,),
+    "variants": (str,),
+    "absorbing": (bool,),
+}
 # A run's own setting, given to a grid, is the grid of that one value.
 _SINGULAR = {"variant": "variants", "task": "tasks", "method": "methods", "seed": "seeds"}
 
@@ -96,7 +109,7 @@ def _grid_values(key: str, value: Any) -> list[Any]:
 def grid_from_config(config: dict[str, Any], overrides: dict[str, Any] | None = None) -> list[RunSpec]:
     """
     :param config: ``tasks`` (required), ``methods`` (default: all), ``seeds`` (default: 0, 1, 2),
-        ``variants``, ``absorbing`` (lists, or one value), and any :class:`~sb3_sail.spec.RunSpec`
+        ``variants``, ``absorbing`` (lists, or one value), and any :class:`~sb3_sail.experiments.spec.RunSpec`
         setting (``variant: no-terminal`` is ``variants: [no-terminal]``). ``grids``, a list of
         such mappings, makes the union of several grids that share the top-level keys: e.g.
         absorbing states for some methods only.
@@ -116,10 +129,22 @@ def grid_from_config(config: dict[str, Any], overrides: dict[str, Any] | None = 
             raise ValueError("A benchmark needs tasks (--tasks, or tasks: in the config file).")
         axes = {
             key: _grid_values(key, merged[key]) if key in merged and merged[key] is not None else default
-            for key, default in (("methods", list(ALL_METHODS)), ("seeds", [0, 1, 2]), ("variants", ["default"]), ("absorbing", [False]))
+            for key, default in (
+                ("methods", list(ALL_METHODS)),
+                ("seeds", [0, 1, 2]),
+                ("variants", ["default"]),
+                ("absorbing", [False]),
+            )
         }
         settings = {k: v for k, v in merged.items() if k not in GRID_KEYS}
-        for spec in grid(_grid_values("tasks", merged["tasks"]), axes["methods"], axes["seeds"], axes["variants"], axes["absorbing"], **settings):
+        for spec in grid(
+            _grid_values("tasks", merged["tasks"]),
+            axes["methods"],
+            axes["seeds"],
+            axes["variants"],
+            axes["absorbing"],
+            **settings,
+        ):
             if spec.name in specs and specs[spec.name] != spec:
                 raise ValueError(f"Two grids ask for {spec.name} with different settings.")
             specs.setdefault(spec.name, spec)
@@ -140,7 +165,7 @@ def _run_one(spec_dict: dict[str, Any], folder: str, checkpoint_every_s: float) 
     """One run in a worker: output to ``folder/log.txt``, a failure to ``folder/error.txt``."""
     import torch as th
 
-    from sb3_sail.runner import train
+    from sb3_sail.experiments.runner import train
 
     th.set_num_threads(1)  # one core per worker: the networks are small
     spec = RunSpec.from_dict(spec_dict)
@@ -151,7 +176,7 @@ def _run_one(spec_dict: dict[str, Any], folder: str, checkpoint_every_s: float) 
     with open(path / "log.txt", "a") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
         try:
             result = train(spec, path, checkpoint_every_s=checkpoint_every_s)
-        except Exception as error:  # noqa: BLE001 - a failed run is reported, the grid goes on
+        except Exception as error:
             (path / "error.txt").write_text(traceback.format_exc())
             return RunOutcome(spec.name, "failed", time.monotonic() - start, f"{type(error).__name__}: {error}")
     if result is None:
@@ -182,9 +207,13 @@ def run_benchmark(
     if len(set(names)) != len(names):
         raise ValueError("Two specs of the grid share a task, method and seed.")
     # a finished run with other settings must not pass for this grid's
-    clashes = [f"{spec.name} ({', '.join(changed)})" for spec in specs if (changed := changed_settings(root / spec.name, spec))]
+    clashes = [
+        f"{spec.name} ({', '.join(changed)})" for spec in specs if (changed := changed_settings(root / spec.name, spec))
+    ]
     if clashes:
-        raise ValueError(f"{root} holds runs with other settings: {'; '.join(clashes)}. Use another folder, or delete those runs.")
+        raise ValueError(
+            f"{root} holds runs with other settings: {'; '.join(clashes)}. Use another folder, or delete those runs."
+        )
     grid_file = root / "grid.json"
     # grid.json lists every run ever asked of this folder (for `status` and the report)
     known = {RunSpec.from_dict(s).name: s for s in _read_grid(grid_file)}
@@ -252,6 +281,5 @@ def _report(bar: tqdm, outcome: RunOutcome) -> None:
 
 
 def _read_grid(path: Path) -> list[dict[str, Any]]:
-    import json
 
     return read_json(path) if path.exists() else []

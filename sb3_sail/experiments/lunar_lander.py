@@ -25,11 +25,11 @@ gymnasium's observation has no feature that tells a crashed lander from one that
 lander that falls onto its body and lies still looks like one at rest on its legs, which matters
 on the variants where a crash no longer ends the episode. :class:`CrashFlag` adds that feature.
 
-Registered ids (``sb3_sail.lunar_lander:`` imports this module first, so they also work in
+Registered ids (``sb3_sail.experiments.lunar_lander:`` imports this module first, so they also work in
 ``SubprocVecEnv`` workers)::
 
-    gym.make("sb3_sail.lunar_lander:LunarLanderNoTerminal-v0")
-    gym.make("sb3_sail.lunar_lander:LunarLanderGoalTerminal-v0")
+    gym.make("sb3_sail.experiments.lunar_lander:LunarLanderNoTerminal-v0")
+    gym.make("sb3_sail.experiments.lunar_lander:LunarLanderGoalTerminal-v0")
 """
 
 from __future__ import annotations
@@ -43,7 +43,7 @@ from gymnasium import spaces
 
 from sb3_sail.compat import lunar_lander_id
 from sb3_sail.demos import Demonstrations
-from sb3_sail.spec import VARIANTS
+from sb3_sail.experiments.spec import VARIANTS
 
 __all__ = ["VARIANTS", "CrashFlag", "GoalTerminal", "NoTerminal", "add_crash_flag", "is_goal_landing", "variant_id"]
 
@@ -55,7 +55,9 @@ ENV_TERMINATED_KEY = "env_terminated"
 def is_goal_landing(env: gym.Env) -> bool:
     """:return: whether the (unwrapped) LunarLander is at rest, uncrashed and between the flags"""
     lander = env.unwrapped
-    return not lander.lander.awake and not lander.game_over and lander.helipad_x1 <= lander.lander.position.x <= lander.helipad_x2
+    return (
+        not lander.lander.awake and not lander.game_over and lander.helipad_x1 <= lander.lander.position.x <= lander.helipad_x2
+    )
 
 
 class NoTerminal(gym.Wrapper):
@@ -110,7 +112,9 @@ class CrashFlag(gym.ObservationWrapper):
             raise ValueError(f"CrashFlag is for LunarLander, got {env.unwrapped!r}.")
         super().__init__(env)
         box = env.observation_space
-        self.observation_space = spaces.Box(np.append(box.low, 0.0).astype(np.float32), np.append(box.high, 1.0).astype(np.float32), dtype=np.float32)
+        self.observation_space = spaces.Box(
+            np.append(box.low, 0.0).astype(np.float32), np.append(box.high, 1.0).astype(np.float32), dtype=np.float32
+        )
 
     def observation(self, observation: np.ndarray) -> np.ndarray:
         return np.append(np.asarray(observation, dtype=np.float32), np.float32(self.env.unwrapped.game_over))
@@ -147,7 +151,7 @@ def variant_id(variant: str) -> str:
     """:return: the gymnasium id of a variant (``default``: the installed LunarLander version)"""
     if variant not in VARIANTS:
         raise ValueError(f"Unknown LunarLander variant {variant!r}; expected one of {', '.join(VARIANTS)}.")
-    return lunar_lander_id() if variant == "default" else f"sb3_sail.lunar_lander:{_IDS[variant]}"
+    return lunar_lander_id() if variant == "default" else f"sb3_sail.experiments.lunar_lander:{_IDS[variant]}"
 
 
 for _name, _entry in (("LunarLanderNoTerminal-v0", make_no_terminal), ("LunarLanderGoalTerminal-v0", make_goal_terminal)):

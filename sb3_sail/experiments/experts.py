@@ -22,20 +22,27 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalC
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import VecNormalize
 
-from sb3_sail.checkpoint import (
+from sb3_sail.compat import resolve_env_id
+from sb3_sail.experiments.checkpoint import (
     RunCheckpointCallback,
     load_policy,
     read_state,
     restore_normalizer,
     save_checkpoint,
 )
-from sb3_sail.compat import resolve_env_id
-from sb3_sail.threads import DEFAULT_THREADS, torch_threads
+from sb3_sail.experiments.threads import DEFAULT_THREADS, torch_threads
 
 __all__ = ["EXPERT_HYPERPARAMS", "SaveBest", "expert_folder", "load_expert", "train_expert"]
 
 _ZOO_TRPO_MUJOCO: dict[str, Any] = dict(
-    batch_size=128, gamma=0.99, gae_lambda=0.95, sub_sampling_factor=1, cg_max_steps=25, cg_damping=0.1, n_critic_updates=20, learning_rate=1e-3
+    batch_size=128,
+    gamma=0.99,
+    gae_lambda=0.95,
+    sub_sampling_factor=1,
+    cg_max_steps=25,
+    cg_damping=0.1,
+    n_critic_updates=20,
+    learning_rate=1e-3,
 )
 
 #: Per task: the zoo's TRPO hyperparameters, its step budget and the batch size (n_envs * n_steps).
@@ -65,7 +72,12 @@ class SaveBest(BaseCallback):
 
     def _on_step(self) -> bool:
         assert isinstance(self.parent, EvalCallback)
-        save_checkpoint(self.model, self.folder, eval_return_mean=float(self.parent.best_mean_reward), eval_episodes=self.parent.n_eval_episodes)
+        save_checkpoint(
+            self.model,
+            self.folder,
+            eval_return_mean=float(self.parent.best_mean_reward),
+            eval_episodes=self.parent.n_eval_episodes,
+        )
         return True
 
 
@@ -143,7 +155,9 @@ def train_expert(
 def _best_keeper(env_id: str, folder: Path, seed: int, eval_freq: int, episodes: int) -> EvalCallback:
     eval_env = _make_env(env_id, 1, seed + 10_000)
     eval_env.training, eval_env.norm_reward = False, False
-    keeper = EvalCallback(eval_env, callback_on_new_best=SaveBest(folder), n_eval_episodes=episodes, eval_freq=max(eval_freq, 1), verbose=0)
+    keeper = EvalCallback(
+        eval_env, callback_on_new_best=SaveBest(folder), n_eval_episodes=episodes, eval_freq=max(eval_freq, 1), verbose=0
+    )
     best = read_state(folder / BEST)
     if best is not None:  # a resumed run must beat the best of the run before it
         keeper.best_mean_reward = best["eval_return_mean"]

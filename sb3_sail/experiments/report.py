@@ -1,6 +1,6 @@
 """
 A benchmark's report: tables in the paper's form, training curves (its Fig. 2) and return
-histograms (its Fig. 3a), from the ``result.json`` files of :mod:`sb3_sail.runner`.
+histograms (its Fig. 3a), from the ``result.json`` files of :mod:`sb3_sail.experiments.runner`.
 
 Every number is the environment's own return. Per task and method the table gives:
 
@@ -25,9 +25,10 @@ from typing import Any
 
 import numpy as np
 
-from sb3_sail.checkpoint import atomic_json, atomic_text, read_json
-from sb3_sail.spec import METHOD_LABELS as RUN_METHOD_LABELS
-from sb3_sail.spec import RunSpec
+from sb3_sail.data import SHIPPED_PREFIX, shipped_demos
+from sb3_sail.experiments.checkpoint import atomic_json, atomic_text, read_json
+from sb3_sail.experiments.spec import METHOD_LABELS as RUN_METHOD_LABELS
+from sb3_sail.experiments.spec import RunSpec
 
 __all__ = [
     "PAPER_RESULTS",
@@ -44,25 +45,93 @@ __all__ = [
 
 #: The paper's Table 1 and Table 2 (default LunarLander): best of 5 seeds, 50 deterministic runs.
 PAPER_RESULTS: dict[str, dict[str, tuple[float, float]]] = {
-    "Hopper": {"bc": (312.3, 34.5), "red": (1056.5, 0.5), "gail": (3826.5, 3.2), "gail-b": (3810.5, 8.1), "sail": (3824.7, 6.6), "sail-b": (3811.6, 3.8), "expert": (3777.8, 3.8)},
-    "Reacher": {"bc": (-8.8, 3.3), "red": (-9.1, 4.1), "gail": (-9.1, 4.4), "gail-b": (-8.3, 2.5), "sail": (-7.5, 2.7), "sail-b": (-7.4, 2.5), "expert": (-3.7, 1.4)},
-    "HalfCheetah": {"bc": (1892.0, 206.9), "red": (-0.2, 0.7), "gail": (4604.7, 77.6), "gail-b": (4510.0, 68.0), "sail": (4747.5, 43.4), "sail-b": (4632.2, 59.1), "expert": (4159.8, 93.1)},
-    "Walker2d": {"bc": (248.2, 117.8), "red": (2372.8, 8.8), "gail": (5295.4, 44.1), "gail-b": (5388.1, 161.2), "sail": (5293.0, 590.9), "sail-b": (5438.6, 18.4), "expert": (5505.8, 81.4)},
-    "Ant": {"bc": (1752.0, 434.8), "red": (1005.5, 8.6), "gail": (1013.3, 16.0), "gail-b": (3413.1, 744.7), "sail": (3330.4, 729.4), "sail-b": (4176.3, 203.1), "expert": (4821.0, 107.4)},
-    "Humanoid": {"bc": (539.4, 185.7), "red": (6012.0, 434.9), "gail": (8781.2, 3112.6), "gail-b": (10132.5, 1859.3), "sail": (9292.8, 3190.0), "sail-b": (10589.6, 52.2), "expert": (10413.1, 47.0)},
+    "Hopper": {
+        "bc": (312.3, 34.5),
+        "red": (1056.5, 0.5),
+        "gail": (3826.5, 3.2),
+        "gail-b": (3810.5, 8.1),
+        "sail": (3824.7, 6.6),
+        "sail-b": (3811.6, 3.8),
+        "expert": (3777.8, 3.8),
+    },
+    "Reacher": {
+        "bc": (-8.8, 3.3),
+        "red": (-9.1, 4.1),
+        "gail": (-9.1, 4.4),
+        "gail-b": (-8.3, 2.5),
+        "sail": (-7.5, 2.7),
+        "sail-b": (-7.4, 2.5),
+        "expert": (-3.7, 1.4),
+    },
+    "HalfCheetah": {
+        "bc": (1892.0, 206.9),
+        "red": (-0.2, 0.7),
+        "gail": (4604.7, 77.6),
+        "gail-b": (4510.0, 68.0),
+        "sail": (4747.5, 43.4),
+        "sail-b": (4632.2, 59.1),
+        "expert": (4159.8, 93.1),
+    },
+    "Walker2d": {
+        "bc": (248.2, 117.8),
+        "red": (2372.8, 8.8),
+        "gail": (5295.4, 44.1),
+        "gail-b": (5388.1, 161.2),
+        "sail": (5293.0, 590.9),
+        "sail-b": (5438.6, 18.4),
+        "expert": (5505.8, 81.4),
+    },
+    "Ant": {
+        "bc": (1752.0, 434.8),
+        "red": (1005.5, 8.6),
+        "gail": (1013.3, 16.0),
+        "gail-b": (3413.1, 744.7),
+        "sail": (3330.4, 729.4),
+        "sail-b": (4176.3, 203.1),
+        "expert": (4821.0, 107.4),
+    },
+    "Humanoid": {
+        "bc": (539.4, 185.7),
+        "red": (6012.0, 434.9),
+        "gail": (8781.2, 3112.6),
+        "gail-b": (10132.5, 1859.3),
+        "sail": (9292.8, 3190.0),
+        "sail-b": (10589.6, 52.2),
+        "expert": (10413.1, 47.0),
+    },
     "LunarLander": {
-        "bc": (100.38, 130.91), "red": (13.75, 53.43), "gail": (258.30, 28.98), "gail-b": (250.53, 67.07), "sail": (257.02, 20.66),
-        "sail-b": (262.97, 18.11), "gail+as": (271.46, 11.90), "gail-b+as": (269.97, 16.48), "sail+as": (274.89, 12.82),
-        "sail-b+as": (270.33, 15.86), "expert": (253.58, 31.27),
+        "bc": (100.38, 130.91),
+        "red": (13.75, 53.43),
+        "gail": (258.30, 28.98),
+        "gail-b": (250.53, 67.07),
+        "sail": (257.02, 20.66),
+        "sail-b": (262.97, 18.11),
+        "gail+as": (271.46, 11.90),
+        "gail-b+as": (269.97, 16.48),
+        "sail+as": (274.89, 12.82),
+        "sail-b+as": (270.33, 15.86),
+        "expert": (253.58, 31.27),
     },
     "LunarLander-goal-terminal": {
-        "gail": (-7.16, 31.64), "gail-b": (4.16, 107.37), "sail": (261.07, 35.66), "sail-b": (252.07, 67.22), "gail+as": (110.22, 119.25),
-        "gail-b+as": (186.02, 98.27), "sail+as": (254.58, 25.40), "sail-b+as": (258.30, 20.75), "expert": (253.58, 31.27),
+        "gail": (-7.16, 31.64),
+        "gail-b": (4.16, 107.37),
+        "sail": (261.07, 35.66),
+        "sail-b": (252.07, 67.22),
+        "gail+as": (110.22, 119.25),
+        "gail-b+as": (186.02, 98.27),
+        "sail+as": (254.58, 25.40),
+        "sail-b+as": (258.30, 20.75),
+        "expert": (253.58, 31.27),
     },
     # Table 2 of the paper; its appendix table swaps GAIL's and GAIL-b's no-terminal numbers.
     "LunarLander-no-terminal": {
-        "bc": (100.38, 130.91), "red": (-39.33, 24.39), "gail": (169.73, 80.84), "gail-b": (-69.33, 79.76), "sail": (237.96, 49.70),
-        "sail-b": (256.83, 20.99), "expert": (253.58, 31.27),
+        "bc": (100.38, 130.91),
+        "red": (-39.33, 24.39),
+        "gail": (169.73, 80.84),
+        "gail-b": (-69.33, 79.76),
+        "sail": (237.96, 49.70),
+        "sail-b": (256.83, 20.99),
+        "expert": (253.58, 31.27),
     },
 }
 
@@ -83,7 +152,10 @@ def _task_key(task: str) -> str:
 
 
 def load_results(root: str | Path) -> list[dict[str, Any]]:
-    """:return: the results of every finished run under ``root`` (``**/result.json``), sorted by path, each with its ``folder``"""
+    """
+    :return: the results of every finished run under ``root`` (``**/result.json``), sorted by path, each with its
+        ``folder``
+    """
     return [{**read_json(path), "folder": str(path.parent)} for path in sorted(Path(root).glob("**/result.json"))]
 
 
@@ -128,7 +200,9 @@ def summarize(results: Sequence[dict[str, Any]]) -> dict[str, dict[str, MethodSu
             best_seed_final=(top["final"]["mean"], top["final"]["std"]),
             seeds_best=(float(best_means.mean()), float(best_means.std())),
             seeds_final=(float(final_means.mean()), float(final_means.std())),
-            normalized=(float(final_means.mean()) - random) / (expert - random) if np.isfinite(expert) and expert != random else float("nan"),
+            normalized=(float(final_means.mean()) - random) / (expert - random)
+            if np.isfinite(expert) and expert != random
+            else float("nan"),
             steps=int(top["spec"]["total_steps"]) if method != "bc" else 0,
         )
     return out
@@ -166,12 +240,19 @@ def markdown_table(task: str, summaries: dict[str, MethodSummary], results: Sequ
     if runs:
         expert, random = runs[0]["expert"], runs[0]["random"]
         paper_expert = _pm(paper["expert"]) if "expert" in paper else "-"
-        lines.append(f"| expert | {_pm((expert['mean'], expert['std']))} ({expert.get('episodes')} runs) | 1.00 | | | | | {paper_expert} |")
+        lines.append(
+            f"| expert | {_pm((expert['mean'], expert['std']))} "
+            f"({expert.get('episodes')} runs) | 1.00 | | | | | {paper_expert} |"
+        )
         lines.append(f"| random | {_pm((random['mean'], random['std']))} ({len(random['returns'])} runs) | 0.00 | | | | | |")
     return "\n".join(lines)
 
 
-LUNAR_LANDER_VARIANT_COLUMNS = {"default": "LunarLander", "goal-terminal": "LunarLander-goal-terminal", "no-terminal": "LunarLander-no-terminal"}
+LUNAR_LANDER_VARIANT_COLUMNS = {
+    "default": "LunarLander",
+    "goal-terminal": "LunarLander-goal-terminal",
+    "no-terminal": "LunarLander-no-terminal",
+}
 
 
 def variant_table(summaries: dict[str, dict[str, MethodSummary]], field: str = "best") -> str | None:
@@ -245,7 +326,7 @@ def plot_curves(results: Sequence[dict[str, Any]], path: str | Path) -> Path:
     """
     tasks = sorted({labels(r)[0] for r in results})
     fig, axes = _figure(len(tasks))
-    for ax, task in zip(axes, tasks):
+    for ax, task in zip(axes, tasks, strict=False):
         runs = [r for r in results if labels(r)[0] == task]
         for i, method in enumerate(METHOD_ORDER):
             group = [r for r in runs if labels(r)[1] == method]
@@ -276,7 +357,7 @@ def plot_histograms(results: Sequence[dict[str, Any]], path: str | Path) -> Path
     summaries = summarize(results)
     tasks = sorted(summaries)
     fig, axes = _figure(len(tasks))
-    for ax, task in zip(axes, tasks):
+    for ax, task in zip(axes, tasks, strict=False):
         runs = [r for r in results if labels(r)[0] == task]
         all_returns = [ret for r in runs for ret in r["best"]["returns"]]
         bins = np.linspace(min(all_returns), max(all_returns), 26)
@@ -284,7 +365,9 @@ def plot_histograms(results: Sequence[dict[str, Any]], path: str | Path) -> Path
             if method not in summaries[task]:
                 continue
             top = _best_run(runs, summaries[task][method])
-            ax.hist(top["best"]["returns"], bins=bins, histtype="step", lw=1.5, color=f"C{i % 10}", label=METHOD_LABELS[method])
+            ax.hist(
+                top["best"]["returns"], bins=bins, histtype="step", lw=1.5, color=f"C{i % 10}", label=METHOD_LABELS[method]
+            )
         if runs[0]["expert"]["mean"] is not None:
             ax.axvline(runs[0]["expert"]["mean"], color="k", ls=":", lw=1, label="expert mean")
         ax.set_title(f"{task}: best policy, {len(top['best']['returns'])} runs")
@@ -297,11 +380,13 @@ def _episode_rows(result: dict[str, Any]) -> np.ndarray:
     return np.array(result.get("train_episodes") or [], dtype=float).reshape(-1, 3)
 
 
-def training_episodes(results: Sequence[dict[str, Any]], last: float = 0.25) -> dict[str, dict[str, tuple[float, float, float]]]:
+def training_episodes(
+    results: Sequence[dict[str, Any]], last: float = 0.25
+) -> dict[str, dict[str, tuple[float, float, float]]]:
     """
     Survival bias at a glance: per task and method, the training episodes' mean length over
     the last ``last`` of each run (SB3's ``rollout/ep_len_mean``, see
-    :class:`~sb3_sail.evaluation.TrainingEpisodesCallback`), then mean and std over seeds, and
+    :class:`~sb3_sail.experiments.evaluation.TrainingEpisodesCallback`), then mean and std over seeds, and
     the mean training return (the training environment's own reward, e.g. the variant's).
 
     :return: ``{task: {method: (length mean, length std over seeds, return mean)}}`` for the
@@ -321,10 +406,17 @@ def training_episodes(results: Sequence[dict[str, Any]], last: float = 0.25) -> 
 
 
 def expert_episode_length(result: dict[str, Any]) -> float | None:
-    """:return: the median length of the expert's episodes in the run's demonstrations file, if it is there and not stored subsampled"""
+    """
+    :return: the median length of the expert's episodes in the run's demonstrations file, if it is there and not
+        stored subsampled
+    """
     from sb3_sail.demos import load_demos
+    from sb3_sail.experiments.runner import demos_source
 
-    path = Path(result["spec"]["demos"])
+    source = demos_source(result["spec"]["demos"])
+    if source.startswith(SHIPPED_PREFIX):
+        source = str(shipped_demos(source))
+    path = Path(source)
     if not path.exists():
         return None
     demos = load_demos(path)
@@ -334,10 +426,13 @@ def expert_episode_length(result: dict[str, Any]) -> float | None:
 
 
 def plot_episode_lengths(results: Sequence[dict[str, Any]], path: str | Path) -> Path:
-    """Per task, the training episodes' mean length against environment steps, mean ± std over seeds per method, and the expert's median."""
+    """
+    Per task, the training episodes' mean length against environment steps, mean ± std over seeds per method, and
+        the expert's median.
+    """
     tasks = sorted({labels(r)[0] for r in results if len(_episode_rows(r))})
     fig, axes = _figure(len(tasks))
-    for ax, task in zip(axes, tasks):
+    for ax, task in zip(axes, tasks, strict=False):
         runs = [r for r in results if labels(r)[0] == task and len(_episode_rows(r))]
         for i, method in enumerate(METHOD_ORDER):
             group = [_episode_rows(r) for r in runs if labels(r)[1] == method]
@@ -345,7 +440,13 @@ def plot_episode_lengths(results: Sequence[dict[str, Any]], path: str | Path) ->
                 continue
             steps, values = _curve_matrix(group)
             mean, std = values.mean(axis=0), values.std(axis=0)
-            ax.plot(steps, mean, color=f"C{i % 10}", ls="--" if method.endswith("+as") else "-", label=f"{METHOD_LABELS[method]} ({len(group)} seeds)")
+            ax.plot(
+                steps,
+                mean,
+                color=f"C{i % 10}",
+                ls="--" if method.endswith("+as") else "-",
+                label=f"{METHOD_LABELS[method]} ({len(group)} seeds)",
+            )
             ax.fill_between(steps, mean - std, mean + std, color=f"C{i % 10}", alpha=0.2)
         expert = expert_episode_length(runs[0])
         if expert is not None:
@@ -368,7 +469,7 @@ def goal_rewards(results: Sequence[dict[str, Any]]) -> dict[str, dict[str, list[
     the best seed's best policy (``best/reward.pt``).
     """
     from sb3_sail.demos import load_demos
-    from sb3_sail.goal_states import goal_state_rewards
+    from sb3_sail.experiments.goal_states import goal_state_rewards
     from sb3_sail.reward import SAILReward
 
     out: dict[str, dict[str, list[float]]] = {}
@@ -388,10 +489,10 @@ def goal_rewards(results: Sequence[dict[str, Any]]) -> dict[str, dict[str, list[
 
 def plot_goal_rewards(data: dict[str, dict[str, list[float]]], path: str | Path) -> Path:
     """Grouped bars, one panel per LunarLander task: the mean learned reward of each action at goal states."""
-    from sb3_sail.goal_states import LUNAR_LANDER_ACTIONS
+    from sb3_sail.experiments.goal_states import LUNAR_LANDER_ACTIONS
 
     fig, axes = _figure(len(data))
-    for ax, (task, by_method) in zip(axes, sorted(data.items())):
+    for ax, (task, by_method) in zip(axes, sorted(data.items()), strict=False):
         methods = [m for m in METHOD_ORDER if m in by_method]
         width = 0.8 / len(methods)
         for i, method in enumerate(methods):
@@ -419,14 +520,24 @@ def results_rows(results: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     rows = []
     for result in results:
         spec = RunSpec.from_dict(result["spec"])
+        bc = spec.method == "bc"
         rows.append({
-            "task": spec.task, "variant": spec.variant, "method": spec.method_label, "algo": "bc" if spec.method == "bc" else spec.algo,
-            "seed": spec.seed, "total_steps": 0 if spec.method == "bc" else spec.total_steps,
+            "task": spec.task, "variant": spec.variant, "method": spec.method_label, "algo": "bc" if bc else spec.algo,
+            "seed": spec.seed, "total_steps": 0 if bc else spec.total_steps,
             "final_mean": result["final"]["mean"], "final_std": result["final"]["std"],
             "best_mean": result["best"]["mean"], "best_std": result["best"]["std"],
-            "expert_mean": "" if result["expert"]["mean"] is None else result["expert"]["mean"], "random_mean": result["random"]["mean"],
+            "expert_mean": "" if result["expert"]["mean"] is None else result["expert"]["mean"],
+            "random_mean": result["random"]["mean"],
         })  # fmt: skip
-    return sorted(rows, key=lambda r: (r["task"], r["variant"], METHOD_ORDER.index(r["method"]) if r["method"] in METHOD_ORDER else 99, r["seed"]))
+    return sorted(
+        rows,
+        key=lambda r: (
+            r["task"],
+            r["variant"],
+            METHOD_ORDER.index(r["method"]) if r["method"] in METHOD_ORDER else 99,
+            r["seed"],
+        ),
+    )
 
 
 def write_results_csv(results: Sequence[dict[str, Any]], path: str | Path) -> Path:
@@ -458,7 +569,11 @@ def write_report(root: str | Path, out: str | Path, title: str = "Benchmark") ->
     plot_curves(results, out / "curves.png")
     plot_histograms(results, out / "histograms.png")
     expected = _expected_runs(Path(root))
-    parts = [f"# {title}", "", f"Made by `sb3-sail report {root}` from {len(results)} finished runs" + (f" of {expected}." if expected else ".")]
+    parts = [
+        f"# {title}",
+        "",
+        f"Made by `sb3-sail report {root}` from {len(results)} finished runs" + (f" of {expected}." if expected else "."),
+    ]
     parts += _task_sections(results, summaries)
     parts += _variant_section(summaries)
     parts += ["", "![training curves](curves.png)", "", "![return histograms](histograms.png)", ""]
@@ -529,15 +644,18 @@ def _episodes_section(results: Sequence[dict[str, Any]], figure: Path) -> list[s
         expert = expert_episode_length(next(r for r in results if labels(r)[0] == task))
         for method in (m for m in METHOD_ORDER if m in by_method):
             length, spread, ret = by_method[method]
-            parts.append(f"| {task} | {METHOD_LABELS[method]} | {length:.0f} ± {spread:.0f} | {ret:.1f} | {'-' if expert is None else f'{expert:.0f}'} |")
-    return parts + ["", f"![training episode lengths]({figure.name})", ""]
+            parts.append(
+                f"| {task} | {METHOD_LABELS[method]} | {length:.0f} ± {spread:.0f} "
+                f"| {ret:.1f} | {'-' if expert is None else f'{expert:.0f}'} |"
+            )
+    return [*parts, "", f"![training episode lengths]({figure.name})", ""]
 
 
 def _goal_section(results: Sequence[dict[str, Any]], figure: Path) -> list[str]:
     at_goal = goal_rewards(results)
     if not at_goal:
         return []
-    from sb3_sail.goal_states import LUNAR_LANDER_ACTIONS
+    from sb3_sail.experiments.goal_states import LUNAR_LANDER_ACTIONS
 
     plot_goal_rewards(at_goal, figure)
     parts = [
@@ -552,7 +670,7 @@ def _goal_section(results: Sequence[dict[str, Any]], figure: Path) -> list[str]:
     for task, by_method in sorted(at_goal.items()):
         for method in (m for m in METHOD_ORDER if m in by_method):
             parts.append(f"| {task} | {METHOD_LABELS[method]} | " + " | ".join(f"{v:.3f}" for v in by_method[method]) + " |")
-    return parts + ["", f"![learned reward at goal states]({figure.name})", ""]
+    return [*parts, "", f"![learned reward at goal states]({figure.name})", ""]
 
 
 def _expected_runs(root: Path) -> int | None:

@@ -11,7 +11,9 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["PAPER_TRPO", "TASKS", "TaskDefaults", "task_defaults"]
+import torch as th
+
+__all__ = ["PAPER_TRPO", "TASKS", "TaskDefaults", "paper_trpo_kwargs", "task_defaults"]
 
 #: OpenAI baselines' TRPO defaults in sb3-contrib's terms (``n_steps * n_envs = 1024``).
 PAPER_TRPO: dict[str, Any] = dict(
@@ -27,6 +29,18 @@ PAPER_BATCH = 1024
 PAPER_NET_ARCH = [100, 100]
 
 
+def paper_trpo_kwargs(n_envs: int, gamma: float = 0.99) -> dict[str, Any]:
+    """
+    :param n_envs: environments stepped together; they share the batch of 1024 steps
+    :param gamma: discount factor (the paper's 0.99 for every task)
+    :return: keyword arguments of sb3-contrib's ``TRPO`` for the paper's settings (network included)
+    """
+    if PAPER_BATCH % n_envs:
+        raise ValueError(f"n_envs={n_envs} must divide TRPO's batch of {PAPER_BATCH} steps.")
+    policy_kwargs = dict(net_arch=dict(pi=PAPER_NET_ARCH, vf=PAPER_NET_ARCH), activation_fn=th.nn.Tanh)
+    return dict(PAPER_TRPO, n_steps=PAPER_BATCH // n_envs, gamma=gamma, policy_kwargs=policy_kwargs)
+
+
 @dataclass(frozen=True)
 class TaskDefaults:
     """
@@ -40,7 +54,7 @@ class TaskDefaults:
     :param disc_lr: the discriminator's learning rate ``l_D``
     :param n_g: policy iterations per discriminator update ``n_G``
     :param normalize: normalise the policy's observations (baselines' MlpPolicy does)
-    :param demos: the demonstrations shipped in ``examples/demos/``
+    :param demos: the demonstrations (``"shipped:<task>"``: those :mod:`sb3_sail.data` ships)
     """
 
     total_steps: int
@@ -57,15 +71,15 @@ class TaskDefaults:
 
 
 TASKS: dict[str, TaskDefaults] = {
-    "Hopper-v4": TaskDefaults(3_000_000, 4, demos="examples/demos/Hopper-v4.npz"),
-    "Reacher-v4": TaskDefaults(1_000_000, 80, demos="examples/demos/Reacher-v4.npz"),
-    "HalfCheetah-v4": TaskDefaults(3_000_000, 4, demos="examples/demos/HalfCheetah-v4.npz"),
-    "Walker2d-v4": TaskDefaults(3_000_000, 4, demos="examples/demos/Walker2d-v4.npz"),
-    "Ant-v4": TaskDefaults(5_000_000, 4, disc_lr=1e-4, demos="examples/demos/Ant-v4.npz"),
-    "Humanoid-v4": TaskDefaults(30_000_000, 80, disc_lr=1e-4, n_g=5, demos="examples/demos/Humanoid-v4.npz"),
+    "Hopper-v4": TaskDefaults(3_000_000, 4, demos="shipped:Hopper-v4"),
+    "Reacher-v4": TaskDefaults(1_000_000, 80, demos="shipped:Reacher-v4"),
+    "HalfCheetah-v4": TaskDefaults(3_000_000, 4, demos="shipped:HalfCheetah-v4"),
+    "Walker2d-v4": TaskDefaults(3_000_000, 4, demos="shipped:Walker2d-v4"),
+    "Ant-v4": TaskDefaults(5_000_000, 4, disc_lr=1e-4, demos="shipped:Ant-v4"),
+    "Humanoid-v4": TaskDefaults(30_000_000, 80, disc_lr=1e-4, n_g=5, demos="shipped:Humanoid-v4"),
     # The paper gives no LunarLander budget or subsampling; 10 full episodes and 400k steps
     # (what examples/lunar_lander.py measured to land) are ours.
-    "LunarLander": TaskDefaults(400_000, 10, subsample=1, normalize=False, demos="examples/demos/LunarLander.npz"),
+    "LunarLander": TaskDefaults(400_000, 10, subsample=1, normalize=False, demos="shipped:LunarLander"),
 }
 
 

@@ -24,7 +24,17 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecNormalize, unwrap_vec_wrapper
 
-__all__ = ["RunCheckpointCallback", "atomic_json", "load_policy", "read_json", "normalizer_stats", "read_state", "recover", "restore_normalizer", "save_checkpoint"]
+__all__ = [
+    "RunCheckpointCallback",
+    "atomic_json",
+    "load_policy",
+    "normalizer_stats",
+    "read_json",
+    "read_state",
+    "recover",
+    "restore_normalizer",
+    "save_checkpoint",
+]
 
 STATE = "state.json"
 MODEL = "model.zip"
@@ -102,8 +112,16 @@ def restore_normalizer(venv: VecNormalize, folder: Path) -> bool:
     if not path.exists():
         return False
     with np.load(path, allow_pickle=False) as stats:
-        venv.obs_rms.mean, venv.obs_rms.var, venv.obs_rms.count = stats["obs_mean"], stats["obs_var"], float(stats["obs_count"])
-        venv.ret_rms.mean, venv.ret_rms.var, venv.ret_rms.count = stats["ret_mean"], stats["ret_var"], float(stats["ret_count"])
+        venv.obs_rms.mean, venv.obs_rms.var, venv.obs_rms.count = (
+            stats["obs_mean"],
+            stats["obs_var"],
+            float(stats["obs_count"]),
+        )
+        venv.ret_rms.mean, venv.ret_rms.var, venv.ret_rms.count = (
+            stats["ret_mean"],
+            stats["ret_var"],
+            float(stats["ret_count"]),
+        )
     return True
 
 

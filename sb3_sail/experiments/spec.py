@@ -15,13 +15,13 @@ from typing import Any
 
 import yaml
 
-from sb3_sail.hyperparams import task_defaults
+from sb3_sail.experiments.hyperparams import task_defaults
 from sb3_sail.methods import METHODS, REWARD_METHODS
 
 __all__ = ["ALL_METHODS", "METHOD_LABELS", "RunSpec", "load_yaml", "parse_overrides", "uses_discriminator", "uses_support"]
 
 #: BC (imitation's, no reward) and the reward methods, in the paper's order
-ALL_METHODS = ("bc",) + METHODS
+ALL_METHODS = ("bc", *METHODS)
 METHOD_LABELS = {"bc": "BC", **{name: method.label for name, method in REWARD_METHODS.items()}}
 
 
@@ -33,9 +33,23 @@ def uses_support(method: str) -> bool:
 def uses_discriminator(method: str) -> bool:
     """:return: whether a run of ``method`` (BC included) has a discriminator"""
     return method in REWARD_METHODS and REWARD_METHODS[method].uses_discriminator
-VARIANTS = ("default", "no-terminal", "goal-terminal")  # sb3_sail.lunar_lander's, without importing Box2D
+
+
+VARIANTS = ("default", "no-terminal", "goal-terminal")  # sb3_sail.experiments.lunar_lander's, without importing Box2D
 ALGOS = ("trpo", "ppo")
-_INT_FIELDS = ("seed", "n_trajectories", "subsample", "total_steps", "n_g", "disc_rollouts", "n_envs", "eval_every", "eval_episodes", "final_episodes", "bc_batches")
+_INT_FIELDS = (
+    "seed",
+    "n_trajectories",
+    "subsample",
+    "total_steps",
+    "n_g",
+    "disc_rollouts",
+    "n_envs",
+    "eval_every",
+    "eval_episodes",
+    "final_episodes",
+    "bc_batches",
+)
 
 
 @dataclass(frozen=True)
@@ -69,10 +83,10 @@ class RunSpec:
     :param final_episodes: deterministic episodes of the final and best policies at the end
     :param bc_batches: gradient steps of BC (batches of 32)
     :param variant: LunarLander's terminal variant to train on: ``"default"``, ``"no-terminal"``
-        or ``"goal-terminal"`` (:mod:`sb3_sail.lunar_lander`); evaluation always uses the default
+        or ``"goal-terminal"`` (:mod:`sb3_sail.experiments.lunar_lander`); evaluation always uses the default
     :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`); not with BC or no-terminal
     :param crash_flag: append LunarLander's crash indicator to the observations
-        (:class:`~sb3_sail.lunar_lander.CrashFlag`), in training and evaluation alike; the
+        (:class:`~sb3_sail.experiments.lunar_lander.CrashFlag`), in training and evaluation alike; the
         demonstrations get 0 (they precede any crash)
     """
 
@@ -128,18 +142,34 @@ class RunSpec:
             raise ValueError(f"Unknown method {self.method!r}; expected one of {', '.join(ALL_METHODS)}.")
         unknown_reward = set(self.reward_kwargs) - {"red_kwargs", "disc_kwargs", "absorbing_pairs"}
         if unknown_reward:
-            raise ValueError(f"reward_kwargs: unknown key(s) {', '.join(sorted(unknown_reward))}; expected red_kwargs, disc_kwargs, absorbing_pairs.")
+            raise ValueError(
+                f"reward_kwargs: unknown key(s) {', '.join(sorted(unknown_reward))}; "
+                "expected red_kwargs, disc_kwargs, absorbing_pairs."
+            )
         if not uses_support(self.method) and self.reward_kwargs.get("red_kwargs"):
             raise ValueError(f"reward_kwargs: red_kwargs given, but {self.method} has no support estimator.")
         if not uses_discriminator(self.method) and self.reward_kwargs.get("disc_kwargs"):
             raise ValueError(f"reward_kwargs: disc_kwargs given, but {self.method} has no discriminator.")
         if self.algo not in ALGOS:
             raise ValueError(f"Unknown algo {self.algo!r}; expected one of {', '.join(ALGOS)}.")
-        for name in ("n_trajectories", "subsample", "total_steps", "n_g", "disc_rollouts", "n_envs", "eval_episodes", "final_episodes", "bc_batches"):
+        for name in (
+            "n_trajectories",
+            "subsample",
+            "total_steps",
+            "n_g",
+            "disc_rollouts",
+            "n_envs",
+            "eval_episodes",
+            "final_episodes",
+            "bc_batches",
+        ):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}.")
         if self.disc_rollouts > self.n_g:
-            raise ValueError(f"disc_rollouts ({self.disc_rollouts}) cannot exceed n_g ({self.n_g}): an update sees the rollouts since the last one.")
+            raise ValueError(
+                f"disc_rollouts ({self.disc_rollouts}) cannot exceed n_g "
+                f"({self.n_g}): an update sees the rollouts since the last one."
+            )
         if self.eval_every < 0:
             raise ValueError(f"eval_every must be >= 0 (0: every total_steps / 20 steps), got {self.eval_every}.")
         if not self.demos:
@@ -158,11 +188,17 @@ class RunSpec:
 
     @classmethod
     def for_task(cls, task: str, method: str, seed: int = 0, **overrides: Any) -> RunSpec:
-        """:return: a spec with the paper's defaults for ``task`` (:mod:`sb3_sail.hyperparams`), then ``overrides``"""
+        """
+        :return: a spec with the paper's defaults for ``task`` (:mod:`sb3_sail.experiments.hyperparams`), then
+            ``overrides``
+        """
         defaults = task_defaults(task).as_dict()
         unknown = set(overrides) - {f.name for f in dataclasses.fields(cls)}
         if unknown:
-            raise ValueError(f"Unknown setting(s) {', '.join(sorted(unknown))}; known: {', '.join(f.name for f in dataclasses.fields(cls))}.")
+            raise ValueError(
+                f"Unknown setting(s) {', '.join(sorted(unknown))}; known: "
+                f"{', '.join(f.name for f in dataclasses.fields(cls))}."
+            )
         return cls(task=task, method=method, seed=seed, **{**defaults, **overrides})
 
     @property
@@ -212,13 +248,7 @@ def parse_overrides(items: list[str]) -> dict[str, Any]:
         key, sep, value = item.partition("=")
         if not sep or not key:
             raise ValueError(f"Expected key=value, got {item!r}.")
-        parsed = yaml.safe_load(value)
-        if isinstance(parsed, str):
-            try:
-                parsed = float(parsed)
-            except ValueError:
-                pass
-        out[key.strip().replace("-", "_")] = parsed
+        out[key.strip().replace("-", "_")] = _number_or_text(yaml.safe_load(value))
     return out
 
 
@@ -232,4 +262,14 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
         raise ValueError(f"{path}: not valid YAML: {' '.join(str(error).split())}") from error
     if not isinstance(data, dict):
         raise ValueError(f"{path} must hold a mapping of settings, got {type(data).__name__}.")
-    return data
+    # YAML 1.1 reads 2e5 and 1e-4 as strings: numbers, as on the command line
+    return {key: _number_or_text(value) for key, value in data.items()}
+
+
+def _number_or_text(value: Any) -> Any:
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    return value

@@ -13,12 +13,14 @@ from gymnasium import spaces
 from stable_baselines3.common.policies import ActorCriticPolicy
 
 from sb3_sail.demos import Demonstrations
-from sb3_sail.hyperparams import PAPER_NET_ARCH
+from sb3_sail.experiments.hyperparams import PAPER_NET_ARCH
 
 __all__ = ["make_bc_policy", "make_bc_trainer"]
 
 
-def make_bc_policy(observation_space: spaces.Space, action_space: spaces.Space, net_arch: list[int] | None = None) -> ActorCriticPolicy:
+def make_bc_policy(
+    observation_space: spaces.Space, action_space: spaces.Space, net_arch: list[int] | None = None
+) -> ActorCriticPolicy:
     """:return: the policy BC trains: the paper's 2 x 100 tanh MLP, as SB3's ``ActorCriticPolicy``"""
     return ActorCriticPolicy(
         observation_space,
@@ -30,7 +32,12 @@ def make_bc_policy(observation_space: spaces.Space, action_space: spaces.Space, 
 
 
 def make_bc_trainer(
-    demos: Demonstrations, observation_space: spaces.Space, action_space: spaces.Space, seed: int, batch_size: int = 32, **bc_kwargs: Any
+    demos: Demonstrations,
+    observation_space: spaces.Space,
+    action_space: spaces.Space,
+    seed: int,
+    batch_size: int = 32,
+    **bc_kwargs: Any,
 ) -> Any:
     """
     :param demos: the demonstrations (already subsampled)

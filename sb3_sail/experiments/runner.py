@@ -1,5 +1,5 @@
 """
-One run of one method on one task, described by a :class:`~sb3_sail.spec.RunSpec`: train,
+One run of one method on one task, described by a :class:`~sb3_sail.experiments.spec.RunSpec`: train,
 evaluate on the environment's own reward, checkpoint, resume, write ``result.json``.
 
 A run folder holds:
@@ -34,7 +34,10 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
 from sb3_sail.absorbing import AbsorbingStateWrapper
-from sb3_sail.checkpoint import (
+from sb3_sail.compat import resolve_env_id
+from sb3_sail.data import SHIPPED_PREFIX
+from sb3_sail.demos import Demonstrations, load_demos
+from sb3_sail.experiments.checkpoint import (
     RunCheckpointCallback,
     atomic_json,
     load_policy,
@@ -43,20 +46,18 @@ from sb3_sail.checkpoint import (
     restore_normalizer,
     save_checkpoint,
 )
-from sb3_sail.compat import resolve_env_id
-from sb3_sail.demos import Demonstrations, load_demos
-from sb3_sail.evaluation import (
+from sb3_sail.experiments.evaluation import (
     EvalCurveCallback,
     Policy,
     TrainingEpisodesCallback,
     evaluate,
     random_policy,
 )
-from sb3_sail.hyperparams import PAPER_BATCH, PAPER_NET_ARCH, PAPER_TRPO
+from sb3_sail.experiments.hyperparams import PAPER_NET_ARCH, paper_trpo_kwargs
+from sb3_sail.experiments.spec import RunSpec, uses_discriminator
+from sb3_sail.experiments.threads import DEFAULT_THREADS, torch_threads
 from sb3_sail.reward import SAILReward
-from sb3_sail.rollouts import _versions
-from sb3_sail.spec import RunSpec, uses_discriminator
-from sb3_sail.threads import DEFAULT_THREADS, torch_threads
+from sb3_sail.rollouts import package_versions
 from sb3_sail.vec_wrapper import VecSAILWrapper
 
 __all__ = ["load_run_policy", "read_result", "train"]
@@ -82,7 +83,7 @@ def env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
 def _with_crash_flag(spec: RunSpec, env: gym.Env) -> gym.Env:
     if not spec.crash_flag:
         return env
-    from sb3_sail.lunar_lander import CrashFlag
+    from sb3_sail.experiments.lunar_lander import CrashFlag
 
     return CrashFlag(env)
 
@@ -91,7 +92,7 @@ def training_env_id(spec: RunSpec) -> str:
     """:return: the id of the environment the run trains on (its LunarLander variant)"""
     if spec.variant == "default":
         return resolve_env_id(spec.task)
-    from sb3_sail.lunar_lander import variant_id
+    from sb3_sail.experiments.lunar_lander import variant_id
 
     return variant_id(spec.variant)
 
@@ -103,7 +104,10 @@ def _wrap_for_training(spec: RunSpec, env: gym.Env) -> gym.Env:
 
 
 def training_env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
-    """:return: a maker of the environment a run trains on (its variant, with the crash flag and absorbing states if it uses them)"""
+    """
+    :return: a maker of the environment a run trains on (its variant, with the crash flag and absorbing states if it
+        uses them)
+    """
     env_id = training_env_id(spec)
     return lambda: _wrap_for_training(spec, gym.make(env_id))
 
@@ -117,20 +121,36 @@ def _on_evaluation_env(spec: RunSpec, policy: Policy) -> Policy:
     return (lambda obs: policy(_ordinary_state(obs))) if spec.absorbing else policy
 
 
+def demos_source(demos: str) -> str:
+    """
+    :return: where a spec's ``demos`` are: the path itself, or ``"shipped:<name>"`` for the
+        ``examples/demos/<name>.npz`` of specs written before version 0.2 moved the shipped files
+        into the package
+    """
+    legacy = Path(demos)
+    if not legacy.exists() and legacy.parent.as_posix().endswith("examples/demos") and legacy.suffix == ".npz":
+        return SHIPPED_PREFIX + legacy.stem
+    return demos
+
+
 def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
     """:return: all demonstrations of the file, and those the run learns from (first ``n_trajectories``, subsampled)"""
-    demos = load_demos(spec.demos)
+    demos = load_demos(demos_source(spec.demos))
     if spec.n_trajectories > demos.n_trajectories:
-        raise ValueError(f"{spec.demos} has {demos.n_trajectories} trajectories; the run asks for n_trajectories={spec.n_trajectories}.")
+        raise ValueError(
+            f"{spec.demos} has {demos.n_trajectories} trajectories; the run asks for n_trajectories={spec.n_trajectories}."
+        )
     used = demos.take(spec.n_trajectories)
     # Files too large in full (Humanoid) are stored subsampled already: subsample what is left.
     stored = int(demos.metadata.get("subsample_every", 1))
     if spec.subsample % stored:
-        raise ValueError(f"{spec.demos} is stored subsampled every {stored}; subsample={spec.subsample} is not a multiple of it.")
+        raise ValueError(
+            f"{spec.demos} is stored subsampled every {stored}; subsample={spec.subsample} is not a multiple of it."
+        )
     factor = spec.subsample // stored
     used = used.subsample(factor, seed=spec.seed) if factor > 1 else used
     if spec.crash_flag:
-        from sb3_sail.lunar_lander import add_crash_flag
+        from sb3_sail.experiments.lunar_lander import add_crash_flag
 
         demos, used = add_crash_flag(demos), add_crash_flag(used)
     return demos, used
@@ -144,7 +164,11 @@ def expert_return(demos: Demonstrations) -> dict[str, Any]:
     """
     meta = demos.metadata
     if "expert_return_mean" in meta:
-        return {"mean": meta["expert_return_mean"], "std": meta["expert_return_std"], "episodes": meta.get("expert_eval_episodes")}
+        return {
+            "mean": meta["expert_return_mean"],
+            "std": meta["expert_return_std"],
+            "episodes": meta.get("expert_eval_episodes"),
+        }
     if demos.returns is None:
         return {"mean": None, "std": None, "episodes": None}
     return {"mean": float(np.mean(demos.returns)), "std": float(np.std(demos.returns)), "episodes": demos.n_trajectories}
@@ -155,16 +179,14 @@ def _summary(returns: np.ndarray) -> dict[str, Any]:
 
 
 def _make_algo(spec: RunSpec, env: Any, tensorboard_log: str) -> BaseAlgorithm:
-    policy_kwargs = dict(net_arch=dict(pi=PAPER_NET_ARCH, vf=PAPER_NET_ARCH), activation_fn=th.nn.Tanh)
     if spec.algo == "trpo":
-        if PAPER_BATCH % spec.n_envs:
-            raise ValueError(f"n_envs={spec.n_envs} must divide TRPO's batch of {PAPER_BATCH} steps.")
-        kwargs: dict[str, Any] = dict(PAPER_TRPO, n_steps=PAPER_BATCH // spec.n_envs)
+        kwargs = paper_trpo_kwargs(spec.n_envs, spec.gamma)
     else:
-        kwargs = dict(n_steps=max(2048 // spec.n_envs, 1))
-    kwargs.update(gamma=spec.gamma, **spec.algo_kwargs)
+        policy_kwargs = dict(net_arch=dict(pi=PAPER_NET_ARCH, vf=PAPER_NET_ARCH), activation_fn=th.nn.Tanh)
+        kwargs = dict(n_steps=max(2048 // spec.n_envs, 1), gamma=spec.gamma, policy_kwargs=policy_kwargs)
+    kwargs.update(spec.algo_kwargs)
     return ALGO_CLASSES[spec.algo](
-        "MlpPolicy", env, policy_kwargs=policy_kwargs, seed=spec.seed, device="cpu", tensorboard_log=tensorboard_log, verbose=0, **kwargs
+        "MlpPolicy", env, seed=spec.seed, device="cpu", tensorboard_log=tensorboard_log, verbose=0, **kwargs
     )
 
 
@@ -263,7 +285,7 @@ def _train(
         "random": _summary(evaluate(make_env, random_policy(action_space, spec.seed), 10, _RANDOM_SEED + spec.seed)),
         "final": _summary(evaluate(make_env, load_run_policy(folder, "final"), spec.final_episodes, FINAL_SEED + spec.seed)),
         "best": _summary(evaluate(make_env, load_run_policy(folder, "best"), spec.final_episodes, FINAL_SEED + spec.seed)),
-        "versions": _versions(),
+        "versions": package_versions(),
         **outcome,
     }
     result["best"]["at"] = outcome["best_at"]
@@ -282,7 +304,13 @@ def _train_rl(
     checkpoint_every_steps: int | None,
     callback: BaseCallback | None,
 ) -> dict[str, Any] | None:
-    venv = make_vec_env(training_env_id(spec), n_envs=spec.n_envs, seed=spec.seed, vec_env_cls=DummyVecEnv, wrapper_class=lambda env: _wrap_for_training(spec, env))
+    venv = make_vec_env(
+        training_env_id(spec),
+        n_envs=spec.n_envs,
+        seed=spec.seed,
+        vec_env_cls=DummyVecEnv,
+        wrapper_class=lambda env: _wrap_for_training(spec, env),
+    )
     checkpoint = folder / CHECKPOINT
     state = read_state(checkpoint)
     if state is not None:
@@ -297,14 +325,19 @@ def _train_rl(
     if state is not None:
         if spec.normalize:
             restore_normalizer(env, checkpoint)
-        model = ALGO_CLASSES[spec.algo].load(checkpoint / "model.zip", env=env, device="cpu", tensorboard_log=str(folder / "tb"))
+        model = ALGO_CLASSES[spec.algo].load(
+            checkpoint / "model.zip", env=env, device="cpu", tensorboard_log=str(folder / "tb")
+        )
         model.num_timesteps = state["num_timesteps"]
         print(f"resuming {spec.name} from {model.num_timesteps} steps")
     else:
         model = _make_algo(spec, env, str(folder / "tb"))
     state = state or {"curve": [], "best": None, "best_at": None, "train_wall_s": 0.0}
     episodes = TrainingEpisodesCallback(state.get("episodes"))
-    save_reward = lambda f: reward_model.save(f / REWARD)
+
+    def save_reward(f):
+        return reward_model.save(f / REWARD)
+
     best_at = [state["best_at"]]
 
     def on_best(mean: float) -> None:
@@ -333,12 +366,25 @@ def _train_rl(
             "episodes": episodes.history,
         }
 
-    checkpoints = RunCheckpointCallback(checkpoint, checkpoint_every_s, checkpoint_every_steps, extra=save_reward, state=run_state)
-    callbacks: list[BaseCallback] = [sail.callback(train_freq=spec.n_g, rollouts=spec.disc_rollouts), evaluations, episodes, checkpoints]
+    checkpoints = RunCheckpointCallback(
+        checkpoint, checkpoint_every_s, checkpoint_every_steps, extra=save_reward, state=run_state
+    )
+    callbacks: list[BaseCallback] = [
+        sail.callback(train_freq=spec.n_g, rollouts=spec.disc_rollouts),
+        evaluations,
+        episodes,
+        checkpoints,
+    ]
     callbacks += [callback] if callback is not None else []
     remaining = spec.total_steps - model.num_timesteps
     if remaining > 0:
-        model.learn(remaining, callback=CallbackList(callbacks), reset_num_timesteps=False, progress_bar=progress_bar, tb_log_name=spec.method)
+        model.learn(
+            remaining,
+            callback=CallbackList(callbacks),
+            reset_num_timesteps=False,
+            progress_bar=progress_bar,
+            tb_log_name=spec.method,
+        )
     env.close()
     if model.num_timesteps < spec.total_steps:
         return None
@@ -359,7 +405,7 @@ def _train_rl(
 
 
 def _train_bc(spec: RunSpec, folder: Path, used: Demonstrations) -> dict[str, Any]:
-    from sb3_sail.bc import make_bc_trainer
+    from sb3_sail.experiments.bc import make_bc_trainer
 
     make_env = env_maker(spec)
     with make_env() as probe:
@@ -418,7 +464,7 @@ def load_run_policy(folder: str | Path, which: str = "best") -> Policy:
     make_env = env_maker(spec)
     if spec.method != "bc":
         return _on_evaluation_env(spec, load_policy(sub, ALGO_CLASSES[spec.algo], training_env_maker(spec)))
-    from sb3_sail.bc import make_bc_policy
+    from sb3_sail.experiments.bc import make_bc_policy
 
     with make_env() as probe:
         policy = make_bc_policy(probe.observation_space, probe.action_space)
