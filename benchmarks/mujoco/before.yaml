@@ -1,0 +1,8 @@
+# The same SAIL-b runs with the calibration before version 0.2 (one 20% split, the median), the
+# reference the remedy is measured against on HalfCheetah.
+#   sb3-sail benchmark --config benchmarks/mujoco/before.yaml --out runs/mujoco-before --workers 2
+total_steps: 1000000
+tasks: [HalfCheetah-v4]
+methods: [sail-b]
+seeds: [0, 1, 2]
+reward_kwargs: {red_kwargs: {calibration_folds: 1, calibration_quantile: 0.5}}
