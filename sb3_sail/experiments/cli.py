@@ -159,9 +159,17 @@ def _status(args: argparse.Namespace) -> int:
 
 
 def _report(args: argparse.Namespace) -> int:
-    from sb3_sail.experiments.report import write_report
+    from sb3_sail.experiments.report import load_results, write_report, write_results_csv
 
-    path = write_report(args.root, args.out or args.root / "report", title=args.title)
+    out = args.out or args.root / "report"
+    if args.csv_only:
+        results = load_results(args.root)
+        if not results:
+            raise FileNotFoundError(f"No finished runs (result.json) under {args.root}.")
+        out.mkdir(parents=True, exist_ok=True)
+        print(f"{len(results)} runs written to {write_results_csv(results, out / 'results.csv')}")
+        return 0
+    path = write_report(args.root, out, title=args.title)
     print(f"report written to {path}")
     return 0
 
@@ -227,6 +235,9 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("root", type=Path, help="benchmark folder")
     report.add_argument("--out", type=Path, help="output folder (default: ROOT/report)")
     report.add_argument("--title", default="Benchmark")
+    report.add_argument(
+        "--csv-only", action="store_true", help="write only OUT/results.csv (e.g. for an archive whose reward models are gone)"
+    )
     report.set_defaults(func=_report)
     return parser
 
