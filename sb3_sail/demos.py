@@ -62,7 +62,8 @@ class Demonstrations:
     obs: np.ndarray
     acts: np.ndarray
     lengths: np.ndarray
-    terminal: np.ndarray | None = None
+    # None: no trajectory ended in a terminal state; __post_init__ makes it an array
+    terminal: np.ndarray = None  # type: ignore[assignment]
     returns: np.ndarray | None = None
     metadata: dict[str, Any] = field(default_factory=dict)
 
@@ -139,12 +140,12 @@ class Demonstrations:
             raise TypeError("Expected imitation's Transitions or a non-empty sequence of Trajectory objects.")
         obs = np.concatenate([np.asarray(t.obs)[: len(t.acts)] for t in trajectories])
         acts = np.concatenate([np.asarray(t.acts) for t in trajectories])
-        lengths = [len(t.acts) for t in trajectories]
+        traj_lengths = [len(t.acts) for t in trajectories]
         terminal = [bool(getattr(t, "terminal", False)) for t in trajectories]
         rews = [getattr(t, "rews", None) for t in trajectories]
-        returns = None if any(r is None for r in rews) else [float(np.sum(r)) for r in rews]
+        returns = None if any(r is None for r in rews) else [float(np.sum(r)) for r in rews if r is not None]
         return cls.from_arrays(
-            obs, acts, lengths, terminal=terminal, returns=returns, metadata={"source": "imitation.Trajectory"}
+            obs, acts, traj_lengths, terminal=terminal, returns=returns, metadata={"source": "imitation.Trajectory"}
         )
 
     # ------------------------------------------------------------------ access
@@ -296,7 +297,7 @@ class Demonstrations:
             arrays["returns"] = self.returns
         path = os.fspath(path)
         tmp = path + ".tmp.npz"
-        np.savez_compressed(tmp, **arrays)
+        np.savez_compressed(tmp, **arrays)  # type: ignore[arg-type]  # numpy's stub reads **kwds as allow_pickle
         os.replace(tmp, path)
 
     @classmethod

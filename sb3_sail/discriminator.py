@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import torch as th
@@ -40,7 +41,7 @@ class Discriminator(nn.Module):
         ent_coef: float = 1e-3,
     ) -> None:
         super().__init__()
-        self.config = dict(
+        self.config: dict[str, Any] = dict(
             obs_dim=obs_dim, act_dim=act_dim, net_arch=list(net_arch), learning_rate=learning_rate, ent_coef=ent_coef
         )
         self.obs_dim = obs_dim

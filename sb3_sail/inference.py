@@ -85,6 +85,8 @@ class NumpyReward:
 
     def logits(self, x: np.ndarray) -> np.ndarray:
         """:param x: preprocessed pairs ``(N, obs_dim + act_dim)``; :return: logits ``(N,)``"""
+        if self.disc is None:
+            raise ValueError("This reward has no discriminator.")
         obs_dim, mean, std, clip, layers = self.disc
         with np.errstate(over="ignore"):  # values near float32's limit: inf, then clipped
             obs = np.clip((x[:, :obs_dim] - mean) / std, -clip, clip)
@@ -92,6 +94,8 @@ class NumpyReward:
 
     def r_red(self, x: np.ndarray) -> np.ndarray:
         """:param x: preprocessed pairs ``(N, obs_dim + act_dim)``; :return: ``r_red`` ``(N,)``"""
+        if self.red is None:
+            raise ValueError("This reward has no support estimator.")
         mean, std, sigma, (weight, bias, split, act_target, act_predictor), target, predictor = self.red
         with np.errstate(over="ignore"):
             hidden = np.clip((x - mean) / std, -100.0, 100.0) @ weight + bias

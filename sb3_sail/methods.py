@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import torch as th
@@ -102,7 +103,7 @@ class RewardMethod:
         """:meth:`torch` in numpy, with the same stable forms."""
         return self._combine(logits, r_red, ADVERSARIAL_TERMS[self.adversarial].numpy if self.adversarial else None)
 
-    def _combine(self, logits, r_red, term):  # type: ignore[no-untyped-def]  # the same code for tensors and arrays
+    def _combine(self, logits: Any, r_red: Any, term: Callable[[Any], Any] | None) -> Any:  # tensors or arrays alike
         if term is not None and logits is None:
             raise ValueError(f"{self.name} needs the discriminator's logits.")
         if self.uses_support and r_red is None:

@@ -32,6 +32,10 @@ class RunningNorm(nn.Module):
     :param epsilon: added to the variance
     """
 
+    mean: th.Tensor
+    var: th.Tensor
+    count: th.Tensor
+
     def __init__(self, dim: int, clip: float = 10.0, epsilon: float = 1e-8) -> None:
         super().__init__()
         self.clip, self.epsilon = clip, epsilon
@@ -48,8 +52,8 @@ class RunningNorm(nn.Module):
         m2 = self.var * self.count + batch_var * batch_count + delta.pow(2) * self.count * batch_count / total
         self.mean += delta * batch_count / total
         self.var.copy_(m2 / total)
-        self.count.copy_(total)
+        self.count.copy_(th.as_tensor(total, dtype=th.float64))
 
     def forward(self, x: th.Tensor) -> th.Tensor:
-        mean, std = self.mean.to(x.dtype), (self.var + self.epsilon).sqrt().to(x.dtype)
+        mean, std = self.mean.to(x.dtype), th.sqrt(self.var + self.epsilon).to(x.dtype)
         return ((x - mean) / std).clamp(-self.clip, self.clip)

@@ -29,19 +29,21 @@ def check_spaces(observation_space: spaces.Space, action_space: spaces.Space) ->
         raise TypeError(f"sb3-sail needs a Box or Discrete action space, got {action_space}.")
 
 
-def obs_dim(observation_space: spaces.Box) -> int:
+def obs_dim(observation_space: spaces.Space) -> int:
     """:return: the length of a flattened observation"""
-    return int(np.prod(observation_space.shape))
+    return int(np.prod(observation_space.shape or ()))
 
 
 def action_dim(action_space: spaces.Space) -> int:
     """:return: the length of a preprocessed action (``n`` for ``Discrete(n)``)"""
     if isinstance(action_space, spaces.Discrete):
         return int(action_space.n)
+    if not isinstance(action_space, spaces.Box):
+        raise TypeError(f"sb3-sail needs a Box or Discrete action space, got {action_space}.")
     return int(np.prod(action_space.shape))
 
 
-def preprocess_obs(observation_space: spaces.Box, obs: np.ndarray) -> np.ndarray:
+def preprocess_obs(observation_space: spaces.Space, obs: np.ndarray) -> np.ndarray:
     """
     :param observation_space: the environment's observation space
     :param obs: observations, shape ``(N, *observation_space.shape)``
@@ -68,12 +70,14 @@ def preprocess_actions(action_space: spaces.Space, acts: np.ndarray) -> np.ndarr
         one_hot = np.zeros((len(index), int(action_space.n)), dtype=np.float32)
         one_hot[np.arange(len(index)), index] = 1.0
         return one_hot
+    if not isinstance(action_space, spaces.Box):
+        raise TypeError(f"sb3-sail needs a Box or Discrete action space, got {action_space}.")
     clipped = np.clip(acts.astype(np.float32).reshape(len(acts), *action_space.shape), action_space.low, action_space.high)
     return clipped.reshape(len(acts), -1)
 
 
 def pair_features(
-    observation_space: spaces.Box, action_space: spaces.Space, obs: np.ndarray, acts: np.ndarray
+    observation_space: spaces.Space, action_space: spaces.Space, obs: np.ndarray, acts: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """:return: ``(preprocess_obs(obs), preprocess_actions(acts))``"""
     if len(obs) != len(acts):

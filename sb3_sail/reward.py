@@ -46,6 +46,7 @@ def combine(method: str, logits: th.Tensor | None, r_red: th.Tensor | None) -> t
 def _space_to_dict(space: spaces.Space) -> dict[str, Any]:
     if isinstance(space, spaces.Discrete):
         return {"type": "Discrete", "n": int(space.n), "start": int(space.start)}
+    assert isinstance(space, spaces.Box)  # check_spaces allows Box and Discrete only
     return {"type": "Box", "low": th.as_tensor(space.low), "high": th.as_tensor(space.high)}
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import torch as th
@@ -60,6 +61,10 @@ class SupportEstimator(nn.Module):
     :param learning_rate: Adam learning rate (authors: 1e-3)
     """
 
+    input_mean: th.Tensor
+    input_std: th.Tensor
+    sigma: th.Tensor
+
     def __init__(
         self,
         input_dim: int,
@@ -89,7 +94,7 @@ class SupportEstimator(nn.Module):
                 f"Need 0 < calibration_quantile <= 1 and 0 < calibration_reward < 1, got "
                 f"{calibration_quantile} and {calibration_reward}."
             )
-        self.config = dict(
+        self.config: dict[str, Any] = dict(
             input_dim=input_dim,
             target_arch=list(target_arch),
             predictor_arch=list(predictor_arch),
@@ -146,7 +151,7 @@ class SupportEstimator(nn.Module):
         self,
         expert_inputs: th.Tensor,
         seed: int | None = None,
-        lengths: Sequence[int] | None = None,
+        lengths: Sequence[int] | np.ndarray | None = None,
         calibrate_on: np.ndarray | None = None,
     ) -> SupportEstimator:
         """
@@ -173,7 +178,7 @@ class SupportEstimator(nn.Module):
         return self
 
     def _calibrate(
-        self, x: th.Tensor, rng: np.random.Generator, lengths: Sequence[int] | None, eligible: np.ndarray | None
+        self, x: th.Tensor, rng: np.random.Generator, lengths: Sequence[int] | np.ndarray | None, eligible: np.ndarray | None
     ) -> float:
         if len(x) < 5:
             raise ValueError(f"sigma='auto' needs at least 5 expert pairs to hold some out, got {len(x)}; pass a sigma.")
@@ -183,13 +188,16 @@ class SupportEstimator(nn.Module):
         scale = float(np.quantile(errors, self.config["calibration_quantile"]))
         return -math.log(self.config["calibration_reward"]) / max(scale, 1e-12)
 
-    def _calibration_masks(self, n: int, rng: np.random.Generator, lengths: Sequence[int] | None) -> list[np.ndarray]:
+    def _calibration_masks(
+        self, n: int, rng: np.random.Generator, lengths: Sequence[int] | np.ndarray | None
+    ) -> list[np.ndarray]:
         """:return: the held-out masks: one random 20% split, or ``calibration_folds`` folds that each hold out once"""
         folds = self.config["calibration_folds"]
         # Pairs of one trajectory are correlated: with 3 or more trajectories, hold out whole ones.
-        by_trajectory = lengths is not None and len(lengths) >= 3
-        units = len(lengths) if by_trajectory else n
-        group = np.repeat(np.arange(len(lengths)), lengths) if by_trajectory else np.arange(n)
+        if lengths is not None and len(lengths) >= 3:
+            units, group = len(lengths), np.repeat(np.arange(len(lengths)), lengths)
+        else:
+            units, group = n, np.arange(n)
         order = rng.permutation(units)
         if folds == 1:
             chunks = [order[: max(1, round(0.2 * units))]]

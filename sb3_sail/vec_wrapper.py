@@ -87,7 +87,7 @@ class VecSAILWrapper(VecEnvWrapper):
         self.pairs = PairBuffer(first_absorbing_only=not self.reward_model.records_each_absorbing_pair)
         # a reward that was never trained and has no callback to train it: warn (see PairBuffer)
         self.pairs.needs_callback = self.reward_model.uses_discriminator and self.reward_model.n_disc_updates == 0
-        self._last_obs: np.ndarray | None = None
+        self._last_obs: Any = None  # the last observations (VecEnvObs), the pairs' states
         self._actions: np.ndarray | None = None
 
     def reset(self) -> VecEnvObs:
