@@ -236,10 +236,10 @@ def test_train_finds_the_shipped_demonstrations_from_any_directory(tmp_path):
     import os
 
     env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    command = ["train", "--task", "LunarLander", "--method", "gail", "--no-progress", "--out", "run", *TINY]
     out = subprocess.run(
-        [sys.executable, "-m", "sb3_sail", "train", "--task", "LunarLander", "--method", "gail", "--no-progress", "--out", "run", *TINY],
-        cwd=tmp_path, capture_output=True, text=True, env=env, timeout=300,
-    )  # fmt: skip
+        [sys.executable, "-m", "sb3_sail", *command], cwd=tmp_path, capture_output=True, text=True, env=env, timeout=300
+    )
     assert out.returncode == 0, out.stderr
     assert json.loads((tmp_path / "run" / "spec.json").read_text())["demos"] == "shipped:LunarLander"
     assert "LunarLander" in out.stdout and "best policy" in out.stdout

@@ -40,7 +40,8 @@ def test_import_sb3_sail_loads_none_of_the_experiment_layers_dependencies():
         "import stable_baselines3, stable_baselines3.common.callbacks, stable_baselines3.common.vec_env\n"
         "before = set(sys.modules)\n"
         "import sb3_sail\n"
-        f"print(sorted(m for m in set(sys.modules) - before if m.split('.')[0] in {HEAVY!r} or m.startswith('sb3_sail.experiments')))"
+        f"new = set(sys.modules) - before\n"
+        f"print(sorted(m for m in new if m.split('.')[0] in {HEAVY!r} or m.startswith('sb3_sail.experiments')))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
     assert out == "[]"
