@@ -8,7 +8,8 @@ trajectories it never saw (5th and 6th of the file), and of a uniform random pol
     python benchmarks/support_calibration.py --write benchmarks/results/support_calibration.md
 
 ``before 0.2``: one 20% split (one held-out trajectory), the median; ``0.2``: 4 folds, the 0.75
-quantile (the defaults). Needs the mujoco and box2d extras.
+quantile (the defaults); and 4 folds at the 0.9 quantile, the alternative screened. Needs the
+mujoco and box2d extras.
 """
 
 from __future__ import annotations
@@ -24,7 +25,11 @@ import torch as th
 from sb3_sail import SAILReward, load_demos, resolve_env_id
 from sb3_sail.rollouts import collect_demos
 
-CALIBRATIONS = {"before 0.2": {"calibration_folds": 1, "calibration_quantile": 0.5}, "0.2 (default)": {}}
+CALIBRATIONS = {
+    "before 0.2": {"calibration_folds": 1, "calibration_quantile": 0.5},
+    "0.2 (default)": {},
+    "4 folds, 0.9 quantile": {"calibration_folds": 4, "calibration_quantile": 0.9},
+}
 
 
 def rows(task: str, seeds: int) -> list[str]:

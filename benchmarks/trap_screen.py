@@ -12,8 +12,12 @@ that reached the expert still had a std of 0.3-0.9 then. A run that is low witho
 collapsed std is counted as **low** (e.g. a reward that is zero everywhere).
 
 Reads each finished run's ``result.json`` (the evaluation curve, the training episodes) and
-its TensorBoard log (``train/std``, ``sail/r_red_mean``), so run it where the grid ran.
-``--write FILE`` writes the table as Markdown too.
+its TensorBoard log (``train/std``, ``sail/r_red_mean``). ``--archive DEST`` copies the finished
+runs' ``spec.json``, ``log.txt`` and ``result.json`` to ``DEST/<configuration>/...``, the logged
+scalars the detector reads added to ``result.json`` as ``logged``, so the table can be made
+again from the archive alone; ``--write FILE`` writes the table as Markdown too.
+
+    python benchmarks/trap_screen.py runs/screen/* --archive benchmarks/runs/trap_screen
 """
 
 from __future__ import annotations
@@ -21,6 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -30,7 +35,7 @@ from episode_lengths import last_quarter, logged_scalars
 def run_row(run: Path, std_below: float, low_below: float) -> dict[str, float | str]:
     """:return: the detector's figures for one finished run folder"""
     result = json.loads((run / "result.json").read_text())
-    scalars = logged_scalars(run, ["train/std", "sail/r_red_mean", "sail/disc_acc_agent"])
+    scalars = logged(run, result)
     curve = {int(step): mean for step, mean, _ in result["curve"]}
     episodes = {int(step): length for step, length, _ in result["train_episodes"]}
     std = last_quarter(scalars["train/std"])
@@ -48,6 +53,35 @@ def run_row(run: Path, std_below: float, low_below: float) -> dict[str, float | 
         "final": result["final"]["mean"],
         "status": status,
     }
+
+
+TAGS = ("train/std", "sail/r_red_mean", "sail/disc_acc_agent")
+
+
+def logged(run: Path, result: dict) -> dict[str, dict[int, float]]:
+    """:return: the scalars the detector reads: from an archived ``result.json``, else from the run's TensorBoard log"""
+    if "logged" in result:
+        return {tag: {int(step): value for step, value in result["logged"].get(tag, {}).items()} for tag in TAGS}
+    return logged_scalars(run, list(TAGS))
+
+
+def archive(root: Path, dest: Path) -> int:
+    """Copy the finished runs under ``root`` to ``dest/root.name`` (see the module docstring); :return: runs copied"""
+    count = 0
+    for result_file in sorted(root.glob("**/result.json")):
+        run = result_file.parent
+        target = dest / root.name / run.relative_to(root)
+        target.mkdir(parents=True, exist_ok=True)
+        result = json.loads(result_file.read_text())
+        result["logged"] = {tag: {str(k): v for k, v in sorted(series.items())} for tag, series in logged(run, result).items()}
+        for name in ("spec.json", "log.txt"):
+            if (run / name).exists():
+                shutil.copyfile(run / name, target / name)
+        tmp = target / "result.json.tmp"
+        tmp.write_text(json.dumps(result, indent=1))
+        os.replace(tmp, target / "result.json")
+        count += 1
+    return count
 
 
 def screen(root: Path, std_below: float, low_below: float) -> list[dict[str, float | str]]:
@@ -92,7 +126,11 @@ def main() -> None:
     parser.add_argument("--std", type=float, default=0.2, help="trapped: action std below this (default: %(default)s)")
     parser.add_argument("--low", type=float, default=500.0, help="and evaluation return below this (default: %(default)s)")
     parser.add_argument("--write", type=Path, help="also write the table to this Markdown file")
+    parser.add_argument("--archive", type=Path, help="copy the finished runs, with the scalars the detector reads, here")
     args = parser.parse_args()
+    if args.archive:
+        for root in args.roots:
+            print(f"{root}: {archive(root, args.archive)} runs archived in {args.archive / root.name}")
     text = table(args.roots, args.std, args.low)
     print(text)
     if args.write:
