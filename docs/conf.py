@@ -4,7 +4,7 @@ import sb3_sail
 
 project = "sb3-sail"
 author = "The sb3-sail developers"
-copyright = "2026, The sb3-sail developers"  # noqa: A001 - Sphinx's name
+copyright = "2026, The sb3-sail developers"
 release = version = sb3_sail.__version__
 
 extensions = ["myst_parser", "sphinx.ext.autodoc", "sphinx.ext.napoleon", "sphinx.ext.viewcode"]

@@ -119,6 +119,34 @@ class Demonstrations:
         return cls(obs=obs, acts=np.asarray(acts), lengths=np.asarray(lengths, dtype=np.int64), **kwargs)
 
     @classmethod
+    def from_minari(cls, data: Any) -> Demonstrations:
+        """
+        Convert a `Minari <https://minari.farama.org>`_ dataset (``minari.load_dataset(...)``) or an
+        iterable of its ``EpisodeData``.
+
+        An episode holds ``T + 1`` observations and ``T`` actions; the final observation is
+        dropped. ``terminal`` is the episode's last ``terminations`` flag, so a truncated episode
+        (the time limit) is not terminal and gets no absorbing state.
+        """
+        episodes = list(data.iterate_episodes() if hasattr(data, "iterate_episodes") else data)
+        if not episodes or not all(hasattr(e, "observations") and hasattr(e, "terminations") for e in episodes):
+            raise TypeError("Expected a Minari dataset or a non-empty iterable of its EpisodeData.")
+        if any(isinstance(e.observations, (dict, tuple)) for e in episodes):
+            raise TypeError(
+                "Minari episodes with Dict or Tuple observations are not supported: sb3-sail needs Box observations."
+            )
+        acts = [np.asarray(e.actions) for e in episodes]
+        obs = np.concatenate([np.asarray(e.observations)[: len(a)] for e, a in zip(episodes, acts, strict=True)])
+        terminal = [bool(np.asarray(e.terminations)[-1]) if len(a) else False for e, a in zip(episodes, acts, strict=True)]
+        returns = [float(np.sum(e.rewards)) for e in episodes]
+        metadata = {"source": "minari"}
+        if hasattr(data, "spec"):
+            metadata["minari_dataset_id"] = str(getattr(data.spec, "dataset_id", ""))
+        return cls.from_arrays(
+            obs, np.concatenate(acts), [len(a) for a in acts], terminal=terminal, returns=returns, metadata=metadata
+        )
+
+    @classmethod
     def from_imitation(cls, data: Any) -> Demonstrations:
         """
         Convert ``imitation`` data: a sequence of ``Trajectory`` or a ``Transitions``.
@@ -337,6 +365,13 @@ class Demonstrations:
         )
 
 
+def _is_minari(source: Any) -> bool:
+    if hasattr(source, "iterate_episodes"):
+        return True
+    first = source[0] if isinstance(source, (list, tuple)) and source else None
+    return first is not None and hasattr(first, "observations") and hasattr(first, "terminations")
+
+
 def load_demos(
     source: PathLike | Demonstrations | Any,
     observation_space: spaces.Space | None = None,
@@ -347,7 +382,9 @@ def load_demos(
 
     :param source: a path to an ``.npz`` file, ``"shipped:<name>"`` for the demonstrations the
         package ships (:mod:`sb3_sail.data`, e.g. ``"shipped:Hopper-v4"``), a
-        :class:`Demonstrations`, or ``imitation``'s ``Transitions`` or sequence of ``Trajectory``
+        :class:`Demonstrations`, a Minari dataset or list of its episodes
+        (:meth:`Demonstrations.from_minari`), or ``imitation``'s ``Transitions`` or sequence of
+        ``Trajectory``
     :param observation_space: if given with ``action_space``, validate the pairs against them
     :param action_space: see ``observation_space``
     :return: the demonstrations
@@ -358,6 +395,8 @@ def load_demos(
         demos = Demonstrations.load(shipped_demos(source))
     elif isinstance(source, (str, os.PathLike)):
         demos = Demonstrations.load(source)
+    elif _is_minari(source):
+        demos = Demonstrations.from_minari(source)
     else:
         demos = Demonstrations.from_imitation(source)
     if observation_space is not None and action_space is not None:

@@ -158,3 +158,37 @@ def test_values_beyond_float32_are_refused(pendulum_env):
     demos = Demonstrations.from_arrays(obs, np.zeros((4, 1)), [4])
     with pytest.raises(ValueError, match="beyond float32's range at pair 2"):
         demos.validate(pendulum_env.observation_space, pendulum_env.action_space)
+
+
+def test_minari_dataset_round_trip(tmp_path, monkeypatch):
+    minari = pytest.importorskip("minari")
+    pytest.importorskip("h5py")
+    from minari.data_collector.episode_buffer import EpisodeBuffer
+
+    monkeypatch.setenv("MINARI_DATASETS_PATH", str(tmp_path))
+    env = gym.make("CartPole-v1", max_episode_steps=30)
+    buffers, expected = [], []
+    for episode in range(3):
+        obs, _ = env.reset(seed=episode)
+        steps = {"observations": [obs], "actions": [], "rewards": [], "terminations": [], "truncations": []}
+        done = False
+        while not done:
+            action = 0 if episode == 0 else int(obs[2] > 0)  # the first episode falls, the others reach the limit
+            obs, reward, terminated, truncated, _ = env.step(action)
+            for key, value in zip(
+                ("observations", "actions", "rewards", "terminations", "truncations"),
+                (obs, action, reward, terminated, truncated),
+                strict=True,
+            ):
+                steps[key].append(value)
+            done = terminated or truncated
+        buffers.append(EpisodeBuffer(id=episode, **steps))
+        expected.append((len(steps["actions"]), steps["terminations"][-1]))
+    dataset = minari.create_dataset_from_buffers("cartpole/sb3-sail-test-v0", buffers, env=env, algorithm_name="scripted")
+
+    for source in (dataset, list(minari.load_dataset("cartpole/sb3-sail-test-v0").iterate_episodes())):
+        demos = load_demos(source, env.observation_space, env.action_space)
+        assert [(int(n), bool(t)) for n, t in zip(demos.lengths, demos.terminal, strict=True)] == expected
+        np.testing.assert_array_equal(demos.obs[: expected[0][0]], np.asarray(buffers[0].observations[:-1]))
+        assert demos.returns.tolist() == [float(n) for n, _ in expected]  # CartPole pays 1 per step
+    assert any(not t for _, t in expected) and any(t for _, t in expected)  # truncated and terminated both seen

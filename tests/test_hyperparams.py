@@ -1,3 +1,4 @@
+import numpy as np
 import pytest
 
 from sb3_sail.experiments.hyperparams import PAPER_TRPO, TASKS, task_defaults
@@ -33,3 +34,27 @@ def test_lunar_lander_any_version_and_unknown_tasks():
     assert task_defaults("LunarLander-v3") is TASKS["LunarLander"] is task_defaults("LunarLander-v2")
     assert TASKS["LunarLander"].n_trajectories == 10
     assert task_defaults("Swimmer-v4").demos == ""
+
+
+def test_v5_tasks_take_the_v4_settings_and_demonstrations():
+    from sb3_sail.experiments.hyperparams import TASKS, task_defaults
+
+    assert task_defaults("Hopper-v5") == TASKS["Hopper-v4"]
+    assert task_defaults("Ant-v5").demos == "shipped:Ant-v4"
+
+
+def test_demonstrations_of_other_spaces_are_refused_before_training(tmp_path):
+    import gymnasium as gym
+    import pytest
+
+    from sb3_sail import Demonstrations
+    from sb3_sail.experiments.runner import train
+    from sb3_sail.experiments.spec import RunSpec
+
+    obs_dim = gym.make("CartPole-v1").observation_space.shape[0]
+    wrong = Demonstrations.from_arrays(np.zeros((20, obs_dim + 1), np.float32), np.zeros(20, np.int64), [10, 10])
+    wrong.save(tmp_path / "wrong.npz")
+    spec = RunSpec.for_task("CartPole-v1", "gail", demos=str(tmp_path / "wrong.npz"), n_trajectories=2, subsample=1)
+    with pytest.raises(ValueError, match=r"wrong\.npz does not fit CartPole-v1: .*shape \(5,\) per pair"):
+        train(spec, tmp_path / "run")
+    assert not (tmp_path / "run" / "checkpoint").exists()

@@ -74,3 +74,17 @@ def test_humanoid_demos_follow_the_protocol_and_say_that_the_expert_falls():
     assert np.array_equal(demos.terminal, lengths < 1000)
     if demos.terminal.any():
         assert "falls" in demos.metadata["note"]
+
+
+@pytest.mark.parametrize("path", [p for p in DEMOS if p.stem.endswith("-v4")], ids=lambda p: p.stem)
+def test_v5_tasks_take_the_v4_demonstrations_or_refuse_them_clearly(path):
+    pytest.importorskip("mujoco")
+    v5 = path.stem.removesuffix("-v4") + "-v5"
+    if v5 not in gym.registry:
+        pytest.skip(f"{v5} needs gymnasium 1.x")
+    env = make_env(v5)
+    demos = load_demos(path)
+    try:
+        demos.validate(env.observation_space, env.action_space)
+    except ValueError as error:  # Ant and Humanoid observe more in -v5: a clear refusal, not a crash
+        assert "shape" in str(error) and str(env.observation_space.shape) in str(error)

@@ -86,10 +86,16 @@ TASKS: dict[str, TaskDefaults] = {
 def task_defaults(task: str) -> TaskDefaults:
     """
     :param task: a key of :data:`TASKS` (``"LunarLander"`` for any of its versions)
-    :return: the paper's settings, or the generic MuJoCo ones (3M steps, 4 trajectories) for another task
+    :return: the paper's settings (a ``-v5`` task gets its ``-v4`` task's), or the generic MuJoCo ones
+        (3M steps, 4 trajectories) for another task
     """
     if task.startswith("LunarLander"):
         return TASKS["LunarLander"]
     if task in TASKS:
         return TASKS[task]
+    # gymnasium 1.x's -v5 MuJoCo tasks: the paper's settings and the -v4 demonstrations, which
+    # the runner validates against the -v5 spaces (they differ for Ant and Humanoid)
+    base = task.removesuffix("-v5") + "-v4"
+    if task.endswith("-v5") and base in TASKS:
+        return TASKS[base]
     return TaskDefaults(3_000_000, 4)

@@ -133,6 +133,22 @@ def demos_source(demos: str) -> str:
     return demos
 
 
+def _check_demos_fit(spec: RunSpec, used: Demonstrations) -> None:
+    """Refuse, before any training, demonstrations whose shapes are not the task's (naming both)."""
+    with env_maker(spec)() as env:
+        try:
+            used.validate(env.observation_space, env.action_space)
+        except ValueError as error:
+            hint = ""
+            if spec.task.endswith("-v5") and spec.demos.startswith(SHIPPED_PREFIX):
+                hint = (
+                    f" The shipped demonstrations were recorded on {spec.demos.removeprefix(SHIPPED_PREFIX)}, whose spaces "
+                    f"differ from {spec.task}'s: record demonstrations for {spec.task} (examples/collect_demos.py) "
+                    "and pass them with --demos."
+                )
+            raise ValueError(f"{spec.demos} does not fit {resolve_env_id(spec.task)}: {error}{hint}") from error
+
+
 def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
     """:return: all demonstrations of the file, and those the run learns from (first ``n_trajectories``, subsampled)"""
     demos = load_demos(demos_source(spec.demos))
@@ -262,6 +278,7 @@ def _train(
     if finished is not None:
         return finished
     demos, used = training_demos(spec)
+    _check_demos_fit(spec, used)
     # Known before training, so a file without returns cannot fail the run at its end.
     expert = expert_return(demos)
     if expert["mean"] is None:
