@@ -4,6 +4,12 @@ import sys
 
 from sb3_sail.experiments.cli import main
 
+
+def train_args(demos, out, method="gail", *extra):
+    """:return: ``sb3-sail train`` on CartPole with ``demos`` into ``out``, then ``extra`` options"""
+    return ["train", "--task", "CartPole-v1", "--method", method, "--demos", str(demos), "--out", str(out), *extra]
+
+
 TINY = [
     "--steps",
     "1024",
@@ -21,24 +27,7 @@ def test_train_evaluate_report(cartpole_demos, tmp_path, capsys):
     demos = tmp_path / "demos.npz"
     cartpole_demos.save(demos)
     run = tmp_path / "bench" / "CartPole-v1" / "gail-b" / "seed_0"
-    assert (
-        main(
-            [
-                "train",
-                "--task",
-                "CartPole-v1",
-                "--method",
-                "gail-b",
-                "--demos",
-                str(demos),
-                "--out",
-                str(run),
-                "--no-progress",
-                *TINY,
-            ]
-        )
-        == 0
-    )
+    assert main(train_args(str(demos), str(run), "gail-b", "--no-progress", *TINY)) == 0
     assert "CartPole-v1/gail-b/seed_0: best policy" in capsys.readouterr().out
     assert json.loads((run / "spec.json").read_text())["n_envs"] == 2
 
@@ -94,22 +83,7 @@ def test_yaml_config_and_benchmark(cartpole_demos, tmp_path, capsys):
 
 
 def test_bad_input_is_an_error_message_not_a_traceback(tmp_path, capsys):
-    assert (
-        main(
-            [
-                "train",
-                "--task",
-                "CartPole-v1",
-                "--method",
-                "gail",
-                "--demos",
-                str(tmp_path / "none.npz"),
-                "--out",
-                str(tmp_path / "r"),
-            ]
-        )
-        == 2
-    )
+    assert main(train_args(str(tmp_path / "none.npz"), str(tmp_path / "r"), "gail")) == 2
     assert "sb3-sail train: error:" in capsys.readouterr().err
     assert main(["train", "--task", "CartPole-v1", "--demos", "x.npz", "--set", "gama=0.9"]) == 2
     assert "Unknown setting(s) gama" in capsys.readouterr().err
@@ -150,20 +124,7 @@ def test_user_errors_are_one_line_naming_the_file(cartpole_demos, tmp_path, caps
     np.save(tmp_path / "one.npy", np.zeros(3))
     (tmp_path / "a_dir").mkdir()
     for name in [*cases, "one.npy", "a_dir"]:
-        code = main(
-            [
-                "train",
-                "--task",
-                "CartPole-v1",
-                "--method",
-                "gail",
-                "--demos",
-                str(tmp_path / name),
-                "--out",
-                str(tmp_path / "r" / name),
-                *TINY,
-            ]
-        )
+        code = main(train_args(str(tmp_path / name), str(tmp_path / "r" / name), "gail", *TINY))
         err = capsys.readouterr().err
         assert code == 2, name
         assert err.count("\n") == 1 and name in err and "Traceback" not in err, err
@@ -193,42 +154,8 @@ def test_a_failed_attempt_does_not_block_its_folder(cartpole_demos, tmp_path, ca
     good = tmp_path / "good.npz"
     cartpole_demos.save(good)
     run = tmp_path / "run"
-    assert (
-        main(
-            [
-                "train",
-                "--task",
-                "CartPole-v1",
-                "--method",
-                "gail",
-                "--demos",
-                str(wrong),
-                "--out",
-                str(run),
-                "--no-progress",
-                *TINY,
-            ]
-        )
-        == 2
-    )
-    assert (
-        main(
-            [
-                "train",
-                "--task",
-                "CartPole-v1",
-                "--method",
-                "gail",
-                "--demos",
-                str(good),
-                "--out",
-                str(run),
-                "--no-progress",
-                *TINY,
-            ]
-        )
-        == 0
-    )
+    assert main(train_args(str(wrong), str(run), "gail", "--no-progress", *TINY)) == 2
+    assert main(train_args(str(good), str(run), "gail", "--no-progress", *TINY)) == 0
     assert "best policy" in capsys.readouterr().out
 
 
