@@ -1,0 +1,81 @@
+"""
+The README's first command on several seeds: ``python examples/lunar_lander.py --seed S`` with
+its defaults, one run after another (each uses the machine's cores), and the table the README
+shows, written atomically; a seed already in the output file is not run again, so a stopped
+job started again goes on where it was.
+
+    python benchmarks/lunar_lander_example.py --seeds 0 1 2 --write benchmarks/results/lunar_lander_example.md
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+EXAMPLE = Path(__file__).parent.parent / "examples" / "lunar_lander.py"
+
+
+def run(seed: int, extra: list[str]) -> dict[str, float]:
+    """:return: the example's figures for one seed: return mean and std, landed share, wall seconds"""
+    start = time.monotonic()
+    out = subprocess.run(
+        [sys.executable, str(EXAMPLE), "--seed", str(seed), "--no-progress", *extra],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    method = re.search(r"^\s*(sail-b|sail|gail-b|gail|red)\s+(-?[\d.]+) ± ([\d.]+)$", out, re.M)
+    landed = re.search(r"landed \(return >= 200\): (\d+)%", out)
+    if method is None or landed is None:
+        raise RuntimeError(f"unexpected output of {EXAMPLE.name}:\n{out}")
+    return {
+        "mean": float(method[2]),
+        "std": float(method[3]),
+        "landed": int(landed[1]) / 100,
+        "wall_s": time.monotonic() - start,
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument(
+        "--write", type=Path, required=True, help="the Markdown table (its JSON beside it keeps finished seeds)"
+    )
+    parser.add_argument("extra", nargs="*", help="more options of examples/lunar_lander.py, after --")
+    args = parser.parse_args()
+    state_file = args.write.with_suffix(".json")
+    done = json.loads(state_file.read_text()) if state_file.exists() else {}
+    for seed in args.seeds:
+        if str(seed) in done:
+            continue
+        done[str(seed)] = run(seed, args.extra)
+        print(f"seed {seed}: {done[str(seed)]}", flush=True)
+        tmp = state_file.with_suffix(".tmp")
+        tmp.write_text(json.dumps(done, indent=1))
+        os.replace(tmp, state_file)
+    command = "python benchmarks/lunar_lander_example.py --seeds " + " ".join(map(str, args.seeds))
+    lines = [
+        f"Made by `{command}`: `python examples/lunar_lander.py --seed S`, its defaults, 50 deterministic episodes.",
+        "",
+        "| seed | SAIL-b return | episodes landed (return >= 200) | wall time |",
+        "|---|---|---|---|",
+    ]
+    lines += [
+        f"| {s} | {r['mean']:.1f} ± {r['std']:.1f} | {r['landed']:.0%} | {r['wall_s']:.0f} s |"
+        for s, r in sorted(done.items())
+    ]
+    tmp = args.write.with_suffix(".tmp")
+    tmp.write_text("\n".join(lines) + "\n")
+    os.replace(tmp, args.write)
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
