@@ -37,6 +37,7 @@ def rows(task: str, seeds: int) -> list[str]:
     full = load_demos(f"shipped:{task}")
     used = full.take(4 if task != "LunarLander" else 8).subsample(every=20 if task != "LunarLander" else 1, seed=0)
     unseen = full.select([len(used.lengths), len(used.lengths) + 1])
+    env.action_space.seed(1)  # the random policy's actions, the same on every run of the script
     random = collect_demos(env, lambda obs: env.action_space.sample(), n_episodes=10, seed=1)
     out = []
     for name, kwargs in CALIBRATIONS.items():
