@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Copy a benchmark folder into the repository, without what git does not need:
+# Copy a benchmark folder into the repository, without what git does not keep:
 #   bash benchmarks/archive.sh runs/bench-lunar benchmarks/runs/lunar_lander
-# Finished runs keep spec, result, log, best/ (the policy and reward snapshot that `report` and
-# `evaluate` use) and checkpoint/ without its reward model (the final policy); unfinished runs
-# keep their whole checkpoint/, so `sb3-sail benchmark --out DST` resumes them in the next
-# session. TensorBoard logs (tb/) stay behind.
+# Finished runs keep spec.json, result.json and log.txt: everything `sb3-sail report` reads.
+# Their policies, reward models and checkpoints stay behind (docs/reproduce.md says how to
+# regenerate them), and so do TensorBoard logs (tb/). An unfinished run keeps its checkpoint/
+# and best/, so that `sb3-sail benchmark --out DST` resumes it in the next session; commit it
+# with `git add -f` (the folder is ignored) and drop it from the tree once the run is finished.
 set -euo pipefail
 src=$1 dst=$2
 mkdir -p "$dst"
@@ -14,12 +15,13 @@ for spec in $(cd "$src" && find . -name spec.json); do
   mkdir -p "$dst/$run"
   cp "$src/$run/spec.json" "$dst/$run/"
   [ -f "$src/$run/log.txt" ] && cp "$src/$run/log.txt" "$dst/$run/"
-  for part in best checkpoint; do
-    if [ -d "$src/$run/$part" ]; then rm -rf "${dst:?}/$run/$part" && cp -r "$src/$run/$part" "$dst/$run/"; fi
-  done
   if [ -f "$src/$run/result.json" ]; then
     cp "$src/$run/result.json" "$dst/$run/"
-    rm -f "$dst/$run/checkpoint/reward.pt"
+    rm -rf "${dst:?}/$run/checkpoint" "${dst:?}/$run/best"
+  else
+    for part in checkpoint best; do
+      if [ -d "$src/$run/$part" ]; then rm -rf "${dst:?}/$run/$part" && cp -r "$src/$run/$part" "$dst/$run/"; fi
+    done
   fi
 done
 echo "$(find "$dst" -name result.json | wc -l) finished runs in $dst ($(du -sh "$dst" | cut -f1))"
