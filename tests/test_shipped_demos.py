@@ -84,7 +84,10 @@ def test_v5_tasks_take_the_v4_demonstrations_or_refuse_them_clearly(path):
         pytest.skip(f"{v5} needs gymnasium 1.x")
     env = make_env(v5)
     demos = load_demos(path)
-    try:
+    # measured on gymnasium 1.4: these keep the -v4 observation; Reacher, Ant and Humanoid do not
+    if path.stem.removesuffix("-v4") in ("Hopper", "HalfCheetah", "Walker2d"):
         demos.validate(env.observation_space, env.action_space)
-    except ValueError as error:  # Ant and Humanoid observe more in -v5: a clear refusal, not a crash
-        assert "shape" in str(error) and str(env.observation_space.shape) in str(error)
+    else:
+        with pytest.raises(ValueError, match="shape") as error:  # a clear refusal, not a crash
+            demos.validate(env.observation_space, env.action_space)
+        assert str(env.observation_space.shape) in str(error.value)
