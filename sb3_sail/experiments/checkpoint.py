@@ -21,18 +21,20 @@ from typing import Any
 
 import numpy as np
 from stable_baselines3.common.base_class import BaseAlgorithm
-from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.vec_env import VecNormalize, unwrap_vec_wrapper
 
 __all__ = [
     "RunCheckpointCallback",
     "atomic_json",
+    "learn_remaining",
     "load_policy",
     "normalizer_stats",
     "read_json",
     "read_state",
     "recover",
     "restore_normalizer",
+    "resume_or_create",
     "save_checkpoint",
 ]
 
@@ -211,6 +213,52 @@ class RunCheckpointCallback(BaseCallback):
         self.n_saved += 1
         if self.verbose:
             print(f"checkpoint at {self.num_timesteps} steps in {self.folder}")
+
+
+def resume_or_create(
+    checkpoint: Path,
+    algo_cls: type[BaseAlgorithm],
+    env: Any,
+    create: Callable[[], BaseAlgorithm],
+    tensorboard_log: str | None = None,
+) -> tuple[BaseAlgorithm, dict[str, Any] | None]:
+    """
+    The one way a training run starts, for experts and imitation runs alike.
+
+    :param checkpoint: a checkpoint folder of :func:`save_checkpoint` (maybe absent)
+    :param algo_cls: the algorithm class that saved it
+    :param env: the environment to train on; its ``VecNormalize``, if any, gets the saved statistics
+    :param create: makes a new algorithm when there is no complete checkpoint
+    :param tensorboard_log: the resumed algorithm's TensorBoard folder
+    :return: the algorithm (its step count restored) and the checkpoint's ``state.json``, ``None`` if new
+    """
+    state = read_state(checkpoint)
+    if state is None:
+        return create(), None
+    normalizer = unwrap_vec_wrapper(env, VecNormalize)
+    if normalizer is not None:
+        restore_normalizer(normalizer, checkpoint)
+    model = algo_cls.load(Path(checkpoint) / MODEL, env=env, device="cpu", tensorboard_log=tensorboard_log)
+    model.num_timesteps = state["num_timesteps"]
+    return model, state
+
+
+def learn_remaining(
+    model: BaseAlgorithm, total_steps: int, callbacks: list[BaseCallback], progress_bar: bool, **kwargs: Any
+) -> bool:
+    """
+    Train ``model`` (new or resumed) up to ``total_steps`` environment steps in all.
+
+    :param callbacks: every callback of the run, a :class:`RunCheckpointCallback` among them
+    :param kwargs: more keyword arguments of ``learn`` (``tb_log_name``)
+    :return: whether the run reached ``total_steps`` (a callback may stop it earlier)
+    """
+    remaining = total_steps - model.num_timesteps
+    if remaining > 0:
+        model.learn(
+            remaining, callback=CallbackList(callbacks), reset_num_timesteps=False, progress_bar=progress_bar, **kwargs
+        )
+    return model.num_timesteps >= total_steps
 
 
 def load_policy(folder: Path, algo_cls: type[BaseAlgorithm], make_env: Callable[[], Any]) -> Callable[[np.ndarray], Any]:

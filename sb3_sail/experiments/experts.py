@@ -18,16 +18,17 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from sb3_contrib import TRPO
-from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalCallback
+from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import VecNormalize
 
 from sb3_sail.compat import resolve_env_id
 from sb3_sail.experiments.checkpoint import (
     RunCheckpointCallback,
+    learn_remaining,
     load_policy,
     read_state,
-    restore_normalizer,
+    resume_or_create,
     save_checkpoint,
 )
 from sb3_sail.experiments.threads import DEFAULT_THREADS, torch_threads
@@ -131,24 +132,22 @@ def train_expert(
         raise ValueError(f"n_envs={n_envs} must divide the batch of {spec['batch']} steps.")
     folder = Path(folder)
     venv = _make_env(env_id, n_envs, seed)
-    state = read_state(folder / CHECKPOINT)
+
+    def create() -> TRPO:
+        return TRPO("MlpPolicy", venv, n_steps=spec["batch"] // n_envs, seed=seed, device="cpu", **spec["kwargs"])
+
+    model, state = resume_or_create(folder / CHECKPOINT, TRPO, venv, create)
     if state is not None:
-        done = state["num_timesteps"]
-        restore_normalizer(venv, folder / CHECKPOINT)
-        model = TRPO.load(folder / CHECKPOINT / "model.zip", env=venv, device="cpu")
-        model.num_timesteps = done
-        print(f"resuming {env_id} from {done} steps")
-    else:
-        model = TRPO("MlpPolicy", venv, n_steps=spec["batch"] // n_envs, seed=seed, device="cpu", **spec["kwargs"])
-    checkpoints = RunCheckpointCallback(folder / CHECKPOINT, checkpoint_every_s, checkpoint_every_steps)
-    remaining = total_steps - model.num_timesteps
-    if remaining > 0:
-        callbacks: list[BaseCallback] = [checkpoints]
+        print(f"resuming {env_id} from {model.num_timesteps} steps")
+    if model.num_timesteps < total_steps:
+        callbacks: list[BaseCallback] = [
+            RunCheckpointCallback(folder / CHECKPOINT, checkpoint_every_s, checkpoint_every_steps)
+        ]
         if eval_every:
             callbacks.append(_best_keeper(env_id, folder, seed, eval_every // n_envs, eval_episodes))
         callbacks += [callback] if callback is not None else []
         with torch_threads(threads):
-            model.learn(remaining, callback=CallbackList(callbacks), reset_num_timesteps=False, progress_bar=progress_bar)
+            learn_remaining(model, total_steps, callbacks, progress_bar)
     return model
 
 

@@ -29,7 +29,7 @@ import torch as th
 from sb3_contrib import TRPO
 from stable_baselines3 import PPO
 from stable_baselines3.common.base_class import BaseAlgorithm
-from stable_baselines3.common.callbacks import BaseCallback, CallbackList
+from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
@@ -40,10 +40,11 @@ from sb3_sail.demos import Demonstrations, load_demos
 from sb3_sail.experiments.checkpoint import (
     RunCheckpointCallback,
     atomic_json,
+    learn_remaining,
     load_policy,
     read_json,
     read_state,
-    restore_normalizer,
+    resume_or_create,
     save_checkpoint,
 )
 from sb3_sail.experiments.evaluation import (
@@ -339,16 +340,10 @@ def _train_rl(
         sail = VecSAILWrapper(venv, used, spec.method, absorbing=spec.absorbing, seed=spec.seed, **reward_kwargs)
     reward_model = sail.reward_model
     env: Any = VecNormalize(sail, norm_obs=True, norm_reward=False, gamma=spec.gamma) if spec.normalize else sail
+    tb = str(folder / "tb")
+    model, state = resume_or_create(checkpoint, ALGO_CLASSES[spec.algo], env, lambda: _make_algo(spec, env, tb), tb)
     if state is not None:
-        if spec.normalize:
-            restore_normalizer(env, checkpoint)
-        model = ALGO_CLASSES[spec.algo].load(
-            checkpoint / "model.zip", env=env, device="cpu", tensorboard_log=str(folder / "tb")
-        )
-        model.num_timesteps = state["num_timesteps"]
         print(f"resuming {spec.name} from {model.num_timesteps} steps")
-    else:
-        model = _make_algo(spec, env, str(folder / "tb"))
     state = state or {"curve": [], "best": None, "best_at": None, "train_wall_s": 0.0}
     episodes = TrainingEpisodesCallback(state.get("episodes"))
 
@@ -393,17 +388,9 @@ def _train_rl(
         checkpoints,
     ]
     callbacks += [callback] if callback is not None else []
-    remaining = spec.total_steps - model.num_timesteps
-    if remaining > 0:
-        model.learn(
-            remaining,
-            callback=CallbackList(callbacks),
-            reset_num_timesteps=False,
-            progress_bar=progress_bar,
-            tb_log_name=spec.method,
-        )
+    finished = learn_remaining(model, spec.total_steps, callbacks, progress_bar, tb_log_name=spec.method)
     env.close()
-    if model.num_timesteps < spec.total_steps:
+    if not finished:
         return None
     final = run_state()
     return {
