@@ -50,7 +50,8 @@ def collect_demos(
     :param env: a single (not vectorised) environment; its reward is recorded as the return
     :param policy: a function ``obs -> action`` or anything with SB3's ``predict``
     :param n_episodes: number of episodes (trajectories)
-    :param seed: seed of the first ``reset``; later episodes continue the environment's RNG
+    :param seed: seed of the first ``reset`` and of the action space's sampling; later episodes
+        continue the environment's RNG
     :param deterministic: passed to ``predict``
     :param metadata: extra metadata to store; env id, returns and versions are added
     """
@@ -58,6 +59,8 @@ def collect_demos(
         raise ValueError(f"n_episodes must be >= 1, got {n_episodes}.")
     obs_list, act_list, lengths, terminal, returns = [], [], [], [], []
     obs, _ = env.reset(seed=seed)
+    if seed is not None:  # a policy of env.action_space.sample() is then reproducible too
+        env.action_space.seed(seed)
     for _ in range(n_episodes):
         total, length, done = 0.0, 0, False
         while not done:

@@ -120,6 +120,7 @@ def test_default_support_pays_unseen_expert_pairs_and_not_random_ones():
     demos = full.take(4).subsample(every=20, seed=0)
     th.manual_seed(0)
     red = SupportEstimator(14).fit(hopper_inputs(demos), seed=0, lengths=demos.lengths)
+    env.action_space.seed(1)
     random_demos = collect_demos(env, lambda obs: env.action_space.sample(), n_episodes=10, seed=1)
     with th.no_grad():
         unseen = red(hopper_inputs(full.select([4, 5]))).numpy()
