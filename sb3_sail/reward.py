@@ -22,7 +22,10 @@ from sb3_sail.methods import METHODS, get_method
 from sb3_sail.preprocessing import action_dim, check_spaces, obs_dim, pair_features
 from sb3_sail.support import SupportEstimator
 
-__all__ = ["METHODS", "SAILReward", "combine", "combine_numpy"]
+__all__ = ["METHODS", "SUPPORT_INPUTS", "SAILReward", "combine", "combine_numpy"]
+
+#: what the support estimate reads: the paper's (observation, action), or the observation alone
+SUPPORT_INPUTS = ("state-action", "state")
 
 _FORMAT = "sb3-sail-reward/1"
 
@@ -101,6 +104,9 @@ class SAILReward:
         the indicator) are padded to the time limit (:func:`~sb3_sail.absorbing.pad_absorbing`),
         and the action is ignored in the absorbing state
     :param max_episode_steps: the time limit, needed with ``absorbing=True``
+    :param support_inputs: ``"state-action"``: ``r_red(s, a)`` as the paper (and RED); ``"state"``:
+        ``r_red(s)``, a support of the expert's states that does not punish the agent's action
+        noise (an option, not the paper's reward)
     :param absorbing_pairs: with ``absorbing=True``, ``"time-limit"`` (pad the expert's
         trajectories to the time limit; the wrappers record every absorbing pair of the agent)
         or ``"once"`` (one absorbing pair per terminated trajectory on both sides, as
@@ -119,9 +125,12 @@ class SAILReward:
         absorbing: bool = False,
         max_episode_steps: int | None = None,
         absorbing_pairs: str = "time-limit",
+        support_inputs: str = "state-action",
         _fit: bool = True,
     ) -> None:
         spec = get_method(method)
+        if support_inputs not in SUPPORT_INPUTS:
+            raise ValueError(f"Unknown support_inputs {support_inputs!r}; expected one of {', '.join(SUPPORT_INPUTS)}.")
         if red_kwargs and not spec.uses_support:
             raise ValueError(f"red_kwargs given, but {method} has no support estimator.")
         if disc_kwargs and not spec.uses_discriminator:
@@ -146,11 +155,15 @@ class SAILReward:
         with th.random.fork_rng():
             if seed is not None:
                 th.manual_seed(seed)
-            self.red = SupportEstimator(in_obs + in_act, **self.red_kwargs) if spec.uses_support else None
+            # the support estimate reads the pairs' first `_red_dim` features: (s, a) as the paper, or s alone
+            self.support_inputs, self._red_dim = support_inputs, in_obs + (in_act if support_inputs == "state-action" else 0)
+            self.red = SupportEstimator(self._red_dim, **self.red_kwargs) if spec.uses_support else None
             self.disc = Discriminator(in_obs, in_act, **self.disc_kwargs) if spec.uses_discriminator else None
             if self.red is not None and _fit:
                 ordinary = ~is_absorbing(expert_demos.obs) if absorbing else None
-                self.red.fit(self.expert_inputs, seed=seed, lengths=expert_demos.lengths, calibrate_on=ordinary)
+                self.red.fit(
+                    self.expert_inputs[:, : self._red_dim], seed=seed, lengths=expert_demos.lengths, calibrate_on=ordinary
+                )
         self.n_disc_updates = 0
         # rollouts the callback has seen: saved, so a resumed run keeps the n_G phase
         self.n_rollouts = 0
@@ -189,7 +202,7 @@ class SAILReward:
         """
         x = self.features(obs, acts)
         logits = self.disc(x) if self.disc is not None else None
-        r_red = self.red(x) if self.red is not None else None
+        r_red = self.red(x[:, : self._red_dim]) if self.red is not None else None
         out = {"reward": combine(self.method, logits, r_red).numpy()}
         if logits is not None:
             out["logits"] = logits.numpy()
@@ -210,7 +223,7 @@ class SAILReward:
             self._numpy = NumpyReward(self.disc, self.red)
         x = self.inputs(obs, acts)
         logits = self._numpy.logits(x) if self.disc is not None else None
-        r_red = self._numpy.r_red(x) if self.red is not None else None
+        r_red = self._numpy.r_red(x[:, : self._red_dim]) if self.red is not None else None
         return combine_numpy(self.method, logits, r_red).astype(np.float32, copy=False)
 
     def train_discriminator(
@@ -254,6 +267,7 @@ class SAILReward:
             "absorbing_pairs": self.absorbing_pairs,
             "disc_kwargs": {k: list(v) if isinstance(v, tuple) else v for k, v in self.disc_kwargs.items()},
             "red_kwargs": {k: list(v) if isinstance(v, tuple) else v for k, v in self.red_kwargs.items()},
+            "support_inputs": self.support_inputs,
             "observation_space": _space_to_dict(self.observation_space),
             "action_space": _space_to_dict(self.action_space),
             "expert": {
@@ -306,6 +320,7 @@ class SAILReward:
             method=payload["method"],
             disc_kwargs=payload["disc_kwargs"],
             red_kwargs=payload["red_kwargs"],
+            support_inputs=payload.get("support_inputs", "state-action"),
             seed=payload["seed"],
             absorbing=payload.get("absorbing", False),
             max_episode_steps=payload.get("max_episode_steps"),

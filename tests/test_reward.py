@@ -142,3 +142,21 @@ def test_a_corrupt_reward_file_is_refused(random_box_demos, pendulum_env, tmp_pa
     path.write_bytes(b"")
     with pytest.raises(ValueError, match=r"reward\.pt: cannot read the reward model"):
         SAILReward.load(path)
+
+
+def test_support_of_states_alone_ignores_the_action(random_box_demos, pendulum_env, tmp_path):
+    space = pendulum_env.observation_space, pendulum_env.action_space
+    model = SAILReward(*space, random_box_demos, method="sail-b", red_kwargs=FAST_RED, seed=0, support_inputs="state")
+    rng = np.random.default_rng(0)
+    obs = rng.normal(size=(20, 3))
+    low, high = model.components(obs, np.full((20, 1), -2.0))["r_red"], model.components(obs, np.full((20, 1), 2.0))["r_red"]
+    np.testing.assert_allclose(low, high)
+    np.testing.assert_allclose(model(obs, np.zeros((20, 1))), model.components(obs, np.zeros((20, 1)))["reward"], rtol=2e-4)
+    model.save(tmp_path / "r.pt")
+    assert SAILReward.load(tmp_path / "r.pt").support_inputs == "state"
+    paper = SAILReward(*space, random_box_demos, method="sail-b", red_kwargs=FAST_RED, seed=0)
+    assert not np.allclose(
+        paper.components(obs, np.full((20, 1), -2.0))["r_red"], paper.components(obs, np.full((20, 1), 2.0))["r_red"]
+    )
+    with pytest.raises(ValueError, match="Unknown support_inputs"):
+        SAILReward(*space, random_box_demos, method="sail-b", support_inputs="action")

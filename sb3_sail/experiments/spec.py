@@ -140,11 +140,11 @@ class RunSpec:
                 raise ValueError(f"{name} must be a mapping, e.g. {name}={{key: value}}, got {getattr(self, name)!r}.")
         if self.method not in ALL_METHODS:
             raise ValueError(f"Unknown method {self.method!r}; expected one of {', '.join(ALL_METHODS)}.")
-        unknown_reward = set(self.reward_kwargs) - {"red_kwargs", "disc_kwargs", "absorbing_pairs"}
+        unknown_reward = set(self.reward_kwargs) - {"red_kwargs", "disc_kwargs", "absorbing_pairs", "support_inputs"}
         if unknown_reward:
             raise ValueError(
                 f"reward_kwargs: unknown key(s) {', '.join(sorted(unknown_reward))}; "
-                "expected red_kwargs, disc_kwargs, absorbing_pairs."
+                "expected red_kwargs, disc_kwargs, absorbing_pairs, support_inputs."
             )
         if not uses_support(self.method) and self.reward_kwargs.get("red_kwargs"):
             raise ValueError(f"reward_kwargs: red_kwargs given, but {self.method} has no support estimator.")
