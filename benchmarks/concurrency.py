@@ -47,6 +47,7 @@ def run(task: str, steps: int, threads: int, copies: int, root: Path) -> float:
                 "eval_episodes=1",
             ],
             stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,  # MuJoCo's and gymnasium's warnings, once per run
         )
         for i in range(copies)
     ]

@@ -9,7 +9,9 @@ below ``--std`` (0.2) while its evaluation return stays below ``--low`` (500): t
 has stopped exploring before it learned to stay up. The failed Hopper runs of the 1M-step
 benchmark show it by 150k steps (``benchmarks/results/hopper_early_training.md``); the runs
 that reached the expert still had a std of 0.3-0.9 then. A run that is low without a
-collapsed std is counted as **low** (e.g. a reward that is zero everywhere).
+collapsed std is counted as **low** (e.g. a reward that is zero everywhere). A run above 500 whose
+std is below ``--collapsed`` (0.12) is **collapsed**: it stopped exploring early, and on the 1M-step
+runs of the 0.2 calibration such seeds (2 and 3, std 0.07-0.08 at 150k) ended at 718 and 435.
 
 Reads each finished run's ``result.json`` (the evaluation curve, the training episodes) and
 its TensorBoard log (``train/std``, ``sail/r_red_mean``). ``--archive DEST`` copies the finished
@@ -32,7 +34,7 @@ import numpy as np
 from episode_lengths import last_quarter, logged_scalars
 
 
-def run_row(run: Path, std_below: float, low_below: float) -> dict[str, float | str]:
+def run_row(run: Path, std_below: float, low_below: float, collapsed_below: float = 0.12) -> dict[str, float | str]:
     """:return: the detector's figures for one finished run folder"""
     result = json.loads((run / "result.json").read_text())
     scalars = logged(run, result)
@@ -43,6 +45,8 @@ def run_row(run: Path, std_below: float, low_below: float) -> dict[str, float | 
     status = "ok"
     if eval_return is not None and eval_return < low_below:
         status = "trapped" if std is not None and std < std_below else "low"
+    elif std is not None and std < collapsed_below:
+        status = "collapsed"
     return {
         "seed": result["spec"]["seed"],
         "sigma": result.get("sigma") or float("nan"),
@@ -84,23 +88,24 @@ def archive(root: Path, dest: Path) -> int:
     return count
 
 
-def screen(root: Path, std_below: float, low_below: float) -> list[dict[str, float | str]]:
+def screen(root: Path, std_below: float, low_below: float, collapsed_below: float = 0.12) -> list[dict[str, float | str]]:
     """:return: one row per finished run under ``root``, by seed"""
-    rows = [run_row(f.parent, std_below, low_below) for f in sorted(root.glob("**/result.json"))]
+    rows = [run_row(f.parent, std_below, low_below, collapsed_below) for f in sorted(root.glob("**/result.json"))]
     return sorted(rows, key=lambda row: row["seed"])
 
 
-def table(roots: list[Path], std_below: float, low_below: float) -> str:
+def table(roots: list[Path], std_below: float, low_below: float, collapsed_below: float = 0.12) -> str:
     lines = [
-        "| configuration | trapped | low | ok | sigma (min-max) | std | ep len | r_red | eval (last quarter) | final |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| configuration | trapped | low | collapsed | ok | sigma (min-max) | std | ep len | r_red "
+        "| eval (last quarter) | final |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     details = []
     for root in roots:
-        rows = screen(root, std_below, low_below)
+        rows = screen(root, std_below, low_below, collapsed_below)
         if not rows:
             continue
-        count = {status: sum(r["status"] == status for r in rows) for status in ("trapped", "low", "ok")}
+        count = {status: sum(r["status"] == status for r in rows) for status in ("trapped", "low", "collapsed", "ok")}
         sigmas = np.array([r["sigma"] for r in rows], dtype=float)
         sigma = f"{np.nanmin(sigmas):.0f}-{np.nanmax(sigmas):.0f}" if np.isfinite(sigmas).any() else "-"
 
@@ -110,7 +115,8 @@ def table(roots: list[Path], std_below: float, low_below: float) -> str:
 
         n = len(rows)
         lines.append(
-            f"| {root.name} | {count['trapped']}/{n} | {count['low']}/{n} | {count['ok']}/{n} | {sigma} | "
+            f"| {root.name} | {count['trapped']}/{n} | {count['low']}/{n} | {count['collapsed']}/{n} "
+            f"| {count['ok']}/{n} | {sigma} | "
             f"{mean('std')} | {mean('ep_len')} | {mean('r_red')} | {mean('eval')} | {mean('final')} |"
         )
         details.append(
@@ -125,13 +131,14 @@ def main() -> None:
     parser.add_argument("roots", type=Path, nargs="+", help="benchmark folders, one per configuration")
     parser.add_argument("--std", type=float, default=0.2, help="trapped: action std below this (default: %(default)s)")
     parser.add_argument("--low", type=float, default=500.0, help="and evaluation return below this (default: %(default)s)")
+    parser.add_argument("--collapsed", type=float, default=0.12, help="collapsed: std below this, return above --low")
     parser.add_argument("--write", type=Path, help="also write the table to this Markdown file")
     parser.add_argument("--archive", type=Path, help="copy the finished runs, with the scalars the detector reads, here")
     args = parser.parse_args()
     if args.archive:
         for root in args.roots:
             print(f"{root}: {archive(root, args.archive)} runs archived in {args.archive / root.name}")
-    text = table(args.roots, args.std, args.low)
+    text = table(args.roots, args.std, args.low, args.collapsed)
     print(text)
     if args.write:
         tmp = args.write.with_suffix(".tmp")
