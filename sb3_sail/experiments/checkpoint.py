@@ -24,6 +24,8 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.vec_env import VecNormalize, unwrap_vec_wrapper
 
+from sb3_sail.experiments.evaluation import model_policy
+
 __all__ = [
     "RunCheckpointCallback",
     "atomic_json",
@@ -280,8 +282,4 @@ def load_policy(folder: Path, algo_cls: type[BaseAlgorithm], make_env: Callable[
         restore_normalizer(normalizer, folder)
         normalizer.close()
 
-    def policy(obs: np.ndarray) -> Any:
-        action, _ = model.predict(normalizer.normalize_obs(obs) if normalizer is not None else obs, deterministic=True)
-        return action
-
-    return policy
+    return model_policy(model, normalizer)

@@ -52,6 +52,7 @@ from sb3_sail.experiments.evaluation import (
     Policy,
     TrainingEpisodesCallback,
     evaluate,
+    model_policy,
     random_policy,
 )
 from sb3_sail.experiments.hyperparams import PAPER_NET_ARCH, paper_trpo_kwargs
@@ -424,7 +425,7 @@ def _train_bc(spec: RunSpec, folder: Path, used: Demonstrations) -> dict[str, An
             # imitation's BC logs a tensor that requires grad as a float: a harmless warning per batch
             warnings.filterwarnings("ignore", message="Converting a tensor with requires_grad=True", category=UserWarning)
             trainer.train(n_batches=chunk, progress_bar=False)
-        returns = evaluate(make_env, _policy_fn(trainer.policy), spec.eval_episodes, _CURVE_SEED + spec.seed)
+        returns = evaluate(make_env, model_policy(trainer.policy), spec.eval_episodes, _CURVE_SEED + spec.seed)
         curve.append([done, float(np.mean(returns)), float(np.std(returns))])
         if curve[-1][1] > best:
             best, best_at = curve[-1][1], done
@@ -439,10 +440,6 @@ def _train_bc(spec: RunSpec, folder: Path, used: Demonstrations) -> dict[str, An
         "previous_wall_s": 0.0,
         "sigma": None,
     }
-
-
-def _policy_fn(policy: Any) -> Policy:
-    return lambda obs: policy.predict(obs, deterministic=True)[0]
 
 
 def _save_bc(policy: Any, folder: Path, batches: int, **state: Any) -> None:
@@ -473,4 +470,4 @@ def load_run_policy(folder: str | Path, which: str = "best") -> Policy:
     with make_env() as probe:
         policy = make_bc_policy(probe.observation_space, probe.action_space)
     policy.load_state_dict(th.load(sub / "policy.pt", map_location="cpu", weights_only=True))
-    return _policy_fn(policy)
+    return model_policy(policy)
