@@ -33,6 +33,13 @@ def tiny_spec(demos_file, method: str, **overrides) -> RunSpec:
     return RunSpec.for_task("CartPole-v1", method, seed=0, **{**settings, **overrides})
 
 
+def tiny_lunar_spec(demos, method: str, **overrides) -> RunSpec:
+    settings = dict(n_trajectories=2, total_steps=1024, n_envs=2, eval_every=1024, eval_episodes=1, final_episodes=2)
+    return RunSpec.for_task(
+        "LunarLander", method, 0, demos=str(demos), reward_kwargs={"red_kwargs": FAST_RED}, **settings, **overrides
+    )
+
+
 @pytest.fixture
 def demos_file(cartpole_demos, tmp_path):
     path = tmp_path / "cartpole.npz"
@@ -99,21 +106,7 @@ def test_too_many_trajectories(demos_file, tmp_path):
 def test_lunar_lander_variants_train_there_and_evaluate_on_the_default(variant, absorbing, lunar_demos, tmp_path):
     demos = tmp_path / "lunar.npz"
     lunar_demos.save(demos)
-    spec = RunSpec.for_task(
-        "LunarLander",
-        "sail-b",
-        0,
-        demos=str(demos),
-        n_trajectories=2,
-        total_steps=1024,
-        n_envs=2,
-        eval_every=1024,
-        eval_episodes=1,
-        final_episodes=2,
-        variant=variant,
-        absorbing=absorbing,
-        reward_kwargs={"red_kwargs": FAST_RED},
-    )
+    spec = tiny_lunar_spec(demos, "sail-b", variant=variant, absorbing=absorbing)
     assert spec.name == f"LunarLander{'' if variant == 'default' else '-' + variant}/sail-b{'+as' if absorbing else ''}/seed_0"
     result = train(spec, tmp_path / "run")
     from sb3_sail.compat import lunar_lander_id
@@ -135,22 +128,7 @@ def test_crash_flag_in_training_evaluation_and_demonstrations(lunar_demos, tmp_p
 
     demos = tmp_path / "lunar.npz"
     lunar_demos.save(demos)
-    spec = RunSpec.for_task(
-        "LunarLander",
-        "sail",
-        0,
-        demos=str(demos),
-        n_trajectories=2,
-        total_steps=1024,
-        n_envs=2,
-        eval_every=1024,
-        eval_episodes=1,
-        final_episodes=2,
-        variant="goal-terminal",
-        absorbing=True,
-        crash_flag=True,
-        reward_kwargs={"red_kwargs": FAST_RED},
-    )
+    spec = tiny_lunar_spec(demos, "sail", variant="goal-terminal", absorbing=True, crash_flag=True)
     env = training_env_maker(spec)()
     obs, _ = env.reset(seed=0)
     for _ in range(200):  # no-op: the lander crashes, then lies on to the time limit
