@@ -22,12 +22,8 @@ from sb3_contrib import TRPO
 from stable_baselines3.common.env_util import make_vec_env
 
 from sb3_sail import Demonstrations, VecSAILWrapper, load_demos, resolve_env_id
+from sb3_sail.experiments.hyperparams import paper_trpo_kwargs
 from sb3_sail.rollouts import collect_demos
-
-PAPER_TRPO = dict(
-    target_kl=0.01, cg_max_steps=10, cg_damping=0.1, gae_lambda=0.97, n_critic_updates=5, learning_rate=1e-3, gamma=0.99
-)
-POLICY = dict(net_arch=dict(pi=[100, 100], vf=[100, 100]), activation_fn=th.nn.Tanh)
 
 
 def timed_run(env_id: str, n_envs: int, steps: int, demos, sail: bool, seed: int) -> tuple[float, float]:
@@ -39,7 +35,7 @@ def timed_run(env_id: str, n_envs: int, steps: int, demos, sail: bool, seed: int
         venv = VecSAILWrapper(venv, demos, method="sail-b", seed=seed)
         callback = venv.callback()
     setup = time.perf_counter() - start
-    model = TRPO("MlpPolicy", venv, n_steps=1024 // n_envs, policy_kwargs=POLICY, seed=seed, **PAPER_TRPO)
+    model = TRPO("MlpPolicy", venv, seed=seed, **paper_trpo_kwargs(n_envs))
     start = time.perf_counter()
     model.learn(steps, callback=callback)
     learn = time.perf_counter() - start
