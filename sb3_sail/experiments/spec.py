@@ -50,6 +50,8 @@ _INT_FIELDS = (
     "final_episodes",
     "bc_batches",
 )
+# the integer fields that count something: at least 1 (a seed may be 0, eval_every 0 means "20 per run")
+_COUNT_FIELDS = tuple(name for name in _INT_FIELDS if name not in ("seed", "eval_every"))
 
 
 @dataclass(frozen=True)
@@ -152,17 +154,7 @@ class RunSpec:
             raise ValueError(f"reward_kwargs: disc_kwargs given, but {self.method} has no discriminator.")
         if self.algo not in ALGOS:
             raise ValueError(f"Unknown algo {self.algo!r}; expected one of {', '.join(ALGOS)}.")
-        for name in (
-            "n_trajectories",
-            "subsample",
-            "total_steps",
-            "n_g",
-            "disc_rollouts",
-            "n_envs",
-            "eval_episodes",
-            "final_episodes",
-            "bc_batches",
-        ):
+        for name in _COUNT_FIELDS:
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}.")
         if self.disc_rollouts > self.n_g:
