@@ -99,6 +99,7 @@ class SAILCallback(BaseCallback):
             )
         if _contains(self.training_env, self.wrapper):
             self.wrapper.pairs.enabled = True
+            self.wrapper.pairs.needs_callback = False  # it has one: steps served after training are not a mistake
             return
         base = self.training_env
         while isinstance(base, VecEnvWrapper):

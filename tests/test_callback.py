@@ -134,4 +134,9 @@ def test_with_the_callback_there_is_no_warning(cartpole_demos, recwarn):
     env = SAILWrapper(gym.make("CartPole-v1"), cartpole_demos.take(1), method="gail", seed=0)
     model = PPO("MlpPolicy", env, n_steps=512, batch_size=64, n_epochs=1, policy_kwargs={"net_arch": [8]})
     model.learn(env.pairs.WARN_UNRECORDED + 1024, callback=env.callback())
+    obs, _ = env.reset(seed=0)
+    for _ in range(env.pairs.WARN_UNRECORDED + 1):  # using the trained wrapper afterwards is no mistake either
+        obs, _, terminated, truncated, _ = env.step(model.predict(obs)[0])
+        if terminated or truncated:
+            obs, _ = env.reset()
     assert not [w for w in recwarn if "without its callback" in str(w.message)]
