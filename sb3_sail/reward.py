@@ -151,12 +151,12 @@ class SAILReward:
         self.rng = np.random.default_rng(seed)
         self.expert_inputs = self.features(expert_demos.obs, expert_demos.acts)
         in_obs, in_act = obs_dim(observation_space), action_dim(action_space)
+        # the support estimate reads the pairs' first `_red_dim` features: (s, a) as the paper, or s alone
+        self.support_inputs, self._red_dim = support_inputs, in_obs + (in_act if support_inputs == "state-action" else 0)
         # A forked RNG gives reproducible initialisation without touching the user's global seed.
         with th.random.fork_rng():
             if seed is not None:
                 th.manual_seed(seed)
-            # the support estimate reads the pairs' first `_red_dim` features: (s, a) as the paper, or s alone
-            self.support_inputs, self._red_dim = support_inputs, in_obs + (in_act if support_inputs == "state-action" else 0)
             self.red = SupportEstimator(self._red_dim, **self.red_kwargs) if spec.uses_support else None
             self.disc = Discriminator(in_obs, in_act, **self.disc_kwargs) if spec.uses_discriminator else None
             if self.red is not None and _fit:

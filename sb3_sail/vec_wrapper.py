@@ -17,9 +17,8 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepR
 
 from sb3_sail.absorbing import AbsorbingStateWrapper
 from sb3_sail.callback import SAILCallback
-from sb3_sail.pairs import PairBuffer
 from sb3_sail.reward import SAILReward
-from sb3_sail.wrapper import ENV_REWARD_KEY, DemosLike, build_reward_model
+from sb3_sail.wrapper import ENV_REWARD_KEY, DemosLike, build_reward_model, pair_buffer_for
 
 __all__ = ["VecSAILWrapper"]
 
@@ -84,9 +83,7 @@ class VecSAILWrapper(VecEnvWrapper):
         self.reward_model = build_reward_model(
             venv.observation_space, venv.action_space, expert_demos, method, reward_model, **reward_kwargs
         )
-        self.pairs = PairBuffer(first_absorbing_only=not self.reward_model.records_each_absorbing_pair)
-        # a reward that was never trained and has no callback to train it: warn (see PairBuffer)
-        self.pairs.needs_callback = self.reward_model.uses_discriminator and self.reward_model.n_disc_updates == 0
+        self.pairs = pair_buffer_for(self.reward_model)
         self._last_obs: Any = None  # the last observations (VecEnvObs), the pairs' states
         self._actions: np.ndarray | None = None
 

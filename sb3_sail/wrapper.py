@@ -64,6 +64,13 @@ def build_reward_model(
     return SAILReward(observation_space, action_space, load_demos(expert_demos), method=method or "sail-b", **reward_kwargs)
 
 
+def pair_buffer_for(reward_model: SAILReward) -> PairBuffer:
+    """:return: the buffer a wrapper keeps its rewarded pairs in (it warns when an untrained reward gets no callback)"""
+    pairs = PairBuffer(first_absorbing_only=not reward_model.records_each_absorbing_pair)
+    pairs.needs_callback = reward_model.uses_discriminator and reward_model.n_disc_updates == 0
+    return pairs
+
+
 def _absorbing_limit(env: gym.Env) -> int:
     while not isinstance(env, AbsorbingStateWrapper):
         env = env.env  # type: ignore[attr-defined]
@@ -125,9 +132,7 @@ class SAILWrapper(gym.Wrapper):
         self.reward_model = build_reward_model(
             env.observation_space, env.action_space, expert_demos, method, reward_model, **reward_kwargs
         )
-        self.pairs = PairBuffer(first_absorbing_only=not self.reward_model.records_each_absorbing_pair)
-        # a reward that was never trained and has no callback to train it: warn (see PairBuffer)
-        self.pairs.needs_callback = self.reward_model.uses_discriminator and self.reward_model.n_disc_updates == 0
+        self.pairs = pair_buffer_for(self.reward_model)
         self._last_obs: np.ndarray | None = None
 
     def reset(self, **kwargs: Any) -> tuple[Any, dict[str, Any]]:
