@@ -1,5 +1,6 @@
 import json
 
+import numpy as np
 import pytest
 from conftest import FAST_RED, StopAt
 
@@ -30,7 +31,7 @@ def tiny_spec(demos_file, method: str, **overrides) -> RunSpec:
         bc_batches=50,
         reward_kwargs={"red_kwargs": FAST_RED} if method in ("red", "sail", "sail-b") else {},
     )
-    return RunSpec.for_task("CartPole-v1", method, seed=0, **{**settings, **overrides})
+    return RunSpec.for_task("CartPole-v1", method, **{"seed": 0, **settings, **overrides})
 
 
 def tiny_lunar_spec(demos, method: str, **overrides) -> RunSpec:
@@ -207,3 +208,16 @@ def test_absorbing_from_the_command_line_reaches_the_run(lunar_demos, tmp_path):
         == 0
     )
     assert json.loads((run / "spec.json").read_text())["absorbing"] is True
+
+
+def test_demo_seed_holds_the_demonstrations_fixed_while_the_seed_varies(demos_file):
+    from sb3_sail.experiments.runner import training_demos
+
+    def pairs(**kwargs):
+        return training_demos(tiny_spec(demos_file, "gail", subsample=10, **kwargs))[1].obs
+
+    assert not np.array_equal(pairs(seed=0), pairs(seed=1))  # by default the seed picks the offsets
+    np.testing.assert_array_equal(pairs(seed=1, demo_seed=0), pairs(seed=0))
+    np.testing.assert_array_equal(pairs(seed=0, demo_seed=1), pairs(seed=1))
+    with pytest.raises(ValueError, match="demo_seed must be an integer or null"):
+        tiny_spec(demos_file, "gail", demo_seed="two")

@@ -166,7 +166,7 @@ def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
             f"{spec.demos} is stored subsampled every {stored}; subsample={spec.subsample} is not a multiple of it."
         )
     factor = spec.subsample // stored
-    used = used.subsample(factor, seed=spec.seed) if factor > 1 else used
+    used = used.subsample(factor, seed=spec.subsample_seed) if factor > 1 else used
     if spec.crash_flag:
         from sb3_sail.experiments.lunar_lander import add_crash_flag
 

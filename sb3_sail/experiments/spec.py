@@ -61,11 +61,13 @@ class RunSpec:
 
     :param task: environment id (``"LunarLander"`` resolves to the installed version)
     :param method: ``"bc"``, ``"red"``, ``"gail"``, ``"gail-b"``, ``"sail"`` or ``"sail-b"``
-    :param seed: seed of the demonstrations' subsampling, the reward model, the environments
+    :param seed: seed of the demonstrations' subsampling (unless ``demo_seed`` is set), the reward model, the environments
         and the algorithm
     :param demos: the demonstrations file
     :param n_trajectories: use the first ``n_trajectories`` trajectories of ``demos``
     :param subsample: keep every ``subsample``-th pair (random offset per trajectory)
+    :param demo_seed: seed of those offsets, to hold the demonstrations fixed while ``seed``
+        varies (or the other way round); ``None``: ``seed``
     :param total_steps: environment steps of the learner
     :param gamma: discount factor
     :param disc_lr: the discriminator's learning rate (the paper's ``l_D``)
@@ -98,6 +100,7 @@ class RunSpec:
     demos: str = ""
     n_trajectories: int = 4
     subsample: int = 20
+    demo_seed: int | None = None
     total_steps: int = 1_000_000
     gamma: float = 0.99
     disc_lr: float = 3e-4
@@ -123,6 +126,11 @@ class RunSpec:
                 object.__setattr__(self, name, int(value))
             elif not isinstance(value, int) or isinstance(value, bool):
                 raise ValueError(f"{name} must be an integer, got {value!r}.")
+        if self.demo_seed is not None and (not isinstance(self.demo_seed, int) or isinstance(self.demo_seed, bool)):
+            if isinstance(self.demo_seed, float) and self.demo_seed.is_integer():
+                object.__setattr__(self, "demo_seed", int(self.demo_seed))
+            else:
+                raise ValueError(f"demo_seed must be an integer or null, got {self.demo_seed!r}.")
         for name in ("gamma", "disc_lr"):
             value = getattr(self, name)
             if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
@@ -192,6 +200,11 @@ class RunSpec:
                 f"{', '.join(f.name for f in dataclasses.fields(cls))}."
             )
         return cls(task=task, method=method, seed=seed, **{**defaults, **overrides})
+
+    @property
+    def subsample_seed(self) -> int:
+        """:return: the seed of the demonstrations' subsample offsets"""
+        return self.seed if self.demo_seed is None else self.demo_seed
 
     @property
     def eval_interval(self) -> int:

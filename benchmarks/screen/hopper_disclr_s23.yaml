@@ -1,0 +1,8 @@
+# Standing trap (issue 16): a faster discriminator (l_D 1e-3, the paper's 3e-4), on the seeds
+# that stand still with the defaults (2, 3), 300k steps.
+tasks: [Hopper-v4]
+seeds: [2, 3]
+total_steps: 300000
+final_episodes: 10
+methods: [sail-b]
+disc_lr: 0.001
