@@ -11,6 +11,7 @@ from sb3_sail.compat import lunar_lander_id, resolve_env_id
 from sb3_sail.demos import Demonstrations, load_demos
 from sb3_sail.discriminator import Discriminator
 from sb3_sail.methods import METHODS, REWARD_METHODS, RewardMethod
+from sb3_sail.pretrain import pretrain_policy
 from sb3_sail.reward import SAILReward
 from sb3_sail.support import SupportEstimator
 from sb3_sail.vec_wrapper import VecSAILWrapper
@@ -34,6 +35,7 @@ __all__ = [
     "load_demos",
     "lunar_lander_id",
     "pad_absorbing",
+    "pretrain_policy",
     "resolve_env_id",
 ]
 

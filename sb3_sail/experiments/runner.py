@@ -58,6 +58,7 @@ from sb3_sail.experiments.evaluation import (
 from sb3_sail.experiments.hyperparams import PAPER_NET_ARCH, paper_trpo_kwargs
 from sb3_sail.experiments.spec import RunSpec, uses_discriminator
 from sb3_sail.experiments.threads import DEFAULT_THREADS, torch_threads
+from sb3_sail.pretrain import pretrain_policy
 from sb3_sail.reward import SAILReward
 from sb3_sail.rollouts import package_versions
 from sb3_sail.vec_wrapper import VecSAILWrapper
@@ -345,6 +346,9 @@ def _train_rl(
     model, state = resume_or_create(checkpoint, ALGO_CLASSES[spec.algo], env, lambda: _make_algo(spec, env, tb), tb)
     if state is not None:
         print(f"resuming {spec.name} from {model.num_timesteps} steps")
+    elif spec.bc_init:
+        loss = pretrain_policy(model, used, spec.bc_init, seed=spec.seed)
+        print(f"{spec.name}: policy initialised by behavioural cloning, {spec.bc_init} steps, loss {loss:.4f}")
     state = state or {"curve": [], "best": None, "best_at": None, "train_wall_s": 0.0}
     episodes = TrainingEpisodesCallback(state.get("episodes"))
 

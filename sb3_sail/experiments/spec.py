@@ -49,9 +49,10 @@ _INT_FIELDS = (
     "eval_episodes",
     "final_episodes",
     "bc_batches",
+    "bc_init",
 )
 # the integer fields that count something: at least 1 (a seed may be 0, eval_every 0 means "20 per run")
-_COUNT_FIELDS = tuple(name for name in _INT_FIELDS if name not in ("seed", "eval_every"))
+_COUNT_FIELDS = tuple(name for name in _INT_FIELDS if name not in ("seed", "eval_every", "bc_init"))
 
 
 @dataclass(frozen=True)
@@ -86,6 +87,8 @@ class RunSpec:
     :param eval_episodes: deterministic episodes per evaluation
     :param final_episodes: deterministic episodes of the final and best policies at the end
     :param bc_batches: gradient steps of BC (batches of 32)
+    :param bc_init: gradient steps of behavioural cloning of the policy's mean action before
+        adversarial training (:func:`~sb3_sail.pretrain.pretrain_policy`); 0: none, as the paper
     :param variant: LunarLander's terminal variant to train on: ``"default"``, ``"no-terminal"``
         or ``"goal-terminal"`` (:mod:`sb3_sail.experiments.lunar_lander`); evaluation always uses the default
     :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`); not with BC or no-terminal
@@ -115,6 +118,7 @@ class RunSpec:
     eval_episodes: int = 5
     final_episodes: int = 50
     bc_batches: int = 10_000
+    bc_init: int = 0
     variant: str = "default"
     absorbing: bool = False
     crash_flag: bool = False
@@ -170,6 +174,10 @@ class RunSpec:
                 f"disc_rollouts ({self.disc_rollouts}) cannot exceed n_g "
                 f"({self.n_g}): an update sees the rollouts since the last one."
             )
+        if self.bc_init < 0:
+            raise ValueError(f"bc_init must be >= 0 (0: no behavioural-cloning initialisation), got {self.bc_init}.")
+        if self.bc_init and self.method == "bc":
+            raise ValueError("bc_init initialises an adversarial run's policy; BC itself has bc_batches.")
         if self.eval_every < 0:
             raise ValueError(f"eval_every must be >= 0 (0: every total_steps / 20 steps), got {self.eval_every}.")
         if not self.demos:

@@ -1,0 +1,9 @@
+# Standing trap (issue 16): seeds that hop with the defaults (0, 4), trained on the subsample
+# of seed 2 (offsets 16, 5, 2, 5: three of four trajectories keep a pair of the expert's first
+# 5 steps), 200k steps.
+tasks: [Hopper-v4]
+seeds: [0, 4]
+demo_seed: 2
+total_steps: 200000
+final_episodes: 10
+methods: [sail-b]
