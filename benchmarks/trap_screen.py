@@ -12,6 +12,10 @@ that reached the expert still had a std of 0.3-0.9 then. A run that is low witho
 collapsed std is counted as **low** (e.g. a reward that is zero everywhere). A run above 500 whose
 std is below ``--collapsed`` (0.12) is **collapsed**: it stopped exploring early, and on the 1M-step
 runs of the 0.2 calibration such seeds (2 and 3, std 0.07-0.08 at 150k) ended at 718 and 435.
+A run above 500 but below half the expert's return whose evaluations hardly vary (episode
+returns within 1% of each other over the last quarter) is **stalled**: a deterministic policy
+repeating the same episode, on Hopper standing still to the time limit (return ~1000). The table
+also gives the first evaluation at half the expert's return (the escape from standing still).
 
 Reads each finished run's ``result.json`` (the evaluation curve, the training episodes) and
 its TensorBoard log (``train/std``, ``sail/r_red_mean``). ``--archive DEST`` copies the finished
@@ -42,11 +46,16 @@ def run_row(run: Path, std_below: float, low_below: float, collapsed_below: floa
     episodes = {int(step): length for step, length, _ in result["train_episodes"]}
     std = last_quarter(scalars["train/std"])
     eval_return = last_quarter(curve)
+    expert = result["expert"]["mean"]
+    half = next((step for step, mean in sorted(curve.items()) if expert and mean >= expert / 2), None)
+    still = last_quarter({int(step): sd / max(abs(mean), 1.0) for step, mean, sd in result["curve"]})
     status = "ok"
     if eval_return is not None and eval_return < low_below:
         status = "trapped" if std is not None and std < std_below else "low"
     elif std is not None and std < collapsed_below:
         status = "collapsed"
+    elif eval_return is not None and expert and eval_return < expert / 2 and still is not None and still < 0.01:
+        status = "stalled"
     return {
         "seed": result["spec"]["seed"],
         "sigma": result.get("sigma") or float("nan"),
@@ -55,6 +64,7 @@ def run_row(run: Path, std_below: float, low_below: float, collapsed_below: floa
         "r_red": last_quarter(scalars["sail/r_red_mean"]) or float("nan"),
         "eval": eval_return if eval_return is not None else float("nan"),
         "final": result["final"]["mean"],
+        "half_at": half if half is not None else float("nan"),
         "status": status,
     }
 
@@ -94,18 +104,32 @@ def screen(root: Path, std_below: float, low_below: float, collapsed_below: floa
     return sorted(rows, key=lambda row: row["seed"])
 
 
+def _k(steps: float | str) -> str:
+    return "never" if not np.isfinite(float(steps)) else f"{float(steps) / 1000:.0f}k"
+
+
+def half_at(rows: list[dict[str, float | str]]) -> str:
+    """:return: the median over seeds of the first evaluation at half the expert's return ("never" counts as last)"""
+    steps = np.array([float(r["half_at"]) for r in rows])
+    reached = int(np.isfinite(steps).sum())
+    median = float(np.median(np.where(np.isfinite(steps), steps, np.inf)))
+    return f"{_k(median)} median, {reached}/{len(rows)} seeds"
+
+
 def table(roots: list[Path], std_below: float, low_below: float, collapsed_below: float = 0.12) -> str:
     lines = [
-        "| configuration | trapped | low | collapsed | ok | sigma (min-max) | std | ep len | r_red "
-        "| eval (last quarter) | final |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| configuration | trapped | low | collapsed | stalled | ok | sigma (min-max) | std | ep len | r_red "
+        "| eval (last quarter) | final | half the expert at |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     details = []
     for root in roots:
         rows = screen(root, std_below, low_below, collapsed_below)
         if not rows:
             continue
-        count = {status: sum(r["status"] == status for r in rows) for status in ("trapped", "low", "collapsed", "ok")}
+        count = {
+            status: sum(r["status"] == status for r in rows) for status in ("trapped", "low", "collapsed", "stalled", "ok")
+        }
         sigmas = np.array([r["sigma"] for r in rows], dtype=float)
         sigma = f"{np.nanmin(sigmas):.0f}-{np.nanmax(sigmas):.0f}" if np.isfinite(sigmas).any() else "-"
 
@@ -116,12 +140,15 @@ def table(roots: list[Path], std_below: float, low_below: float, collapsed_below
         n = len(rows)
         lines.append(
             f"| {root.name} | {count['trapped']}/{n} | {count['low']}/{n} | {count['collapsed']}/{n} "
-            f"| {count['ok']}/{n} | {sigma} | "
-            f"{mean('std')} | {mean('ep_len')} | {mean('r_red')} | {mean('eval')} | {mean('final')} |"
+            f"| {count['stalled']}/{n} | {count['ok']}/{n} | {sigma} | "
+            f"{mean('std')} | {mean('ep_len')} | {mean('r_red')} | {mean('eval')} | {mean('final')} | {half_at(rows)} |"
         )
         details.append(
             f"\n{root.name}: "
-            + ", ".join(f"seed {r['seed']} {r['status']} ({r['eval']:.0f}, std {r['std']:.2f})" for r in rows)
+            + ", ".join(
+                f"seed {r['seed']} {r['status']} ({r['eval']:.0f}, std {r['std']:.2f}, half at {_k(r['half_at'])})"
+                for r in rows
+            )
         )
     return "\n".join(lines) + "\n" + "".join(details) + "\n"
 

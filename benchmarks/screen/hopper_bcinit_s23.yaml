@@ -1,0 +1,9 @@
+# Standing trap (issue 16): the policy's mean action initialised by behavioural cloning
+# (bc_init: 1000 Adam steps of 64 pairs), on the seeds that stand still with the defaults
+# (2, 3), 300k steps.
+tasks: [Hopper-v4]
+seeds: [2, 3]
+total_steps: 300000
+final_episodes: 10
+methods: [sail-b]
+bc_init: 1000
