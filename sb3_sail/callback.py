@@ -40,8 +40,11 @@ class SAILCallback(BaseCallback):
     """
     Every ``train_freq`` rollouts (the paper's ``n_G``), train the discriminator on the agent
     pairs the wrapper rewarded in the latest ``rollouts`` rollouts, against as many expert
-    pairs. The defaults are the paper's (its Algorithm 1, and OpenAI baselines' GAIL it ran):
-    one gradient step on the latest rollout every ``n_G`` policy iterations.
+    pairs. By default an update takes one gradient step per rollout since the previous update
+    (``train_freq`` steps every ``train_freq`` policy iterations). The paper (its Algorithm 1, and
+    OpenAI baselines' GAIL it ran) took one step on the latest rollout only (``rollouts=1``): a
+    discriminator that slow let SAIL-b's policy stand still on Hopper for hundreds of thousands of
+    steps (``docs/results/mujoco/screening.md``).
 
     SB3 computes returns and advantages before ``on_rollout_end``, so the updated
     discriminator rewards the *next* rollout; OpenAI baselines' GAIL, which the paper used, has
@@ -57,9 +60,9 @@ class SAILCallback(BaseCallback):
     :param train_freq: rollouts between discriminator updates (paper: 3; 5 for Humanoid)
     :param batch_size: agent pairs per gradient step; ``None``: one step per rollout's worth
     :param epochs: passes over the agent pairs per update
-    :param rollouts: the latest rollouts an update trains on; ``None``: every rollout since
-        the previous update (``train_freq`` of them, so ``train_freq`` gradient steps with the
-        default ``batch_size``: a discriminator that many times stronger than the paper's)
+    :param rollouts: the latest rollouts an update trains on; ``None`` (default): every rollout
+        since the previous update (``train_freq`` of them, so ``train_freq`` gradient steps with
+        the default ``batch_size``); 1: the paper's schedule
     :param verbose: 1 prints each update's statistics
     """
 
@@ -69,7 +72,7 @@ class SAILCallback(BaseCallback):
         train_freq: int = 3,
         batch_size: int | None = None,
         epochs: int = 1,
-        rollouts: int | None = 1,
+        rollouts: int | None = None,
         verbose: int = 0,
     ) -> None:
         super().__init__(verbose)

@@ -33,7 +33,7 @@ def test_trains_discriminator_every_n_rollouts_and_logs(algo, cartpole_demos, tm
         return original(obs, acts, **kw)
 
     venv.reward_model.train_discriminator = spy
-    model.learn(32 * 2 * 8, callback=venv.callback(train_freq=3))
+    model.learn(32 * 2 * 8, callback=venv.callback(train_freq=3, rollouts=1))
     # the paper's update: rollouts 3 and 6, one gradient step on the latest rollout each
     assert calls == [(64, 64, True), (64, 64, True)]
     assert len(venv.pairs) == 64  # rollout 7's pairs were dropped when rollout 8 ended
@@ -45,7 +45,7 @@ def test_trains_discriminator_every_n_rollouts_and_logs(algo, cartpole_demos, tm
     assert any(row["sail/disc_loss"] for row in rows)
 
 
-def test_all_rollouts_since_the_last_update_on_request(cartpole_demos):
+def test_by_default_all_rollouts_since_the_last_update(cartpole_demos):
     venv = VecSAILWrapper(make_vec_env("CartPole-v1", n_envs=2, seed=0), cartpole_demos.take(2), red_kwargs=FAST_RED, seed=0)
     model = PPO("MlpPolicy", venv, n_steps=32, policy_kwargs=TINY, seed=0)
     calls = []
@@ -53,7 +53,7 @@ def test_all_rollouts_since_the_last_update_on_request(cartpole_demos):
     venv.reward_model.train_discriminator = lambda obs, acts, **kw: (
         calls.append((len(obs), kw["batch_size"])) or original(obs, acts, **kw)
     )
-    model.learn(32 * 2 * 8, callback=venv.callback(train_freq=3, rollouts=None))
+    model.learn(32 * 2 * 8, callback=venv.callback(train_freq=3))
     assert calls == [(3 * 64, 64), (3 * 64, 64)]  # 3 gradient steps per update
     assert len(venv.pairs) == 2 * 64  # rollouts 7 and 8, kept for the next update
 

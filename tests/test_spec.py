@@ -6,7 +6,8 @@ from sb3_sail.experiments.spec import RunSpec, load_yaml, parse_overrides
 def test_for_task_takes_the_papers_defaults_then_overrides():
     spec = RunSpec.for_task("Ant-v4", "sail-b", seed=3, total_steps=1000)
     assert (spec.disc_lr, spec.n_g, spec.n_trajectories, spec.subsample, spec.total_steps) == (1e-4, 3, 4, 20, 1000)
-    assert spec.disc_rollouts == 1  # the paper's one discriminator step on the latest rollout
+    assert spec.disc_rollouts == 3 and spec.bc_init == 1000  # every rollout since the last update; BC init
+    assert RunSpec.for_task("Ant-v4", "bc").bc_init == 0 and RunSpec.for_task("Humanoid-v4", "gail").disc_rollouts == 5
     assert spec.demos == "shipped:Ant-v4" and spec.name == "Ant-v4/sail-b/seed_3"
     assert spec.eval_interval == 50 and RunSpec.for_task("Ant-v4", "gail", eval_every=7).eval_interval == 7
 

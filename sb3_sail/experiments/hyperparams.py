@@ -53,6 +53,10 @@ class TaskDefaults:
     :param gamma: discount factor
     :param disc_lr: the discriminator's learning rate ``l_D``
     :param n_g: policy iterations per discriminator update ``n_G``
+    :param disc_rollouts: the rollouts each discriminator update trains on, one Adam step each:
+        all ``n_g`` since the previous update (the paper took one step on the latest)
+    :param bc_init: Adam steps of behavioural cloning of the policy's mean action before
+        adversarial training (not in the paper; see ``docs/results/mujoco/screening.md``)
     :param normalize: normalise the policy's observations (baselines' MlpPolicy does)
     :param demos: the demonstrations (``"shipped:<task>"``: those :mod:`sb3_sail.data` ships)
     """
@@ -63,6 +67,8 @@ class TaskDefaults:
     gamma: float = 0.99
     disc_lr: float = 3e-4
     n_g: int = 3
+    disc_rollouts: int = 3
+    bc_init: int = 1000
     normalize: bool = True
     demos: str = ""
 
@@ -76,7 +82,7 @@ TASKS: dict[str, TaskDefaults] = {
     "HalfCheetah-v4": TaskDefaults(3_000_000, 4, demos="shipped:HalfCheetah-v4"),
     "Walker2d-v4": TaskDefaults(3_000_000, 4, demos="shipped:Walker2d-v4"),
     "Ant-v4": TaskDefaults(5_000_000, 4, disc_lr=1e-4, demos="shipped:Ant-v4"),
-    "Humanoid-v4": TaskDefaults(30_000_000, 80, disc_lr=1e-4, n_g=5, demos="shipped:Humanoid-v4"),
+    "Humanoid-v4": TaskDefaults(30_000_000, 80, disc_lr=1e-4, n_g=5, disc_rollouts=5, demos="shipped:Humanoid-v4"),
     # The paper gives no LunarLander budget or subsampling; 10 full episodes and 400k steps
     # (what examples/lunar_lander.py measured to land) are ours.
     "LunarLander": TaskDefaults(400_000, 10, subsample=1, normalize=False, demos="shipped:LunarLander"),

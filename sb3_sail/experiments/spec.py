@@ -74,9 +74,9 @@ class RunSpec:
     :param disc_lr: the discriminator's learning rate (the paper's ``l_D``)
     :param n_g: policy iterations per discriminator update (the paper's ``n_G``)
     :param disc_rollouts: the latest rollouts each discriminator update trains on, one gradient
-        step per rollout: 1 as the paper (OpenAI baselines' GAIL); ``n_g``: all of them, a
-        discriminator ``n_g`` times stronger (this package's earlier behaviour, with which
-        the first LunarLander and Hopper benchmarks were made)
+        step per rollout: ``n_g``, all of them, the default since version 0.3 (and before 0.2);
+        1 as the paper (OpenAI baselines' GAIL), a discriminator ``n_g`` times slower, which let
+        SAIL-b stand still on Hopper (``docs/results/mujoco/screening.md``)
     :param normalize: normalise the policy's observations (``VecNormalize``, reward untouched)
     :param algo: ``"trpo"`` (sb3-contrib, the paper's settings) or ``"ppo"`` (SB3 defaults)
     :param n_envs: environments stepped together (``DummyVecEnv``); TRPO's batch stays 1024
@@ -88,7 +88,9 @@ class RunSpec:
     :param final_episodes: deterministic episodes of the final and best policies at the end
     :param bc_batches: gradient steps of BC (batches of 32)
     :param bc_init: gradient steps of behavioural cloning of the policy's mean action before
-        adversarial training (:func:`~sb3_sail.pretrain.pretrain_policy`); 0: none, as the paper
+        adversarial training (:func:`~sb3_sail.pretrain.pretrain_policy`); 0: none, as the paper.
+        :meth:`for_task` gives adversarial methods 1000 (version 0.3); the field's own default is
+        0, what a spec written before the field existed ran with
     :param variant: LunarLander's terminal variant to train on: ``"default"``, ``"no-terminal"``
         or ``"goal-terminal"`` (:mod:`sb3_sail.experiments.lunar_lander`); evaluation always uses the default
     :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`); not with BC or no-terminal
@@ -108,7 +110,7 @@ class RunSpec:
     gamma: float = 0.99
     disc_lr: float = 3e-4
     n_g: int = 3
-    disc_rollouts: int = 1
+    disc_rollouts: int = 3
     normalize: bool = True
     algo: str = "trpo"
     n_envs: int = 8
@@ -207,6 +209,8 @@ class RunSpec:
                 f"Unknown setting(s) {', '.join(sorted(unknown))}; known: "
                 f"{', '.join(f.name for f in dataclasses.fields(cls))}."
             )
+        if method == "bc":  # cloning is the method itself, not an initialisation
+            defaults["bc_init"] = 0
         return cls(task=task, method=method, seed=seed, **{**defaults, **overrides})
 
     @property
