@@ -7,8 +7,12 @@ Everything here is plain SB3 + sb3-sail, readable top to bottom:
 2. ``VecSAILWrapper`` replaces the reward (the environment's is kept in ``info``), then
    ``VecNormalize`` normalises the policy's observations only (as OpenAI baselines' policy did);
 3. sb3-contrib's TRPO with OpenAI baselines' settings (the paper's) trains unchanged; the
-   wrapper's callback trains the discriminator every ``n_G`` rollouts;
-4. the policy is evaluated on the environment's own reward, deterministically.
+   wrapper's callback trains the discriminator every ``n_G`` rollouts, on each of them;
+4. before that, the policy's mean action is cloned from the demonstrations (``pretrain_policy``):
+   not in the paper, but without it (and with the paper's one discriminator step per update)
+   SAIL-b stood still on Hopper on some seeds (``docs/results/mujoco/screening.md``);
+   ``--bc-init 0`` leaves it out;
+5. the policy is evaluated on the environment's own reward, deterministically.
 
 For checkpoints, resuming, training curves and the other methods use ``sb3-sail train``.
 """
@@ -26,7 +30,7 @@ from sb3_contrib import TRPO
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import VecNormalize
 
-from sb3_sail import VecSAILWrapper, load_demos
+from sb3_sail import VecSAILWrapper, load_demos, pretrain_policy
 from sb3_sail.experiments.hyperparams import paper_trpo_kwargs
 
 
@@ -38,6 +42,7 @@ def run(task: str, total_steps: int, n_trajectories: int, disc_lr: float, n_g: i
     parser.add_argument("--n-envs", type=int, default=8)
     parser.add_argument("--demos", default=f"shipped:{task}", help="demonstrations .npz (default: the ones the package ships)")
     parser.add_argument("--eval-episodes", type=int, default=50)
+    parser.add_argument("--bc-init", type=int, default=1000, help="steps of behavioural cloning first, 0: none (default: %(default)s)")
     parser.add_argument("--save", type=Path, default=None, help="folder for the policy, normaliser and reward model")
     args = parser.parse_args()
     th.set_num_threads(1)  # small networks: threads cost more than they give
@@ -58,6 +63,8 @@ def run(task: str, total_steps: int, n_trajectories: int, disc_lr: float, n_g: i
     # OpenAI baselines' TRPO, the paper's: 1024 steps per batch, max KL 0.01, 10 CG iterations,
     # CG damping 0.1, GAE lambda 0.97, 5 value iterations at lr 1e-3, 2 x 100 tanh networks
     model = TRPO("MlpPolicy", venv, seed=args.seed, **paper_trpo_kwargs(args.n_envs))
+    if args.bc_init:
+        pretrain_policy(model, demos, gradient_steps=args.bc_init, seed=args.seed)
     start = time.time()
     model.learn(args.steps, callback=venv.callback(train_freq=n_g), progress_bar=True)
     print(f"trained {args.steps} steps in {time.time() - start:.0f} s")
