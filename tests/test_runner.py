@@ -82,8 +82,11 @@ def test_interrupted_run_resumes_from_its_checkpoint(demos_file, tmp_path, capsy
     assert train(spec, tmp_path, checkpoint_every_steps=1024, callback=StopAt(2048)) is None
     state = json.loads((tmp_path / "checkpoint" / "state.json").read_text())
     assert state["num_timesteps"] == 2048 and read_result(tmp_path) is None
+    assert "initialised by behavioural cloning, 1000 steps" in capsys.readouterr().out  # the default
     result = train(spec, tmp_path)
-    assert "resuming CartPole-v1/sail-b/seed_0 from 2048 steps" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "resuming CartPole-v1/sail-b/seed_0 from 2048 steps" in out
+    assert "behavioural cloning" not in out  # the resumed policy is not cloned again
     assert result["steps"] == 3072
     assert result["train_wall_s"] <= result["wall_s"] and "previous_wall_s" not in result
     assert [p[0] for p in result["curve"]] == [1024, 2048, 3072]  # the curve before the stop is kept
@@ -221,3 +224,13 @@ def test_demo_seed_holds_the_demonstrations_fixed_while_the_seed_varies(demos_fi
     np.testing.assert_array_equal(pairs(seed=0, demo_seed=1), pairs(seed=1))
     with pytest.raises(ValueError, match="demo_seed must be an integer or null"):
         tiny_spec(demos_file, "gail", demo_seed="two")
+
+
+def test_cloned_start_balances_before_any_adversarial_update(demos_file, tmp_path):
+    # the first evaluation comes after one rollout (1024 steps): too early for the reward to
+    # have taught anything, so a policy that balances then owes it to the cloned start
+    cloned = train(tiny_spec(demos_file, "gail", total_steps=1024, eval_episodes=3), tmp_path / "cloned")
+    plain = train(tiny_spec(demos_file, "gail", total_steps=1024, eval_episodes=3, bc_init=0), tmp_path / "plain")
+    assert cloned["curve"][0][1] >= 400 > plain["curve"][0][1]
+    with pytest.raises(ValueError, match="bc_init initialises an adversarial run"):
+        tiny_spec(demos_file, "bc", bc_init=10)
