@@ -42,7 +42,7 @@ def run(task: str, total_steps: int, n_trajectories: int, disc_lr: float, n_g: i
     parser.add_argument("--n-envs", type=int, default=8)
     parser.add_argument("--demos", default=f"shipped:{task}", help="demonstrations .npz (default: the ones the package ships)")
     parser.add_argument("--eval-episodes", type=int, default=50)
-    parser.add_argument("--bc-init", type=int, default=1000, help="steps of behavioural cloning first, 0: none (default: %(default)s)")
+    parser.add_argument("--bc-init", type=int, default=1000, help="behavioural-cloning steps first, 0: none")
     parser.add_argument("--save", type=Path, default=None, help="folder for the policy, normaliser and reward model")
     args = parser.parse_args()
     th.set_num_threads(1)  # small networks: threads cost more than they give
