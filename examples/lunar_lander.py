@@ -2,8 +2,9 @@
 Imitate gymnasium's LunarLander heuristic controller with SAIL-b and TRPO.
 
 1. Record 10 demonstration episodes of the built-in heuristic (the paper used 10 human landings).
-2. Train sb3-contrib's TRPO, unchanged, on the learned SAIL-b reward (the environment's reward
-   is never shown to the agent).
+2. Clone the demonstrations into the policy (``pretrain_policy``), then train sb3-contrib's
+   TRPO, unchanged, on the learned SAIL-b reward (the environment's reward is never shown to
+   the agent).
 3. Evaluate the policy for 50 deterministic episodes on the environment's own reward, next to
    the expert's return.
 
@@ -28,7 +29,7 @@ from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-from sb3_sail import METHODS, VecSAILWrapper, load_demos, lunar_lander_id
+from sb3_sail import METHODS, VecSAILWrapper, load_demos, lunar_lander_id, pretrain_policy
 from sb3_sail.experiments.hyperparams import paper_trpo_kwargs
 from sb3_sail.rollouts import collect_demos, lunar_lander_heuristic
 
@@ -42,6 +43,7 @@ def parse_args() -> argparse.Namespace:
     parser.add_argument("--episodes", type=int, default=10, help="expert demonstration episodes")
     parser.add_argument("--demos", type=Path, default=None, help="use this .npz instead of recording the heuristic")
     parser.add_argument("--eval-episodes", type=int, default=50)
+    parser.add_argument("--bc-init", type=int, default=1000, help="behavioural-cloning steps first, 0: none")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--save", type=Path, default=None, help="folder for the policy, reward model and demos")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
@@ -71,7 +73,10 @@ def main() -> None:
         print(f"support estimator fitted, sigma = {venv.reward_model.sigma:.4g}")
     # The paper's TRPO (OpenAI baselines' defaults): 1024 steps per batch, max KL 0.01, ...
     model = TRPO("MlpPolicy", venv, seed=args.seed, verbose=0, **paper_trpo_kwargs(args.n_envs))
+    if args.bc_init:  # not in the paper: a start on the expert's path (docs/guide.md)
+        pretrain_policy(model, demos, gradient_steps=args.bc_init, seed=args.seed)
     start = time.time()
+    # every 3 rollouts, the discriminator trains on each of them (one Adam step per rollout)
     model.learn(args.steps, callback=venv.callback(train_freq=3), progress_bar=not args.no_progress)
     elapsed = time.time() - start
     print(f"trained {args.steps} steps in {elapsed:.0f} s ({args.steps / elapsed:.0f} steps/s)")
