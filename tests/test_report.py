@@ -67,7 +67,10 @@ def test_write_report_from_run_folders(results, tmp_path):
     path = write_report(tmp_path / "bench", tmp_path / "out", title="Test")
     text = path.read_text()
     assert text.startswith("# Test") and "3 finished runs" in text and "## Hopper-v4" in text
-    assert "3,000 environment steps per run (TRPO), 4 expert trajectories subsampled every 20 (200 pairs); environment" in text
+    assert (
+        "3,000 environment steps per run (TRPO), 4 expert trajectories subsampled every 20 (200 pairs); "
+        "discriminator: 3 gradient steps every 3 iterations; policy cloned first (1000 steps); environment" in text
+    )
     for figure in ("curves.png", "histograms.png"):
         assert (tmp_path / "out" / figure).stat().st_size > 10_000
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
@@ -97,7 +100,19 @@ def test_report_says_when_runs_saw_the_crash_flag(results, tmp_path):
     folder.mkdir(parents=True)
     (folder / "result.json").write_text(json.dumps(result))
     text = write_report(tmp_path / "bench", tmp_path / "out").read_text()
-    assert "(200 pairs); crash flag in the observation (the paper's numbers are without it); environment return" in text
+    assert (
+        "(200 pairs); crash flag in the observation (the paper's numbers are without it); discriminator: "
+        "3 gradient steps every 3 iterations; policy cloned first (1000 steps); environment return"
+    ) in text
+
+
+def test_report_says_which_discriminator_schedule_and_start_the_runs_had(results, tmp_path):
+    paper = RunSpec.for_task("Hopper-v4", "gail", 0, total_steps=3000, disc_rollouts=1, bc_init=0)
+    folder = tmp_path / "bench" / "Hopper-v4" / "gail" / "seed_0"
+    folder.mkdir(parents=True)
+    (folder / "result.json").write_text(json.dumps({**results[0], "spec": paper.to_dict()}))
+    text = write_report(tmp_path / "bench", tmp_path / "out").read_text()
+    assert "discriminator: one gradient step (the paper's) every 3 iterations; no cloned start" in text
 
 
 def test_no_results(tmp_path):

@@ -600,11 +600,21 @@ def _task_sections(results: Sequence[dict[str, Any]], summaries: dict[str, dict[
             + (f" subsampled every {spec['subsample']}" if spec["subsample"] > 1 else " (full)")
             + f" ({runs[0]['demo_pairs']} pairs)"
             + ("; crash flag in the observation (the paper's numbers are without it)" if spec.get("crash_flag") else "")
+            + _schedule(spec)
             + "; environment return, deterministic policies.",
             "",
             markdown_table(task, by_method, results),
         ]
     return parts
+
+
+def _schedule(spec: dict[str, Any]) -> str:
+    """:return: the two settings where the defaults depart from the paper, as the run had them"""
+    rollouts = spec.get("disc_rollouts", 1)
+    steps = "one gradient step (the paper's)" if rollouts == 1 else f"{rollouts} gradient steps"
+    return f"; discriminator: {steps} every {spec['n_g']} iterations" + (
+        f"; policy cloned first ({spec['bc_init']} steps)" if spec.get("bc_init") else "; no cloned start"
+    )
 
 
 def _variant_section(summaries: dict[str, dict[str, MethodSummary]]) -> list[str]:
