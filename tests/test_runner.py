@@ -110,7 +110,8 @@ def test_too_many_trajectories(demos_file, tmp_path):
 def test_lunar_lander_variants_train_there_and_evaluate_on_the_default(variant, absorbing, lunar_demos, tmp_path):
     demos = tmp_path / "lunar.npz"
     lunar_demos.save(demos)
-    spec = tiny_lunar_spec(demos, "sail-b", variant=variant, absorbing=absorbing)
+    # bc_init=0: a policy cloned from the heuristic lands within 512 steps, ending a goal-terminal episode
+    spec = tiny_lunar_spec(demos, "sail-b", variant=variant, absorbing=absorbing, bc_init=0)
     assert spec.name == f"LunarLander{'' if variant == 'default' else '-' + variant}/sail-b{'+as' if absorbing else ''}/seed_0"
     result = train(spec, tmp_path / "run")
     from sb3_sail.compat import lunar_lander_id

@@ -8,6 +8,9 @@ def test_for_task_takes_the_papers_defaults_then_overrides():
     assert (spec.disc_lr, spec.n_g, spec.n_trajectories, spec.subsample, spec.total_steps) == (1e-4, 3, 4, 20, 1000)
     assert spec.disc_rollouts == 3 and spec.bc_init == 1000  # every rollout since the last update; BC init
     assert RunSpec.for_task("Ant-v4", "bc").bc_init == 0 and RunSpec.for_task("Humanoid-v4", "gail").disc_rollouts == 5
+    # another n_g: the discriminator still trains on every rollout since its last update
+    assert RunSpec.for_task("Ant-v4", "gail", n_g=2).disc_rollouts == 2
+    assert RunSpec.for_task("Ant-v4", "gail", n_g=2, disc_rollouts=1).disc_rollouts == 1
     assert spec.demos == "shipped:Ant-v4" and spec.name == "Ant-v4/sail-b/seed_3"
     assert spec.eval_interval == 50 and RunSpec.for_task("Ant-v4", "gail", eval_every=7).eval_interval == 7
 

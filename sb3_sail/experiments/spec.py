@@ -211,6 +211,8 @@ class RunSpec:
             )
         if method == "bc":  # cloning is the method itself, not an initialisation
             defaults["bc_init"] = 0
+        if "n_g" in overrides and "disc_rollouts" not in overrides:  # every rollout since the last update
+            defaults["disc_rollouts"] = overrides["n_g"]
         return cls(task=task, method=method, seed=seed, **{**defaults, **overrides})
 
     @property
