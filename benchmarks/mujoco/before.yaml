@@ -6,3 +6,6 @@ tasks: [HalfCheetah-v4]
 methods: [sail-b]
 seeds: [0, 1, 2]
 reward_kwargs: {red_kwargs: {calibration_folds: 1, calibration_quantile: 0.5}}
+# remedy.yaml's runs had the discriminator schedule and start of before 0.3
+disc_rollouts: 1
+bc_init: 0

@@ -1,6 +1,6 @@
-# Issue 16, step 2 (last part): the calibration of 0.2 on LunarLander, default and no-terminal,
-# SAIL-b and SAIL, 3 seeds, 400k steps (as benchmarks/paper/lunar_lander_variants.yaml, whose runs
-# used the calibration before 0.2 and are the reference).
+# Issue 16, step 2 (last part): the defaults of 0.3 (calibration, discriminator schedule, cloned
+# start) on LunarLander, default and no-terminal, SAIL-b and SAIL, 3 seeds, 400k steps (as
+# benchmarks/paper/lunar_lander_variants.yaml, whose runs are the reference).
 #   sb3-sail benchmark --config benchmarks/mujoco/lunar_lander.yaml --out runs/lunar-calibration --workers 2
 tasks: [LunarLander]
 methods: [sail-b, sail]

@@ -11,3 +11,6 @@ grids:
   - tasks: [Hopper-v4]
     methods: [sail-b, gail]
     seeds: [0, 1, 2, 3, 4]
+# the discriminator schedule it ran with (the default before 0.3)
+disc_rollouts: 1
+bc_init: 0  # no cloned start (the default before 0.3)

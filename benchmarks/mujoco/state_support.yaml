@@ -7,3 +7,6 @@ tasks: [Hopper-v4]
 methods: [sail-b]
 seeds: [0, 1, 2, 3, 4]
 reward_kwargs: {support_inputs: state}
+# the discriminator schedule it ran with (the default before 0.3)
+disc_rollouts: 1
+bc_init: 0  # no cloned start (the default before 0.3)

@@ -9,3 +9,6 @@ methods: [gail, gail-b, sail, sail-b]
 variants: [default, goal-terminal]
 absorbing: [true]
 reward_kwargs: {absorbing_pairs: once}
+# the discriminator schedule it ran with (the default before 0.3)
+disc_rollouts: 1
+bc_init: 0  # no cloned start (the default before 0.3)

@@ -7,3 +7,5 @@ total_steps: 300000
 final_episodes: 10
 methods: [sail-b]
 bc_init: 1000
+# the discriminator schedule it ran with (the default before 0.3)
+disc_rollouts: 1

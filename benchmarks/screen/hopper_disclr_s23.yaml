@@ -6,3 +6,6 @@ total_steps: 300000
 final_episodes: 10
 methods: [sail-b]
 disc_lr: 0.001
+# the discriminator schedule it ran with (the default before 0.3)
+disc_rollouts: 1
+bc_init: 0  # no cloned start (the default before 0.3)

@@ -6,3 +6,4 @@ total_steps: 300000
 final_episodes: 10
 methods: [sail-b]
 disc_rollouts: 3
+bc_init: 0  # the discriminator schedule alone

@@ -7,3 +7,4 @@ total_steps: 300000
 final_episodes: 10
 methods: [sail-b]
 disc_rollouts: 3
+bc_init: 0  # no cloned start (the default before 0.3)

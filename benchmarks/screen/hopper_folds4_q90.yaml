@@ -5,3 +5,6 @@ total_steps: 150000
 final_episodes: 10
 methods: [sail-b]
 reward_kwargs: {red_kwargs: {calibration_folds: 4, calibration_quantile: 0.9}}
+# the discriminator schedule it ran with (the default before 0.3)
+disc_rollouts: 1
+bc_init: 0  # no cloned start (the default before 0.3)

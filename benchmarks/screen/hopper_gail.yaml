@@ -4,3 +4,6 @@ seeds: [0, 1, 2, 3, 4, 5, 6, 7]
 total_steps: 150000
 final_episodes: 10
 methods: [gail]
+# the discriminator schedule it ran with (the default before 0.3)
+disc_rollouts: 1
+bc_init: 0  # no cloned start (the default before 0.3)

@@ -6,3 +6,4 @@ total_steps: 300000
 final_episodes: 10
 methods: [sail-b]
 n_g: 1
+bc_init: 0  # no cloned start (the default before 0.3)

@@ -7,3 +7,6 @@ demo_seed: 0
 total_steps: 200000
 final_episodes: 10
 methods: [sail-b]
+# the discriminator schedule it ran with (the default before 0.3)
+disc_rollouts: 1
+bc_init: 0  # no cloned start (the default before 0.3)
