@@ -2,7 +2,8 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
-from stable_baselines3 import PPO, SAC
+from sb3_contrib import TRPO
+from stable_baselines3 import A2C, PPO, SAC
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.vec_env import VecNormalize
@@ -25,12 +26,13 @@ def test_cloned_cartpole_policy_balances_and_keeps_its_exploration(cartpole_demo
     assert after == 500 > before  # the scripted expert balances for the full 500 steps
 
 
-def test_box_policy_mean_follows_the_expert_and_log_std_is_untouched(pendulum_env):
+@pytest.mark.parametrize("algo", [PPO, A2C, TRPO])
+def test_box_policy_mean_follows_the_expert_and_log_std_is_untouched(algo, pendulum_env):
     rng = np.random.default_rng(0)
     obs = rng.uniform(-1, 1, size=(300, 3)).astype(np.float32)
     acts = np.clip(obs[:, :1] * 3.0, -2, 2).astype(np.float32)  # some saturate at the bounds
     demos = Demonstrations.from_arrays(obs, acts, [100, 100, 100])
-    model = PPO("MlpPolicy", pendulum_env, seed=0)
+    model = algo("MlpPolicy", pendulum_env, seed=0)
     log_std = model.policy.log_std.detach().clone()
     pretrain_policy(model, demos, gradient_steps=1000)
     mean = model.policy.predict(obs, deterministic=True)[0]
