@@ -44,7 +44,7 @@ def _policy_observations(model: BaseAlgorithm, demos: Demonstrations) -> np.ndar
 def pretrain_policy(
     model: BaseAlgorithm,
     demos: Demonstrations,
-    gradient_steps: int = 2000,
+    gradient_steps: int = 1000,
     batch_size: int = 64,
     learning_rate: float = 1e-3,
     seed: int | None = 0,
