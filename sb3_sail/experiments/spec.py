@@ -74,7 +74,8 @@ class RunSpec:
     :param disc_lr: the discriminator's learning rate (the paper's ``l_D``)
     :param n_g: policy iterations per discriminator update (the paper's ``n_G``)
     :param disc_rollouts: the latest rollouts each discriminator update trains on, one gradient
-        step per rollout: ``n_g``, all of them, the default since version 0.3 (and before 0.2);
+        step per rollout: ``n_g``, all of them, the default since version 0.3 (and of this
+        package's first versions, which made the first LunarLander and Hopper benchmarks);
         1 as the paper (OpenAI baselines' GAIL), a discriminator ``n_g`` times slower, which let
         SAIL-b stand still on Hopper (``docs/results/mujoco/screening.md``)
     :param normalize: normalise the policy's observations (``VecNormalize``, reward untouched)
