@@ -15,7 +15,6 @@ mujoco and box2d extras.
 from __future__ import annotations
 
 import argparse
-import os
 from pathlib import Path
 
 import gymnasium as gym
@@ -23,6 +22,7 @@ import numpy as np
 import torch as th
 
 from sb3_sail import SAILReward, load_demos, resolve_env_id
+from sb3_sail.experiments.checkpoint import atomic_text
 from sb3_sail.rollouts import collect_demos
 
 CALIBRATIONS = {
@@ -73,9 +73,7 @@ def main() -> None:
     for task in args.tasks:
         lines += rows(task, args.seeds)
     if args.write:
-        tmp = args.write.with_suffix(".tmp")
-        tmp.write_text("\n".join(lines) + "\n")
-        os.replace(tmp, args.write)
+        atomic_text(args.write, "\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":

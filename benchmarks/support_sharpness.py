@@ -10,7 +10,6 @@ and of the expert's pairs from the four trajectories no run trains on.
 from __future__ import annotations
 
 import argparse
-import os
 from pathlib import Path
 
 import gymnasium as gym
@@ -18,6 +17,7 @@ import numpy as np
 import torch as th
 
 from sb3_sail import SAILReward, load_demos
+from sb3_sail.experiments.checkpoint import atomic_text
 
 
 def random_pairs(env: gym.Env, steps: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -45,7 +45,7 @@ def main() -> None:
     full = load_demos(f"shipped:{args.task}")
     env = gym.make(args.task)
     rand_obs, rand_acts = random_pairs(env, 3000, seed=0)
-    unseen = np.arange(full.starts[4], len(full))  # trajectories 4 and after: no run trains on them
+    unseen = full.select(range(4, full.n_trajectories))  # no run trains on these trajectories
     rng = np.random.default_rng(0)
     lines = [
         f"{args.task}, 4 trajectories subsampled every 20 with each seed's offsets, the default calibration:",
@@ -63,14 +63,12 @@ def main() -> None:
 
         row = (
             f"| {seed} | {reward.sigma:.0f} | {r_red(rand_obs, rand_acts):.3f} | {r_red(used.obs, noisy):.3f} "
-            f"| {r_red(full.obs[unseen], full.acts[unseen]):.3f} |"
+            f"| {r_red(unseen.obs, unseen.acts):.3f} |"
         )
         print(row, flush=True)
         lines.append(row)
     if args.write:
-        tmp = args.write.with_suffix(".tmp")
-        tmp.write_text("\n".join(lines) + "\n")
-        os.replace(tmp, args.write)
+        atomic_text(args.write, "\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":
