@@ -161,8 +161,13 @@ class SAILReward:
             self.disc = Discriminator(in_obs, in_act, **self.disc_kwargs) if spec.uses_discriminator else None
             if self.red is not None and _fit:
                 ordinary = ~is_absorbing(expert_demos.obs) if absorbing else None
+                continuous = isinstance(action_space, spaces.Box) and support_inputs == "state-action"
                 self.red.fit(
-                    self.expert_inputs[:, : self._red_dim], seed=seed, lengths=expert_demos.lengths, calibrate_on=ordinary
+                    self.expert_inputs[:, : self._red_dim],
+                    seed=seed,
+                    lengths=expert_demos.lengths,
+                    calibrate_on=ordinary,
+                    action_inputs=in_act if continuous else 0,
                 )
         self.n_disc_updates = 0
         # rollouts the callback has seen: saved, so a resumed run keeps the n_G phase

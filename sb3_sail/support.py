@@ -39,6 +39,14 @@ class SupportEstimator(nn.Module):
     the demonstrations; calibrating on the fitted pairs instead would make sigma explode when
     the predictor memorises a few hundred subsampled pairs.
 
+    A sharp support leaves nothing to learn from: on some subsamples of the same demonstrations
+    the held-out trajectories look so alike that sigma comes out 5-10x the usual value and any
+    action but the expert's own earns nothing. So ``noisy_action_reward`` bounds the
+    calibrated sigma from above: the expert's pairs with their continuous action moved by
+    Gaussian noise of the expert actions' own standard deviation (per action feature, not
+    clipped) must score a median reward of at least this. Most subsamples never reach the bound;
+    see ``docs/results/mujoco/screening.md``.
+
     .. note::
         Before version 0.2 the defaults were one random 20% split and the median
         (``calibration_folds=1, calibration_quantile=0.5``). On Hopper-v4 (4 subsampled
@@ -56,6 +64,8 @@ class SupportEstimator(nn.Module):
     :param calibration_reward: see above
     :param calibration_folds: see above; folds of whole trajectories with 3 or more of them,
         else of pairs; 1: one random 20% held out
+    :param noisy_action_reward: see above; ``None``: no bound (versions before 0.4). Applies
+        with ``sigma="auto"`` when :meth:`fit` is told which inputs are a continuous action
     :param epochs: passes over the expert pairs when fitting (authors: 200)
     :param batch_size: minibatch size when fitting (authors: 32)
     :param learning_rate: Adam learning rate (authors: 1e-3)
@@ -75,6 +85,7 @@ class SupportEstimator(nn.Module):
         calibration_quantile: float = 0.75,
         calibration_reward: float = 0.8,
         calibration_folds: int = 4,
+        noisy_action_reward: float | None = 0.5,
         epochs: int = 200,
         batch_size: int = 32,
         learning_rate: float = 1e-3,
@@ -94,6 +105,8 @@ class SupportEstimator(nn.Module):
                 f"Need 0 < calibration_quantile <= 1 and 0 < calibration_reward < 1, got "
                 f"{calibration_quantile} and {calibration_reward}."
             )
+        if noisy_action_reward is not None and not 0 < noisy_action_reward < 1:
+            raise ValueError(f"noisy_action_reward must be in (0, 1) or None, got {noisy_action_reward!r}.")
         self.config: dict[str, Any] = dict(
             input_dim=input_dim,
             target_arch=list(target_arch),
@@ -103,6 +116,7 @@ class SupportEstimator(nn.Module):
             calibration_quantile=calibration_quantile,
             calibration_reward=calibration_reward,
             calibration_folds=calibration_folds,
+            noisy_action_reward=noisy_action_reward,
             epochs=epochs,
             batch_size=batch_size,
             learning_rate=learning_rate,
@@ -113,6 +127,8 @@ class SupportEstimator(nn.Module):
         self.register_buffer("input_mean", th.zeros(input_dim))
         self.register_buffer("input_std", th.ones(input_dim))
         self.register_buffer("sigma", th.tensor(float(sigma) if sigma != "auto" else 1.0))
+        #: the held-out calibration's sigma and the noisy-action bound, after :meth:`fit` (not saved)
+        self.calibration: dict[str, float] = {}
 
     def _standardise(self, x: th.Tensor) -> th.Tensor:
         # Clipping keeps err finite for any finite input; clipped points are far off-support anyway.
@@ -153,6 +169,7 @@ class SupportEstimator(nn.Module):
         seed: int | None = None,
         lengths: Sequence[int] | np.ndarray | None = None,
         calibrate_on: np.ndarray | None = None,
+        action_inputs: int = 0,
     ) -> SupportEstimator:
         """
         Fit the predictor on expert pairs (and calibrate sigma if ``"auto"``), then freeze it.
@@ -162,6 +179,9 @@ class SupportEstimator(nn.Module):
         :param lengths: pairs per trajectory; with 3 or more trajectories, calibration holds out
             whole trajectories (pairs of one trajectory are correlated, so a random split of
             pairs would flatter the predictor)
+        :param calibrate_on: mask of the pairs calibration may score (e.g. not absorbing ones)
+        :param action_inputs: how many of the last input features are a continuous action (0: none,
+            e.g. one-hot or no action), for the ``noisy_action_reward`` bound
         """
         rng = np.random.default_rng(seed)
         x = expert_inputs.float()
@@ -170,12 +190,32 @@ class SupportEstimator(nn.Module):
         # leaving such a value then gives a large error, i.e. off-support, as it should.
         self.input_std.copy_(x.std(0, unbiased=False).clamp_min(1e-3) if len(x) > 1 else th.ones_like(x[0]))
         self.predictor.requires_grad_(True)
-        if self.config["sigma"] == "auto":
-            self.sigma.copy_(th.tensor(self._calibrate(x, rng, lengths, calibrate_on)))
+        auto = self.config["sigma"] == "auto"
+        if auto:
+            self.calibration = {"held_out_sigma": self._calibrate(x, rng, lengths, calibrate_on)}
+            self.sigma.fill_(self.calibration["held_out_sigma"])
             self._reset_predictor()
         self._fit_predictor(x, rng)
         self.predictor.requires_grad_(False)
+        if auto and action_inputs > 0 and self.config["noisy_action_reward"] is not None:
+            bound = self._noisy_action_bound(x if calibrate_on is None else x[th.as_tensor(calibrate_on)], action_inputs, seed)
+            self.calibration["noisy_action_bound"] = bound
+            self.sigma.fill_(min(float(self.sigma), bound))
         return self
+
+    @th.no_grad()
+    def _noisy_action_bound(self, x: th.Tensor, action_inputs: int, seed: int | None, copies: int = 10) -> float:
+        """:return: the sigma at which the median of ``x`` with noisy actions scores ``noisy_action_reward``"""
+        if not 0 < action_inputs <= x.shape[1]:
+            raise ValueError(f"action_inputs must be in [1, {x.shape[1]}], got {action_inputs}.")
+        # Its own generator: the predictor's fit draws the same numbers with or without the bound.
+        generator = th.Generator()
+        generator.manual_seed(seed) if seed is not None else generator.seed()
+        noisy = x.repeat(copies, 1)
+        noise = th.randn(len(noisy), action_inputs, generator=generator)
+        noisy[:, -action_inputs:] += noise * self.input_std[-action_inputs:]
+        median = float(self.error(noisy).median())
+        return -math.log(self.config["noisy_action_reward"]) / max(median, 1e-12)
 
     def _calibrate(
         self, x: th.Tensor, rng: np.random.Generator, lengths: Sequence[int] | np.ndarray | None, eligible: np.ndarray | None

@@ -160,3 +160,19 @@ def test_support_of_states_alone_ignores_the_action(random_box_demos, pendulum_e
     )
     with pytest.raises(ValueError, match="Unknown support_inputs"):
         SAILReward(*space, random_box_demos, method="sail-b", support_inputs="action")
+
+
+def test_sigma_is_bounded_by_noisy_actions_only_for_continuous_action_supports(random_box_demos, pendulum_env, cartpole_demos):
+    space = pendulum_env.observation_space, pendulum_env.action_space
+    paper = SAILReward(*space, random_box_demos, method="sail-b", red_kwargs=FAST_RED, seed=0)
+    assert set(paper.red.calibration) == {"held_out_sigma", "noisy_action_bound"}
+    assert paper.sigma == pytest.approx(min(paper.red.calibration.values()))
+    states = SAILReward(*space, random_box_demos, method="sail-b", red_kwargs=FAST_RED, seed=0, support_inputs="state")
+    cartpole = gym.make("CartPole-v1")
+    cartpole_spaces = cartpole.observation_space, cartpole.action_space
+    one_hot = SAILReward(*cartpole_spaces, cartpole_demos.take(3), red_kwargs=FAST_RED, seed=0)
+    for model in (states, one_hot):  # no continuous action to move
+        assert set(model.red.calibration) == {"held_out_sigma"}
+        assert model.sigma == pytest.approx(model.red.calibration["held_out_sigma"])
+    off = SAILReward(*space, random_box_demos, method="sail-b", red_kwargs={**FAST_RED, "noisy_action_reward": None}, seed=0)
+    assert off.sigma == pytest.approx(paper.red.calibration["held_out_sigma"])

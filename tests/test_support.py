@@ -129,3 +129,47 @@ def test_default_support_pays_unseen_expert_pairs_and_not_random_ones():
     assert unseen.mean() > 0.9
     assert random.mean() < 0.4
     assert auc(unseen, random) > 0.9
+
+
+def test_noisy_action_bound_keeps_a_sharp_support_paying_near_expert_actions():
+    # seed 7's subsample of the shipped Hopper demonstrations: held-out trajectories so alike
+    # that the calibration alone gives sigma 1683 (seeds 0-4: 172-442) and unseen expert pairs 0.57
+    from sb3_sail import load_demos
+
+    demos = load_demos("shipped:Hopper-v4").take(4).subsample(every=20, seed=7)
+    x = hopper_inputs(demos)
+    fits = {}
+    for bound in (0.5, None):
+        th.manual_seed(7)
+        fits[bound] = SupportEstimator(14, noisy_action_reward=bound).fit(x, seed=7, lengths=demos.lengths, action_inputs=3)
+    bounded, unbounded = fits[0.5], fits[None]
+    assert unbounded.calibration == {"held_out_sigma": pytest.approx(float(unbounded.sigma))}
+    assert float(unbounded.sigma) > 1000
+    assert float(bounded.sigma) == pytest.approx(bounded.calibration["noisy_action_bound"])
+    assert float(bounded.sigma) < 0.5 * float(unbounded.sigma)
+    # the bound does not touch the fit: same predictor, only sigma differs
+    for p, q in zip(bounded.predictor.parameters(), unbounded.predictor.parameters(), strict=True):
+        assert th.equal(p, q)
+    # the promise, on fresh noise: actions one expert std off still earn about half
+    rng = np.random.default_rng(123)
+    noisy = x.repeat(10, 1)
+    noisy[:, -3:] += th.as_tensor(rng.normal(size=(len(noisy), 3)), dtype=th.float32) * x[:, -3:].std(0)
+    with th.no_grad():
+        assert 0.4 < float(bounded(noisy).median()) < 0.6
+        assert float(unbounded(noisy).median()) < 0.2
+
+
+def test_noisy_action_bound_leaves_an_ordinary_calibration_alone():
+    from sb3_sail import load_demos
+
+    demos = load_demos("shipped:Hopper-v4").take(4).subsample(every=20, seed=0)
+    th.manual_seed(0)
+    red = SupportEstimator(14).fit(hopper_inputs(demos), seed=0, lengths=demos.lengths, action_inputs=3)
+    assert red.calibration["noisy_action_bound"] > 2 * red.calibration["held_out_sigma"]
+    assert float(red.sigma) == pytest.approx(red.calibration["held_out_sigma"])
+
+
+@pytest.mark.parametrize("value", [0.0, 1.0, -0.5, 2])
+def test_bad_noisy_action_reward(value):
+    with pytest.raises(ValueError, match="noisy_action_reward"):
+        SupportEstimator(4, noisy_action_reward=value)
