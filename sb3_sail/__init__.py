@@ -5,13 +5,15 @@ These modules are what a user imports (wrappers, callback, reward model, demonst
 the experiment layer (:mod:`sb3_sail.experiments`) builds on them and is never imported here.
 """
 
-from sb3_sail.absorbing import AbsorbingStateWrapper, pad_absorbing
+from sb3_sail.absorbing import AbsorbingIndicatorWrapper, AbsorbingStateWrapper, pad_absorbing
 from sb3_sail.callback import SAILCallback
 from sb3_sail.compat import lunar_lander_id, resolve_env_id
 from sb3_sail.demos import Demonstrations, load_demos
 from sb3_sail.discriminator import Discriminator
 from sb3_sail.methods import METHODS, REWARD_METHODS, RewardMethod
 from sb3_sail.pretrain import pretrain_policy
+from sb3_sail.replay_buffer import SAILReplayBuffer
+from sb3_sail.replay_callback import SAILReplayCallback
 from sb3_sail.reward import SAILReward
 from sb3_sail.support import SupportEstimator
 from sb3_sail.vec_wrapper import VecSAILWrapper
@@ -22,11 +24,14 @@ __all__ = [
     "ENV_REWARD_KEY",
     "METHODS",
     "REWARD_METHODS",
+    "AbsorbingIndicatorWrapper",
     "AbsorbingStateWrapper",
     "Demonstrations",
     "Discriminator",
     "RewardMethod",
     "SAILCallback",
+    "SAILReplayBuffer",
+    "SAILReplayCallback",
     "SAILReward",
     "SAILWrapper",
     "SupportEstimator",

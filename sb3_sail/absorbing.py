@@ -39,7 +39,14 @@ from gymnasium import spaces
 
 from sb3_sail.demos import Demonstrations
 
-__all__ = ["ABSORBING_PAIRS", "AbsorbingStateWrapper", "absorbing_observation_space", "is_absorbing", "pad_absorbing"]
+__all__ = [
+    "ABSORBING_PAIRS",
+    "AbsorbingIndicatorWrapper",
+    "AbsorbingStateWrapper",
+    "absorbing_observation_space",
+    "is_absorbing",
+    "pad_absorbing",
+]
 
 #: What the reward model learns from in the absorbing state (see the module's docstring)
 ABSORBING_PAIRS = ("time-limit", "once")
@@ -130,6 +137,25 @@ class AbsorbingStateWrapper(gym.Wrapper):
     @staticmethod
     def _ordinary(obs: np.ndarray) -> np.ndarray:
         return np.append(np.asarray(obs, dtype=np.float32), np.float32(0.0))
+
+
+class AbsorbingIndicatorWrapper(gym.ObservationWrapper):
+    """
+    Add the absorbing indicator (0) to every observation and nothing else: episodes end as the
+    environment ends them. For off-policy algorithms, whose
+    :class:`~sb3_sail.SAILReplayBuffer` (``absorbing=True``) stores each true termination as a
+    transition into the absorbing state, as Discriminator-Actor-Critic does; on-policy
+    algorithms need :class:`AbsorbingStateWrapper`, which plays the absorbing state out.
+
+    :param env: the environment, with a flat ``Box`` observation space
+    """
+
+    def __init__(self, env: gym.Env) -> None:
+        super().__init__(env)
+        self.observation_space = absorbing_observation_space(env.observation_space)
+
+    def observation(self, observation: Any) -> np.ndarray:
+        return np.append(np.asarray(observation, dtype=np.float32), np.float32(0.0))
 
 
 def pad_absorbing(

@@ -217,13 +217,17 @@ class SAILReward:
 
     def __call__(self, obs: np.ndarray, acts: np.ndarray) -> np.ndarray:
         """
-        The reward of a few pairs, as the wrappers ask for it each step (computed with a numpy
-        copy of the networks, which is faster than torch for small batches).
+        The learned reward of raw pairs. A few pairs, as the wrappers ask for each step, are
+        computed with a numpy copy of the networks (faster than torch there); a batch of more
+        than 64, as a replay buffer samples, with torch, which keeps to its thread setting where
+        numpy's BLAS would take every core.
 
         :param obs: raw observations, shape ``(N, *obs_shape)``
         :param acts: actions the environment received, shape ``(N, *act_shape)``
         :return: the learned reward, float32 of shape ``(N,)``
         """
+        if len(obs) > 64:
+            return self.components(obs, acts)["reward"].astype(np.float32, copy=False)
         if self._numpy is None:
             self._numpy = NumpyReward(self.disc, self.red)
         x = self.inputs(obs, acts)

@@ -56,3 +56,19 @@ class StopAt(BaseCallback):
 
     def _on_step(self) -> bool:
         return self.num_timesteps < self.steps
+
+
+def pendulum_expert(obs: np.ndarray) -> np.ndarray:
+    """A scripted swing-up: energy pumping, then a PD controller upright (return about -140 to -180)."""
+    cos, sin, speed = obs
+    if cos > 0.85:
+        torque = -10.0 * np.arctan2(sin, cos) - 2.0 * speed
+    else:
+        energy = 0.5 * speed**2 - 15.0 * (1.0 - cos)  # 0 upright at rest
+        torque = -0.5 * energy * speed if abs(speed) > 0.1 else 1.0
+    return np.clip([torque], -2.0, 2.0).astype(np.float32)
+
+
+@pytest.fixture(scope="session")
+def pendulum_demos() -> Demonstrations:
+    return collect_demos(gym.make("Pendulum-v1"), pendulum_expert, n_episodes=10, seed=100)

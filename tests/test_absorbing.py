@@ -170,3 +170,21 @@ def test_absorbing_pairs_once_on_both_sides(cartpole_demos, tmp_path):
             obs, _ = wrapped.reset()
     recorded, _ = wrapped.pairs.take()
     assert steps == 60 and is_absorbing(recorded).sum() == 2 and len(recorded) == ordinary + 2
+
+
+def test_indicator_wrapper_adds_the_feature_and_leaves_the_episode_alone():
+    from sb3_sail import AbsorbingIndicatorWrapper
+
+    env = AbsorbingIndicatorWrapper(gym.make("CartPole-v1"))
+    assert env.observation_space.shape == (5,) and env.observation_space.high[-1] == 1.0
+    obs, _ = env.reset(seed=0)
+    assert obs[-1] == 0.0 and obs.dtype == np.float32
+    terminated = truncated = False
+    steps = 0
+    while not (terminated or truncated):
+        obs, _, terminated, truncated, _ = env.step(0)
+        steps += 1
+        assert obs[-1] == 0.0
+    assert terminated and steps < 50  # CartPole falls: the termination is the environment's own
+    with pytest.raises(ValueError, match="flat Box"):
+        AbsorbingIndicatorWrapper(gym.make("FrozenLake-v1"))

@@ -58,3 +58,14 @@ def test_demonstrations_of_other_spaces_are_refused_before_training(tmp_path):
     with pytest.raises(ValueError, match=r"wrong\.npz does not fit CartPole-v1: .*shape \(5,\) per pair"):
         train(spec, tmp_path / "run")
     assert not (tmp_path / "run" / "checkpoint").exists()
+
+
+def test_off_policy_settings_are_the_zoos_with_one_gradient_step_per_step():
+    from sb3_sail.experiments.hyperparams import off_policy_kwargs
+
+    sac = off_policy_kwargs("sac", 300_000)
+    assert sac == dict(learning_starts=10_000, buffer_size=300_000, train_freq=1, gradient_steps=1)
+    td3 = off_policy_kwargs("td3", 5_000_000)
+    assert td3["buffer_size"] == 1_000_000 and td3["learning_rate"] == 1e-3 and td3["policy_kwargs"]["net_arch"] == [400, 300]
+    with pytest.raises(ValueError, match="No off-policy settings"):
+        off_policy_kwargs("trpo", 1000)

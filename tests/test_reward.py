@@ -176,3 +176,14 @@ def test_sigma_is_bounded_by_noisy_actions_only_for_continuous_action_supports(r
         assert model.sigma == pytest.approx(model.red.calibration["held_out_sigma"])
     off = SAILReward(*space, random_box_demos, method="sail-b", red_kwargs={**FAST_RED, "noisy_action_reward": None}, seed=0)
     assert off.sigma == pytest.approx(paper.red.calibration["held_out_sigma"])
+
+
+@pytest.mark.parametrize("n", [5, 64, 300])
+def test_call_gives_the_components_reward_for_a_few_pairs_and_for_a_replay_batch(n, random_box_demos, pendulum_env):
+    model = make("sail-b", random_box_demos, pendulum_env)
+    rng = np.random.default_rng(2)
+    obs, acts = rng.normal(size=(n, 3)), rng.uniform(-2, 2, size=(n, 1))
+    model.train_discriminator(obs, acts)
+    reward = model(obs, acts)
+    assert reward.shape == (n,) and reward.dtype == np.float32
+    np.testing.assert_allclose(reward, model.components(obs, acts)["reward"], rtol=2e-4, atol=1e-6)

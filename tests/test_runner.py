@@ -235,3 +235,65 @@ def test_cloned_start_balances_before_any_adversarial_update(demos_file, tmp_pat
     assert cloned["curve"][0][1] >= 400 > plain["curve"][0][1]
     with pytest.raises(ValueError, match="bc_init initialises an adversarial run"):
         tiny_spec(demos_file, "bc", bc_init=10)
+
+
+def tiny_sac_spec(demos_file, method: str, **overrides) -> RunSpec:
+    settings = dict(
+        demos=str(demos_file),
+        n_trajectories=3,
+        subsample=5,
+        total_steps=600,
+        eval_every=300,
+        eval_episodes=1,
+        final_episodes=1,
+        algo="sac",
+        algo_kwargs={"learning_starts": 100, "policy_kwargs": {"net_arch": [32, 32]}},
+        reward_kwargs={"red_kwargs": FAST_RED} if method in ("red", "sail", "sail-b") else {},
+    )
+    return RunSpec.for_task("Pendulum-v1", method, **{"seed": 0, **settings, **overrides})
+
+
+@pytest.fixture
+def pendulum_demos_file(pendulum_demos, tmp_path):
+    path = tmp_path / "pendulum.npz"
+    pendulum_demos.save(path)
+    return path
+
+
+def test_off_policy_run_resumes_with_its_replay_buffer_and_reward(pendulum_demos_file, tmp_path, capsys):
+    spec = tiny_sac_spec(pendulum_demos_file, "sail-b")
+    assert (spec.n_envs, spec.normalize, spec.bc_init) == (1, False, 0)  # DAC's setting, not TRPO's
+    whole = train(spec, tmp_path / "whole")
+    assert train(spec, tmp_path / "cut", checkpoint_every_steps=300, callback=StopAt(300)) is None
+    assert (tmp_path / "cut" / "checkpoint" / "replay_buffer.pkl").exists()
+    assert not (tmp_path / "whole" / "best" / "replay_buffer.pkl").exists()  # only resuming needs it
+    resumed = train(spec, tmp_path / "cut")
+    assert "resuming Pendulum-v1/sail-b/seed_0 from 300 steps" in capsys.readouterr().out
+    # one discriminator step per environment step from learning_starts, across the stop
+    assert whole["disc_updates"] == resumed["disc_updates"] == 500
+    # SB3 stops before it stores or trains on the step that returned False: that one step is lost
+    assert resumed["policy_updates"] == whole["policy_updates"] - 1 == 499
+    assert resumed["steps"] == 600 and [p[0] for p in resumed["curve"]] == [300, 600]
+    assert whole["spec"]["algo"] == "sac"
+
+
+def test_off_policy_with_absorbing_states_trains_and_evaluates(tmp_path):
+    pytest.importorskip("mujoco")
+    from sb3_sail import load_demos
+
+    path = tmp_path / "hopper.npz"
+    load_demos("shipped:Hopper-v4").take(3).save(path)
+    spec = RunSpec.for_task(
+        "Hopper-v4", "gail", 0, demos=str(path), n_trajectories=3, total_steps=400, eval_every=400, eval_episodes=1,
+        final_episodes=1, algo="td3", absorbing=True, algo_kwargs={"learning_starts": 100},
+    )  # fmt: skip
+    result = train(spec, tmp_path / "run")
+    assert result["steps"] == 400 and result["disc_updates"] == 300
+    assert len(result["final"]["returns"]) == 1
+
+
+def test_off_policy_refuses_cloning(pendulum_demos_file):
+    with pytest.raises(ValueError, match="no bc_init"):
+        tiny_sac_spec(pendulum_demos_file, "gail", bc_init=100)
+    with pytest.raises(ValueError, match="BC is its own method"):
+        tiny_sac_spec(pendulum_demos_file, "bc")

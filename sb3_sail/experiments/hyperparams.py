@@ -13,7 +13,7 @@ from typing import Any
 
 import torch as th
 
-__all__ = ["PAPER_TRPO", "TASKS", "TaskDefaults", "paper_trpo_kwargs", "task_defaults"]
+__all__ = ["OFF_POLICY", "PAPER_TRPO", "TASKS", "TaskDefaults", "off_policy_kwargs", "paper_trpo_kwargs", "task_defaults"]
 
 #: OpenAI baselines' TRPO defaults in sb3-contrib's terms (``n_steps * n_envs = 1024``).
 PAPER_TRPO: dict[str, Any] = dict(
@@ -39,6 +39,32 @@ def paper_trpo_kwargs(n_envs: int, gamma: float = 0.99) -> dict[str, Any]:
         raise ValueError(f"n_envs={n_envs} must divide TRPO's batch of {PAPER_BATCH} steps.")
     policy_kwargs = dict(net_arch=dict(pi=PAPER_NET_ARCH, vf=PAPER_NET_ARCH), activation_fn=th.nn.Tanh)
     return dict(PAPER_TRPO, n_steps=PAPER_BATCH // n_envs, gamma=gamma, policy_kwargs=policy_kwargs)
+
+
+#: Off-policy algorithms the runner trains through :class:`~sb3_sail.SAILReplayBuffer`.
+OFF_POLICY = ("sac", "td3")
+
+
+def off_policy_kwargs(algo: str, total_steps: int) -> dict[str, Any]:
+    """
+    The rl-baselines3-zoo's MuJoCo settings (``hyperparams/sac.yml``, ``td3.yml``, e.g. for
+    ``Hopper-v3``): SAC with SB3's defaults (learning rate 3e-4, batch 256, 2 x 256 ReLU,
+    one gradient step per environment step) and 10k random steps first; TD3 with learning
+    rate 1e-3, batch 256, one gradient step per step, Gaussian action noise 0.1 (the runner
+    adds it: an object, not a setting) and 400 x 300 networks. DAC's TD3 was close to the latter.
+
+    :param algo: ``"sac"`` or ``"td3"``
+    :param total_steps: the run's steps: the replay buffer holds all of them (at most 1M)
+    """
+    # one gradient step per environment step, stated: TD3's own default was once once per episode
+    kwargs: dict[str, Any] = dict(
+        learning_starts=10_000, buffer_size=min(total_steps, 1_000_000), train_freq=1, gradient_steps=1
+    )
+    if algo == "td3":
+        kwargs.update(learning_rate=1e-3, batch_size=256, policy_kwargs=dict(net_arch=[400, 300]))
+    elif algo != "sac":
+        raise ValueError(f"No off-policy settings for {algo!r}; expected one of {', '.join(OFF_POLICY)}.")
+    return kwargs
 
 
 @dataclass(frozen=True)

@@ -27,13 +27,15 @@ import gymnasium as gym
 import numpy as np
 import torch as th
 from sb3_contrib import TRPO
-from stable_baselines3 import PPO
+from stable_baselines3 import PPO, SAC, TD3
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.noise import NormalActionNoise
+from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-from sb3_sail.absorbing import AbsorbingStateWrapper
+from sb3_sail.absorbing import AbsorbingIndicatorWrapper, AbsorbingStateWrapper
 from sb3_sail.compat import resolve_env_id
 from sb3_sail.data import SHIPPED_PREFIX
 from sb3_sail.demos import Demonstrations, load_demos
@@ -55,10 +57,12 @@ from sb3_sail.experiments.evaluation import (
     model_policy,
     random_policy,
 )
-from sb3_sail.experiments.hyperparams import PAPER_NET_ARCH, paper_trpo_kwargs
+from sb3_sail.experiments.hyperparams import PAPER_NET_ARCH, off_policy_kwargs, paper_trpo_kwargs
 from sb3_sail.experiments.spec import RunSpec, uses_discriminator
 from sb3_sail.experiments.threads import DEFAULT_THREADS, torch_threads
 from sb3_sail.pretrain import pretrain_policy
+from sb3_sail.replay_buffer import SAILReplayBuffer
+from sb3_sail.replay_callback import SAILReplayCallback
 from sb3_sail.reward import SAILReward
 from sb3_sail.rollouts import package_versions
 from sb3_sail.vec_wrapper import VecSAILWrapper
@@ -66,7 +70,9 @@ from sb3_sail.vec_wrapper import VecSAILWrapper
 __all__ = ["load_run_policy", "read_result", "train"]
 
 RESULT, SPEC, CHECKPOINT, BEST, REWARD = "result.json", "spec.json", "checkpoint", "best", "reward.pt"
-ALGO_CLASSES: dict[str, type[BaseAlgorithm]] = {"trpo": TRPO, "ppo": PPO}
+ALGO_CLASSES: dict[str, type[BaseAlgorithm]] = {"trpo": TRPO, "ppo": PPO, "sac": SAC, "td3": TD3}
+#: an off-policy run's replay buffer in its checkpoint (rewards are relabelled, so it is all raw transitions)
+REPLAY_BUFFER = "replay_buffer.pkl"
 # Evaluation seeds far from the training seeds, the same for every method.
 _CURVE_SEED, _RANDOM_SEED = 50_000, 200_000
 #: seed of the first episode of a run's final evaluations (plus the run's seed); the later episodes continue its RNG
@@ -103,7 +109,10 @@ def training_env_id(spec: RunSpec) -> str:
 def _wrap_for_training(spec: RunSpec, env: gym.Env) -> gym.Env:
     """:return: ``env`` with the run's crash flag, then its absorbing states (their indicator comes last)"""
     env = _with_crash_flag(spec, env)
-    return AbsorbingStateWrapper(env) if spec.absorbing else env
+    if not spec.absorbing:
+        return env
+    # off-policy: the replay buffer stores the absorbing transitions (DAC); on-policy: the episode plays them out
+    return AbsorbingIndicatorWrapper(env) if spec.off_policy else AbsorbingStateWrapper(env)
 
 
 def training_env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
@@ -200,6 +209,16 @@ def _summary(returns: np.ndarray) -> dict[str, Any]:
 def _make_algo(spec: RunSpec, env: Any, tensorboard_log: str) -> BaseAlgorithm:
     if spec.algo == "trpo":
         kwargs = paper_trpo_kwargs(spec.n_envs, spec.gamma)
+    elif spec.off_policy:
+        kwargs = off_policy_kwargs(spec.algo, spec.total_steps)
+        kwargs.update(
+            gamma=spec.gamma,
+            replay_buffer_class=SAILReplayBuffer,
+            replay_buffer_kwargs=dict(absorbing=spec.absorbing),
+        )
+        if spec.algo == "td3":
+            n_actions = int(np.prod(env.action_space.shape))
+            kwargs["action_noise"] = NormalActionNoise(np.zeros(n_actions), 0.1 * np.ones(n_actions))
     else:
         policy_kwargs = dict(net_arch=dict(pi=PAPER_NET_ARCH, vf=PAPER_NET_ARCH), activation_fn=th.nn.Tanh)
         kwargs = dict(n_steps=max(2048 // spec.n_envs, 1), gamma=spec.gamma, policy_kwargs=policy_kwargs)
@@ -333,27 +352,41 @@ def _train_rl(
     )
     checkpoint = folder / CHECKPOINT
     state = read_state(checkpoint)
+    # On-policy, the wrapper rewards each step; off-policy, the replay buffer relabels each batch
+    # and the environment keeps its own reward (which the algorithm never sees).
+    sail: VecSAILWrapper | None = None
     if state is not None:
-        sail = VecSAILWrapper(venv, reward_model=SAILReward.load(checkpoint / REWARD), absorbing=spec.absorbing)
+        reward_model = SAILReward.load(checkpoint / REWARD)
+        if not spec.off_policy:
+            sail = VecSAILWrapper(venv, reward_model=reward_model, absorbing=spec.absorbing)
+    elif spec.off_policy:
+        limit = venv.get_attr("spec")[0].max_episode_steps if spec.absorbing else None
+        reward_kwargs = _reward_kwargs(spec)
+        reward_kwargs.setdefault("absorbing_pairs", "once")  # the buffer holds one absorbing step per termination, as DAC
+        spaces = venv.observation_space, venv.action_space
+        reward_model = SAILReward(*spaces, used, spec.method, seed=spec.seed, max_episode_steps=limit, **reward_kwargs)
     else:
-        reward_kwargs = dict(spec.reward_kwargs)
-        if uses_discriminator(spec.method):
-            reward_kwargs["disc_kwargs"] = {"learning_rate": spec.disc_lr, **reward_kwargs.get("disc_kwargs", {})}
-        sail = VecSAILWrapper(venv, used, spec.method, absorbing=spec.absorbing, seed=spec.seed, **reward_kwargs)
-    reward_model = sail.reward_model
-    env: Any = VecNormalize(sail, norm_obs=True, norm_reward=False, gamma=spec.gamma) if spec.normalize else sail
+        sail = VecSAILWrapper(venv, used, spec.method, seed=spec.seed, **_reward_kwargs(spec))
+        reward_model = sail.reward_model
+    inner: Any = venv if sail is None else sail
+    env: Any = VecNormalize(inner, norm_obs=True, norm_reward=False, gamma=spec.gamma) if spec.normalize else inner
     tb = str(folder / "tb")
     model, state = resume_or_create(checkpoint, ALGO_CLASSES[spec.algo], env, lambda: _make_algo(spec, env, tb), tb)
     if state is not None:
         print(f"resuming {spec.name} from {model.num_timesteps} steps")
+        if spec.off_policy:
+            assert isinstance(model, OffPolicyAlgorithm)
+            model.load_replay_buffer(checkpoint / REPLAY_BUFFER)
     elif spec.bc_init:
         loss = pretrain_policy(model, used, spec.bc_init, seed=spec.seed)
         print(f"{spec.name}: policy initialised by behavioural cloning, {spec.bc_init} steps, loss {loss:.4f}")
     state = state or {"curve": [], "best": None, "best_at": None, "train_wall_s": 0.0}
     episodes = TrainingEpisodesCallback(state.get("episodes"))
 
-    def save_reward(f):
-        return reward_model.save(f / REWARD)
+    def save_reward(f: Path) -> None:
+        reward_model.save(f / REWARD)
+        if isinstance(model, OffPolicyAlgorithm) and f.name.startswith(CHECKPOINT):  # resuming needs the buffer; best does not
+            model.save_replay_buffer(f / REPLAY_BUFFER)
 
     best_at = [state["best_at"]]
 
@@ -387,7 +420,7 @@ def _train_rl(
         checkpoint, checkpoint_every_s, checkpoint_every_steps, extra=save_reward, state=run_state
     )
     callbacks: list[BaseCallback] = [
-        sail.callback(train_freq=spec.n_g, rollouts=spec.disc_rollouts),
+        SAILReplayCallback(reward_model) if sail is None else sail.callback(train_freq=spec.n_g, rollouts=spec.disc_rollouts),
         evaluations,
         episodes,
         checkpoints,
@@ -411,6 +444,14 @@ def _train_rl(
         "policy_updates": int(model._n_updates),
         "disc_updates": reward_model.n_disc_updates,
     }
+
+
+def _reward_kwargs(spec: RunSpec) -> dict[str, Any]:
+    """:return: the keyword arguments of a new run's reward model besides demonstrations, method and seed"""
+    reward_kwargs = dict(spec.reward_kwargs, absorbing=spec.absorbing)
+    if uses_discriminator(spec.method):
+        reward_kwargs["disc_kwargs"] = {"learning_rate": spec.disc_lr, **reward_kwargs.get("disc_kwargs", {})}
+    return reward_kwargs
 
 
 def _train_bc(spec: RunSpec, folder: Path, used: Demonstrations) -> dict[str, Any]:

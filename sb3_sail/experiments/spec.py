@@ -15,7 +15,7 @@ from typing import Any
 
 import yaml
 
-from sb3_sail.experiments.hyperparams import task_defaults
+from sb3_sail.experiments.hyperparams import OFF_POLICY, task_defaults
 from sb3_sail.methods import METHODS, REWARD_METHODS
 
 __all__ = ["ALL_METHODS", "METHOD_LABELS", "RunSpec", "load_yaml", "parse_overrides", "uses_discriminator", "uses_support"]
@@ -36,7 +36,7 @@ def uses_discriminator(method: str) -> bool:
 
 
 VARIANTS = ("default", "no-terminal", "goal-terminal")  # sb3_sail.experiments.lunar_lander's, without importing Box2D
-ALGOS = ("trpo", "ppo")
+ALGOS = ("trpo", "ppo", *OFF_POLICY)
 _INT_FIELDS = (
     "seed",
     "n_trajectories",
@@ -79,7 +79,11 @@ class RunSpec:
         1 as the paper (OpenAI baselines' GAIL), a discriminator ``n_g`` times slower, which let
         SAIL-b stand still on Hopper (``docs/results/mujoco/screening.md``)
     :param normalize: normalise the policy's observations (``VecNormalize``, reward untouched)
-    :param algo: ``"trpo"`` (sb3-contrib, the paper's settings) or ``"ppo"`` (SB3 defaults)
+    :param algo: ``"trpo"`` (sb3-contrib, the paper's settings), ``"ppo"`` (SB3 defaults), or
+        off-policy ``"sac"`` or ``"td3"`` (rl-zoo's MuJoCo settings, rewards relabelled at
+        sampling time by :class:`~sb3_sail.SAILReplayBuffer`, the discriminator trained by
+        :class:`~sb3_sail.SAILReplayCallback` with DAC's schedule; :meth:`for_task` gives them
+        one environment, no observation normalisation and no cloned start)
     :param n_envs: environments stepped together (``DummyVecEnv``); TRPO's batch stays 1024
     :param algo_kwargs: more keyword arguments of the algorithm (override the paper's)
     :param reward_kwargs: more keyword arguments of :class:`~sb3_sail.SAILReward`
@@ -179,6 +183,10 @@ class RunSpec:
             )
         if self.bc_init < 0:
             raise ValueError(f"bc_init must be >= 0 (0: no behavioural-cloning initialisation), got {self.bc_init}.")
+        if self.off_policy and (self.bc_init or self.method == "bc"):
+            raise ValueError(
+                f"{self.algo} runs train a learned reward from scratch: no bc_init, and BC is its own method (algo trpo)."
+            )
         if self.bc_init and self.method == "bc":
             raise ValueError("bc_init initialises an adversarial run's policy; BC itself has bc_batches.")
         if self.eval_every < 0:
@@ -212,9 +220,16 @@ class RunSpec:
             )
         if method == "bc":  # cloning is the method itself, not an initialisation
             defaults["bc_init"] = 0
+        if overrides.get("algo") in OFF_POLICY:  # DAC's setting: one environment, raw observations, no cloning
+            defaults.update(n_envs=1, normalize=False, bc_init=0)
         if "n_g" in overrides and "disc_rollouts" not in overrides:  # every rollout since the last update
             defaults["disc_rollouts"] = overrides["n_g"]
         return cls(task=task, method=method, seed=seed, **{**defaults, **overrides})
+
+    @property
+    def off_policy(self) -> bool:
+        """:return: whether the algorithm is off-policy (rewards relabelled in its replay buffer)"""
+        return self.algo in OFF_POLICY
 
     @property
     def subsample_seed(self) -> int:
