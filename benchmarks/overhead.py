@@ -1,14 +1,18 @@
 """
-Wall-time cost of the SAIL-b reward against plain TRPO, in one process.
+Wall-time cost of the SAIL-b reward against plain TRPO (or SAC), in one process.
 
 Trains sb3-contrib TRPO with the paper's settings for the same number of steps on the
 environment's own reward and with SAIL-b, with 1 environment and with 8 vectorised ones, and
-prints steps per second for each and the ratio. The reward's cost (support-estimator fit,
+prints steps per second for each and the ratio. With ``--algo sac``: SB3's SAC (rl-zoo's
+settings, 1 environment, training from step 1000) on the environment's reward against SAC
+with ``SAILReplayBuffer`` and ``SAILReplayCallback`` (the reward of each sampled batch, one
+discriminator step per environment step). The reward's cost (support-estimator fit,
 per-step inference, discriminator updates) is all inside the timed ``learn`` calls; the
 demonstrations only need the right shapes, so when no demonstrations file is given they are
 4 x 1000 pairs recorded from a random policy (the paper's amount, subsampled every 20).
 
     python benchmarks/overhead.py --env Hopper-v4 --steps 30000
+    python benchmarks/overhead.py --env Hopper-v4 --steps 5000 --algo sac
 """
 
 from __future__ import annotations
@@ -19,23 +23,40 @@ import time
 import gymnasium as gym
 import torch as th
 from sb3_contrib import TRPO
+from stable_baselines3 import SAC
 from stable_baselines3.common.env_util import make_vec_env
 
-from sb3_sail import Demonstrations, VecSAILWrapper, load_demos, resolve_env_id
-from sb3_sail.experiments.hyperparams import paper_trpo_kwargs
+from sb3_sail import (
+    Demonstrations,
+    SAILReplayBuffer,
+    SAILReplayCallback,
+    SAILReward,
+    VecSAILWrapper,
+    load_demos,
+    resolve_env_id,
+)
+from sb3_sail.experiments.hyperparams import off_policy_kwargs, paper_trpo_kwargs
 from sb3_sail.rollouts import collect_demos
 
 
-def timed_run(env_id: str, n_envs: int, steps: int, demos, sail: bool, seed: int) -> tuple[float, float]:
+def timed_run(env_id: str, n_envs: int, steps: int, demos, sail: bool, seed: int, algo: str = "trpo") -> tuple[float, float]:
     """:return: seconds to set the reward up (the support estimator's one-off fit), seconds of ``learn``"""
     venv = make_vec_env(env_id, n_envs=n_envs, seed=seed)
     callback = None
     start = time.perf_counter()
-    if sail:
+    if sail and algo == "sac":
+        callback = SAILReplayCallback(SAILReward(venv.observation_space, venv.action_space, demos, "sail-b", seed=seed))
+    elif sail:
         venv = VecSAILWrapper(venv, demos, method="sail-b", seed=seed)
         callback = venv.callback()
     setup = time.perf_counter() - start
-    model = TRPO("MlpPolicy", venv, seed=seed, **paper_trpo_kwargs(n_envs))
+    if algo == "sac":
+        kwargs = {**off_policy_kwargs("sac", steps), "learning_starts": 1000}
+        if sail:
+            kwargs["replay_buffer_class"] = SAILReplayBuffer
+        model = SAC("MlpPolicy", venv, seed=seed, **kwargs)
+    else:
+        model = TRPO("MlpPolicy", venv, seed=seed, **paper_trpo_kwargs(n_envs))
     start = time.perf_counter()
     model.learn(steps, callback=callback)
     learn = time.perf_counter() - start
@@ -50,6 +71,7 @@ def main() -> None:
     parser.add_argument("--demos", default=None, help="demonstrations .npz (default: 4 random-policy trajectories)")
     parser.add_argument("--repeats", type=int, default=1, help="alternate the runs this many times, report the best")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--algo", choices=("trpo", "sac"), default="trpo", help="sac: 1 environment only")
     args = parser.parse_args()
     env_id = resolve_env_id(args.env)
     env = gym.make(env_id)
@@ -62,16 +84,16 @@ def main() -> None:
         demos = Demonstrations.from_arrays(episodes.obs[:n], episodes.acts[:n], [n // 4] * 4)
     demos = demos.subsample(every=20, seed=args.seed)
     th.set_num_threads(1)  # both runs alike; small networks gain nothing from more threads
-    print(f"{env_id}: TRPO, {args.steps} steps per run, {len(demos)} expert pairs, torch threads=1")
+    print(f"{env_id}: {args.algo.upper()}, {args.steps} steps per run, {len(demos)} expert pairs, torch threads=1")
     print(
         f"{'n_envs':>6} {'env reward steps/s':>19} {'SAIL-b steps/s':>15} "
         f"{'learn ratio':>12} {'RED fit (s, once)':>18} {'ratio incl. fit':>16}"
     )
-    for n_envs in (1, 8):
+    for n_envs in (1,) if args.algo == "sac" else (1, 8):
         base, sail, setup = float("inf"), float("inf"), float("inf")
         for _ in range(args.repeats):  # alternate, so drifts of the machine hit both alike
-            base = min(base, timed_run(env_id, n_envs, args.steps, demos, False, args.seed)[1])
-            fit, learn = timed_run(env_id, n_envs, args.steps, demos, True, args.seed)
+            base = min(base, timed_run(env_id, n_envs, args.steps, demos, False, args.seed, args.algo)[1])
+            fit, learn = timed_run(env_id, n_envs, args.steps, demos, True, args.seed, args.algo)
             sail, setup = min(sail, learn), min(setup, fit)
         print(
             f"{n_envs:>6} {args.steps / base:>19.0f} {args.steps / sail:>15.0f} {sail / base:>11.3f}x"
