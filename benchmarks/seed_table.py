@@ -5,6 +5,11 @@ the expert's return or more, and the mean expert-normalised score
 ``(final - random) / (expert - random)``.
 
     python benchmarks/seed_table.py docs/results/mujoco/v03/results.csv
+
+With several files, a run in a later file replaces the run of the same task, variant, method,
+algorithm and seed in an earlier one (a rerun under a newer version):
+
+    python benchmarks/seed_table.py docs/results/mujoco/v03_tasks/results.csv docs/results/mujoco/v04/results.csv
 """
 
 from __future__ import annotations
@@ -48,11 +53,13 @@ def main() -> None:
     parser.add_argument("csv", type=Path, nargs="+", help="results.csv files of reports")
     parser.add_argument("--fraction", type=float, default=0.9)
     args = parser.parse_args()
-    rows: list[dict[str, str]] = []
+    runs: dict[tuple[str, ...], dict[str, str]] = {}
     for path in args.csv:
         with path.open() as f:
-            rows += list(csv.DictReader(f))
-    print(seed_table(rows, args.fraction), end="")
+            for row in csv.DictReader(f):
+                key = (row["task"], row["variant"], row["method"], row["algo"], row["seed"])
+                runs[key] = row  # a later file's run replaces an earlier one's, in its place
+    print(seed_table(list(runs.values()), args.fraction), end="")
 
 
 if __name__ == "__main__":

@@ -2,7 +2,8 @@
 How sharp the calibrated support is for each seed's subsample of the shipped Hopper-v4
 demonstrations (issue 16's remaining trap): sigma, and the mean ``r_red`` of a random policy's
 pairs, of the demonstrations' states with the initial policy's action noise (N(0, 1), clipped),
-and of the expert's pairs from the four trajectories no run trains on.
+and of the expert's pairs from the four trajectories no run trains on; with the sigma of the
+held-out calibration and the noisy-action bound that caps it (version 0.4).
 
     python benchmarks/support_sharpness.py --seeds 0 2 6 7 --write benchmarks/results/support_sharpness.md
 """
@@ -50,19 +51,24 @@ def main() -> None:
     lines = [
         f"{args.task}, 4 trajectories subsampled every 20 with each seed's offsets, the default calibration:",
         "",
-        "| seed | sigma | r_red: random policy | demo states, N(0, 1) actions | unseen expert pairs |",
-        "|---|---|---|---|---|",
+        "| seed | sigma | held-out calibration's sigma | noisy-action bound | r_red: random policy "
+        "| demo states, N(0, 1) actions | unseen expert pairs |",
+        "|---|---|---|---|---|---|---|",
     ]
     for seed in args.seeds:
         used = full.take(4).subsample(20, seed=seed)
         reward = SAILReward(env.observation_space, env.action_space, used, "sail-b", seed=seed)
+        assert reward.red is not None
+        calibration = reward.red.calibration
         noisy = np.clip(used.acts + rng.normal(size=used.acts.shape), env.action_space.low, env.action_space.high)
 
         def r_red(obs: np.ndarray, acts: np.ndarray, reward: SAILReward = reward) -> float:
             return float(reward.components(obs, acts.astype(np.float32))["r_red"].mean())
 
         row = (
-            f"| {seed} | {reward.sigma:.0f} | {r_red(rand_obs, rand_acts):.3f} | {r_red(used.obs, noisy):.3f} "
+            f"| {seed} | {reward.sigma:.0f} | {calibration.get('held_out_sigma', float('nan')):.0f} "
+            f"| {calibration.get('noisy_action_bound', float('nan')):.0f} "
+            f"| {r_red(rand_obs, rand_acts):.3f} | {r_red(used.obs, noisy):.3f} "
             f"| {r_red(unseen.obs, unseen.acts):.3f} |"
         )
         print(row, flush=True)

@@ -89,3 +89,15 @@ def test_a_reward_without_discriminator_is_only_relabelled(pendulum_env, pendulu
     assert red.n_disc_updates == 0
     batch = model.replay_buffer.sample(16)
     assert np.all((batch.rewards.numpy() >= 0) & (batch.rewards.numpy() <= 1))
+
+
+def test_sb3_contrib_tqc_and_several_environments_train_unchanged(pendulum_demos, reward):
+    from sb3_contrib import TQC
+    from stable_baselines3.common.env_util import make_vec_env
+
+    venv = make_vec_env("Pendulum-v1", n_envs=2, seed=0)
+    model = TQC("MlpPolicy", venv, learning_starts=100, seed=0, replay_buffer_class=SAILReplayBuffer)
+    model.learn(300, callback=SAILReplayCallback(reward, batch_size=32))
+    # 2 environments: steps of 2 transitions, updates after learning_starts (num_timesteps 102 ... 300)
+    assert reward.n_disc_updates == 100
+    assert model.replay_buffer.reward_model is reward
