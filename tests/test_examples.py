@@ -60,3 +60,21 @@ def test_collect_demos_records_metadata_and_stores_subsampled(tmp_path):
     # full episode lengths survive the subsampling; the stored trajectories keep one pair in 5
     assert all(abs(stored - full / 5) <= 1 for stored, full in zip(demos.lengths, meta["episode_lengths"], strict=False))
     assert meta["expert_eval_episodes"] == 2 and meta["expert_episode_length_mean"] > 0
+
+
+def test_sac_hopper_script_trains_off_policy_with_absorbing_states(tmp_path):
+    pytest.importorskip("mujoco")
+    out = subprocess.run(
+        [
+            sys.executable,
+            str(EXAMPLES / "sac_hopper.py"),
+            *("--steps", "300", "--learning-starts", "100", "--eval-episodes", "1", "--absorbing", "--no-progress"),
+            *("--save", str(tmp_path)),
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=300,
+    ).stdout
+    assert "200 expert pairs from 4 trajectories; sail-b" in out and "SAC + sail-b:" in out
+    assert {p.name for p in tmp_path.iterdir()} == {"policy.zip", "reward.pt"}
