@@ -52,6 +52,9 @@ def preprocess_obs(observation_space: spaces.Space, obs: np.ndarray) -> np.ndarr
     """
     obs = np.asarray(obs)
     if obs.dtype != np.float32:
+        # the common case in one pass (every step calls this): finite and within float32's range
+        if obs.size and obs.dtype.kind in "fiu" and float(np.abs(obs).max()) <= _F32_MAX:
+            return obs.astype(np.float32).reshape(len(obs), -1)
         wide = obs.astype(np.float64)
         with np.errstate(invalid="ignore"):
             obs = np.where(np.isfinite(wide), np.clip(wide, -_F32_MAX, _F32_MAX), wide).astype(np.float32)
