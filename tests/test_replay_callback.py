@@ -62,7 +62,9 @@ def test_sac_imitates_a_pendulum_swing_up_from_the_learned_reward(pendulum_demos
     model = sac(env, learning_rate=1e-3)
     model.learn(5000, callback=SAILReplayCallback(reward))
     mean, _ = evaluate_policy(model, Monitor(gym.make("Pendulum-v1")), n_eval_episodes=10)
-    assert mean > -500, mean  # on the environment's own reward, never shown to the agent
+    # on the environment's own reward, never shown to the agent: -500 is 0.7 of the way from a
+    # random policy (about -1200) to the expert
+    assert mean > -500, mean
 
 
 def test_refuses_what_it_cannot_train(pendulum_env, reward, cartpole_demos):
