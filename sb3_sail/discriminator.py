@@ -30,6 +30,11 @@ class Discriminator(nn.Module):
     :param net_arch: hidden sizes (paper: 2 x 100, tanh)
     :param learning_rate: Adam learning rate, the paper's ``l_D``
     :param ent_coef: weight of the entropy bonus (baselines: 1e-3)
+    :param grad_penalty: weight of a gradient penalty, ``(|grad_x l(x)| - 1)^2`` at points ``x``
+        drawn between an agent and an expert input (Gulrajani et al., 2017), as
+        Discriminator-Actor-Critic regularises its discriminator (10); 0: none, as the paper and
+        baselines. Off-policy, where the discriminator steps as often as the critic, it keeps the
+        discriminator from separating the two sides perfectly within a few thousand steps
     """
 
     def __init__(
@@ -39,11 +44,16 @@ class Discriminator(nn.Module):
         net_arch: Sequence[int] = (100, 100),
         learning_rate: float = 3e-4,
         ent_coef: float = 1e-3,
+        grad_penalty: float = 0.0,
     ) -> None:
         super().__init__()
+        if not grad_penalty >= 0:
+            raise ValueError(f"grad_penalty must be >= 0, got {grad_penalty!r}.")
         self.config: dict[str, Any] = dict(
             obs_dim=obs_dim, act_dim=act_dim, net_arch=list(net_arch), learning_rate=learning_rate, ent_coef=ent_coef
         )
+        if grad_penalty:  # only when set: configs saved before it existed stay as they were
+            self.config["grad_penalty"] = grad_penalty
         self.obs_dim = obs_dim
         self.obs_norm = RunningNorm(obs_dim)
         self.net = mlp(obs_dim + act_dim, net_arch, 1, nn.Tanh)
@@ -67,7 +77,17 @@ class Discriminator(nn.Module):
         # Entropy of Bernoulli(sigmoid(l)), written to stay finite for large |l|.
         entropy = ((1.0 - th.sigmoid(logits)) * logits + F.softplus(-logits)).mean()
         loss = bce - self.config["ent_coef"] * entropy
-        stats = {
+        stats: dict[str, float] = {}
+        weight = self.config.get("grad_penalty", 0.0)
+        if weight:
+            n = min(len(agent), len(expert))
+            alpha = th.rand(n, 1)
+            mixed = (alpha * agent[:n] + (1 - alpha) * expert[:n]).requires_grad_(True)
+            (grad,) = th.autograd.grad(self(mixed).sum(), mixed, create_graph=True)
+            penalty = (grad.norm(dim=1) - 1.0).pow(2).mean()
+            loss = loss + weight * penalty
+            stats["disc_grad_penalty"] = float(penalty.detach())
+        stats |= {
             "disc_loss": float(bce.detach()),
             "disc_entropy": float(entropy.detach()),
             "disc_acc_agent": float((agent_logits < 0).float().mean()),

@@ -43,3 +43,25 @@ def test_entropy_bonus_is_finite_for_extreme_logits():
         disc.net[-1].bias.fill_(1e4)
     loss, stats = disc.loss(th.zeros(4, 2), th.zeros(4, 2))
     assert th.isfinite(loss) and np.isfinite(stats["disc_entropy"])
+
+
+def test_gradient_penalty_keeps_the_logits_of_separable_batches_moderate():
+    import pytest
+
+    rng = np.random.default_rng(0)
+    agent = th.as_tensor(rng.normal(0.0, 1.0, size=(256, 4)), dtype=th.float32)
+    expert = th.as_tensor(rng.normal(3.0, 1.0, size=(256, 4)), dtype=th.float32)
+    logits = {}
+    for weight in (0.0, 10.0):
+        th.manual_seed(0)
+        disc = Discriminator(3, 1, grad_penalty=weight, learning_rate=1e-3)
+        for _ in range(300):
+            stats = disc.train_on(agent, expert, np.random.default_rng(1), batch_size=64)
+        with th.no_grad():
+            logits[weight] = disc(agent).abs().mean().item()
+        assert ("disc_grad_penalty" in stats) == bool(weight)
+    # both separate the batches; without the penalty the logits grow without bound
+    assert logits[10.0] < 0.5 * logits[0.0]
+    assert "grad_penalty" not in Discriminator(3, 1).config  # configs saved before it existed are unchanged
+    with pytest.raises(ValueError, match="grad_penalty"):
+        Discriminator(3, 1, grad_penalty=-1.0)

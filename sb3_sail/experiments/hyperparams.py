@@ -13,7 +13,16 @@ from typing import Any
 
 import torch as th
 
-__all__ = ["OFF_POLICY", "PAPER_TRPO", "TASKS", "TaskDefaults", "off_policy_kwargs", "paper_trpo_kwargs", "task_defaults"]
+__all__ = [
+    "OFF_POLICY",
+    "OFF_POLICY_GRAD_PENALTY",
+    "PAPER_TRPO",
+    "TASKS",
+    "TaskDefaults",
+    "off_policy_kwargs",
+    "paper_trpo_kwargs",
+    "task_defaults",
+]
 
 #: OpenAI baselines' TRPO defaults in sb3-contrib's terms (``n_steps * n_envs = 1024``).
 PAPER_TRPO: dict[str, Any] = dict(
@@ -43,6 +52,10 @@ def paper_trpo_kwargs(n_envs: int, gamma: float = 0.99) -> dict[str, Any]:
 
 #: Off-policy algorithms the runner trains through :class:`~sb3_sail.SAILReplayBuffer`.
 OFF_POLICY = ("sac", "td3")
+#: The discriminator's gradient penalty in off-policy runs (Discriminator-Actor-Critic's 10): one
+#: discriminator step per environment step without it separated Hopper's agent and expert pairs
+#: perfectly within 3k steps, and the learned reward was ~0 everywhere (docs/results/offpolicy)
+OFF_POLICY_GRAD_PENALTY = 10.0
 
 
 def off_policy_kwargs(algo: str, total_steps: int) -> dict[str, Any]:

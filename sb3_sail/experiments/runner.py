@@ -57,7 +57,7 @@ from sb3_sail.experiments.evaluation import (
     model_policy,
     random_policy,
 )
-from sb3_sail.experiments.hyperparams import PAPER_NET_ARCH, off_policy_kwargs, paper_trpo_kwargs
+from sb3_sail.experiments.hyperparams import OFF_POLICY_GRAD_PENALTY, PAPER_NET_ARCH, off_policy_kwargs, paper_trpo_kwargs
 from sb3_sail.experiments.spec import RunSpec, uses_discriminator
 from sb3_sail.experiments.threads import DEFAULT_THREADS, torch_threads
 from sb3_sail.pretrain import pretrain_policy
@@ -363,6 +363,8 @@ def _train_rl(
         limit = venv.get_attr("spec")[0].max_episode_steps if spec.absorbing else None
         reward_kwargs = _reward_kwargs(spec)
         reward_kwargs.setdefault("absorbing_pairs", "once")  # the buffer holds one absorbing step per termination, as DAC
+        if "disc_kwargs" in reward_kwargs:  # DAC's regulariser: its discriminator steps as often as the critic
+            reward_kwargs["disc_kwargs"] = {"grad_penalty": OFF_POLICY_GRAD_PENALTY, **reward_kwargs["disc_kwargs"]}
         spaces = venv.observation_space, venv.action_space
         reward_model = SAILReward(*spaces, used, spec.method, seed=spec.seed, max_episode_steps=limit, **reward_kwargs)
     else:
