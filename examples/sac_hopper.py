@@ -47,7 +47,10 @@ def main() -> None:
         env = AbsorbingIndicatorWrapper(env)
     env = Monitor(env)  # rollout/ep_rew_mean: the environment's own return
     absorbing = dict(absorbing=True, absorbing_pairs="once", max_episode_steps=1000) if args.absorbing else {}
-    reward = SAILReward(env.observation_space, env.action_space, demos, args.method, seed=args.seed, **absorbing)
+    # DAC's gradient penalty: a discriminator that steps as often as the critic separates the
+    # agent's pairs from the expert's within a few thousand steps without it
+    disc = dict(disc_kwargs={"grad_penalty": 10.0}) if args.method in ("gail", "gail-b", "sail", "sail-b") else {}
+    reward = SAILReward(env.observation_space, env.action_space, demos, args.method, seed=args.seed, **absorbing, **disc)
     print(f"{len(demos)} expert pairs from {demos.n_trajectories} trajectories; {args.method}, sigma {reward.sigma}")
     model = SAC(
         "MlpPolicy",

@@ -22,7 +22,9 @@ class SAILReplayCallback(BaseCallback):
     ValueDICE code that re-implements it): one discriminator step per environment step, as many
     as the actor-critic's with SAC's default ``train_freq=1, gradient_steps=1``, on uniform
     samples of the whole buffer, starting with the algorithm's ``learning_starts``. DAC also
-    used a gradient penalty; this discriminator has the paper's entropy bonus instead.
+    regularised its discriminator with a gradient penalty: make the reward model with
+    ``disc_kwargs={"grad_penalty": 10.0}`` (without it, on Hopper, the discriminator separated
+    the agent's pairs from the expert's within 3k steps and the reward was ~0 everywhere).
 
     Logged under ``sail/``: ``reward_mean`` (learned reward of the latest sampled batch), and
     after each update ``disc_loss``, ``disc_acc_agent``, ``disc_acc_expert``, ``disc_entropy``,
