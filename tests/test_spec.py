@@ -25,7 +25,7 @@ def test_round_trip_through_json_types():
     "kwargs, message",
     [
         (dict(method="dagger"), "Unknown method 'dagger'"),
-        (dict(method="gail", algo="sac"), "Unknown algo 'sac'"),
+        (dict(method="gail", algo="dqn"), "Unknown algo 'dqn'"),
         (dict(method="gail", total_steps=0), "total_steps must be >= 1, got 0"),
         (dict(method="gail", demos=""), "No demonstrations file"),
         (dict(method="gail", gammma=0.9), "Unknown setting\\(s\\) gammma"),
