@@ -275,6 +275,8 @@ def test_off_policy_run_resumes_with_its_replay_buffer_and_reward(pendulum_demos
     assert resumed["policy_updates"] == whole["policy_updates"] - 1 == 499
     assert resumed["steps"] == 600 and [p[0] for p in resumed["curve"]] == [300, 600]
     assert whole["spec"]["algo"] == "sac"
+    # a row of training episodes per ended episode (Pendulum's last 200 steps), not per step
+    assert [row[0] for row in whole["train_episodes"]] == [200, 400, 600]
 
 
 def test_off_policy_with_absorbing_states_trains_and_evaluates(tmp_path):

@@ -11,6 +11,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.vec_env import VecNormalize, unwrap_vec_wrapper
 
 __all__ = ["EvalCurveCallback", "TrainingEpisodesCallback", "evaluate", "model_policy", "random_policy"]
@@ -145,7 +146,8 @@ class TrainingEpisodesCallback(BaseCallback):
     """
     At the end of each rollout, append ``[steps, length, return]`` to :attr:`history`: the
     means over SB3's buffer of the last 100 finished training episodes (``model.ep_info_buffer``),
-    i.e. exactly what SB3 logs as ``rollout/ep_len_mean`` and ``rollout/ep_rew_mean``. Under this
+    i.e. exactly what SB3 logs as ``rollout/ep_len_mean`` and ``rollout/ep_rew_mean``; for an
+    off-policy algorithm, whose rollouts are single steps, only after a step that ended an episode. Under this
     package's wrappers the return is the training environment's own reward (``Monitor`` sits
     below the reward wrapper) and, with absorbing states, the length runs to the true
     termination. Long episodes where the expert's are short are the mark of survival bias.
@@ -156,12 +158,17 @@ class TrainingEpisodesCallback(BaseCallback):
     def __init__(self, history: list[list[float]] | None = None) -> None:
         super().__init__()
         self.history: list[list[float]] = list(history or [])
+        self._last_episode: Any = None
 
     def _on_step(self) -> bool:
         return True
 
     def _on_rollout_end(self) -> None:
         episodes = self.model.ep_info_buffer
+        # An off-policy "rollout" is one step: a row only when an episode has ended since the last
+        if isinstance(self.model, OffPolicyAlgorithm) and episodes and episodes[-1] is self._last_episode:
+            return
         if episodes:
+            self._last_episode = episodes[-1]
             lengths, returns = [e["l"] for e in episodes], [e["r"] for e in episodes]
             self.history.append([int(self.num_timesteps), float(np.mean(lengths)), float(np.mean(returns))])
