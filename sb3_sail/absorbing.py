@@ -43,8 +43,10 @@ __all__ = [
     "ABSORBING_PAIRS",
     "AbsorbingIndicatorWrapper",
     "AbsorbingStateWrapper",
+    "absorbing_observation",
     "absorbing_observation_space",
     "is_absorbing",
+    "ordinary_observation",
     "pad_absorbing",
 ]
 
@@ -62,6 +64,18 @@ def absorbing_observation_space(space: spaces.Space) -> spaces.Box:
     low = np.append(space.low, 0.0).astype(np.float32)
     high = np.append(space.high, 1.0).astype(np.float32)
     return spaces.Box(low, high, dtype=np.float32)
+
+
+def ordinary_observation(obs: np.ndarray) -> np.ndarray:
+    """:return: a flat observation with the absorbing indicator appended, 0 (an ordinary state), float32"""
+    return np.append(np.asarray(obs, dtype=np.float32), np.float32(0.0))
+
+
+def absorbing_observation(size: int) -> np.ndarray:
+    """:return: the absorbing state of observations of ``size`` features, indicator included: ``[0, ..., 0, 1]``"""
+    obs = np.zeros(size, dtype=np.float32)
+    obs[-1] = 1.0
+    return obs
 
 
 def is_absorbing(obs: np.ndarray) -> np.ndarray:
@@ -111,15 +125,14 @@ class AbsorbingStateWrapper(gym.Wrapper):
         super().__init__(env)
         self.observation_space = absorbing_observation_space(env.observation_space)
         self.max_episode_steps = int(limit)
-        self._absorbing_obs = np.zeros(self.observation_space.shape, dtype=np.float32)
-        self._absorbing_obs[-1] = 1.0
+        self._absorbing_obs = absorbing_observation(self.observation_space.shape[0])
         self._steps = 0
         self._absorbed = False
 
     def reset(self, **kwargs: Any) -> tuple[np.ndarray, dict[str, Any]]:
         obs, info = self.env.reset(**kwargs)
         self._steps, self._absorbed = 0, False
-        return self._ordinary(obs), info
+        return ordinary_observation(obs), info
 
     def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
         self._steps += 1
@@ -132,11 +145,7 @@ class AbsorbingStateWrapper(gym.Wrapper):
             self._absorbed = True
             info[TERMINAL_OBS_KEY] = obs
             return self._absorbing_obs.copy(), reward, False, False, info
-        return self._ordinary(obs), reward, terminated, truncated, info
-
-    @staticmethod
-    def _ordinary(obs: np.ndarray) -> np.ndarray:
-        return np.append(np.asarray(obs, dtype=np.float32), np.float32(0.0))
+        return ordinary_observation(obs), reward, terminated, truncated, info
 
 
 class AbsorbingIndicatorWrapper(gym.ObservationWrapper):
@@ -155,7 +164,7 @@ class AbsorbingIndicatorWrapper(gym.ObservationWrapper):
         self.observation_space = absorbing_observation_space(env.observation_space)
 
     def observation(self, observation: Any) -> np.ndarray:
-        return np.append(np.asarray(observation, dtype=np.float32), np.float32(0.0))
+        return ordinary_observation(observation)
 
 
 def pad_absorbing(
@@ -175,8 +184,7 @@ def pad_absorbing(
     if demos.obs.ndim != 2:
         raise ValueError(f"Absorbing states need flat observations, got shape {demos.obs.shape[1:]}.")
     obs_parts, act_parts, lengths = [], [], []
-    pad_obs = np.zeros((1, demos.obs.shape[1] + 1), dtype=np.float32)
-    pad_obs[0, -1] = 1.0
+    pad_obs = absorbing_observation(demos.obs.shape[1] + 1)[None]
     pad_act = np.zeros((1, *demos.acts.shape[1:]), dtype=demos.acts.dtype)
     if isinstance(action_space, spaces.Discrete):
         pad_act[:] = action_space.start

@@ -20,6 +20,7 @@ from stable_baselines3.common.buffers import ReplayBuffer
 from stable_baselines3.common.type_aliases import ReplayBufferSamples
 from stable_baselines3.common.vec_env import VecNormalize
 
+from sb3_sail.absorbing import absorbing_observation
 from sb3_sail.reward import SAILReward
 
 __all__ = ["SAILReplayBuffer"]
@@ -150,8 +151,7 @@ class SAILReplayBuffer(ReplayBuffer):
         if not terminal.any():
             super().add(obs, next_obs, action, reward, done, infos)
             return
-        absorbing = np.zeros((self.n_envs, *self.obs_shape), dtype=self.observations.dtype)
-        absorbing[:, -1] = 1.0
+        absorbing = np.tile(absorbing_observation(self.obs_shape[0]), (self.n_envs, 1)).astype(self.observations.dtype)
         next_obs = np.array(next_obs, copy=True)
         next_obs[terminal] = absorbing[terminal]
         super().add(obs, next_obs, action, reward, done & ~terminal, infos)

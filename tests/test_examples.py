@@ -10,19 +10,19 @@ EXAMPLES = Path(__file__).parent.parent / "examples"
 TASK_SCRIPTS = ["hopper", "reacher", "half_cheetah", "walker2d", "ant", "humanoid"]
 
 
+def run_example(script: str, *args: str) -> str:
+    """:return: what ``python examples/<script> args...`` prints (it must succeed within 5 minutes)"""
+    command = [sys.executable, str(EXAMPLES / script), *args]
+    return subprocess.run(command, capture_output=True, text=True, check=True, timeout=300).stdout
+
+
 def test_every_mujoco_task_has_a_script():
     assert all((EXAMPLES / f"{name}.py").exists() for name in TASK_SCRIPTS)
 
 
 def test_hopper_script_trains_and_evaluates(tmp_path):
     pytest.importorskip("mujoco")
-    out = subprocess.run(
-        [sys.executable, str(EXAMPLES / "hopper.py"), "--steps", "1024", "--eval-episodes", "1", "--save", str(tmp_path)],
-        capture_output=True,
-        text=True,
-        check=True,
-        timeout=300,
-    ).stdout
+    out = run_example("hopper.py", "--steps", "1024", "--eval-episodes", "1", "--save", str(tmp_path))
     assert "200 expert pairs from 4 trajectories" in out and "SAIL-b:" in out
     assert {p.name for p in tmp_path.iterdir()} == {"policy.zip", "vecnormalize.pkl", "reward.pt"}
 
@@ -64,17 +64,10 @@ def test_collect_demos_records_metadata_and_stores_subsampled(tmp_path):
 
 def test_sac_hopper_script_trains_off_policy_with_absorbing_states(tmp_path):
     pytest.importorskip("mujoco")
-    out = subprocess.run(
-        [
-            sys.executable,
-            str(EXAMPLES / "sac_hopper.py"),
-            *("--steps", "300", "--learning-starts", "100", "--eval-episodes", "1", "--absorbing", "--no-progress"),
-            *("--save", str(tmp_path)),
-        ],
-        capture_output=True,
-        text=True,
-        check=True,
-        timeout=300,
-    ).stdout
+    out = run_example(
+        "sac_hopper.py",
+        *("--steps", "300", "--learning-starts", "100", "--eval-episodes", "1", "--absorbing", "--no-progress"),
+        *("--save", str(tmp_path)),
+    )
     assert "200 expert pairs from 4 trajectories; sail-b" in out and "SAC + sail-b:" in out
     assert {p.name for p in tmp_path.iterdir()} == {"policy.zip", "reward.pt"}

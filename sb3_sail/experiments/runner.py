@@ -35,7 +35,7 @@ from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-from sb3_sail.absorbing import AbsorbingIndicatorWrapper, AbsorbingStateWrapper
+from sb3_sail.absorbing import AbsorbingIndicatorWrapper, AbsorbingStateWrapper, ordinary_observation
 from sb3_sail.compat import resolve_env_id
 from sb3_sail.data import SHIPPED_PREFIX
 from sb3_sail.demos import Demonstrations, load_demos
@@ -124,13 +124,8 @@ def training_env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
     return lambda: _wrap_for_training(spec, gym.make(env_id))
 
 
-def _ordinary_state(obs: np.ndarray) -> np.ndarray:
-    """An evaluation observation as a policy trained with absorbing states sees it: indicator 0."""
-    return np.append(np.asarray(obs, dtype=np.float32), np.float32(0.0))
-
-
 def _on_evaluation_env(spec: RunSpec, policy: Policy) -> Policy:
-    return (lambda obs: policy(_ordinary_state(obs))) if spec.absorbing else policy
+    return (lambda obs: policy(ordinary_observation(obs))) if spec.absorbing else policy
 
 
 def demos_source(demos: str) -> str:
@@ -387,7 +382,10 @@ def _train_rl(
 
     def save_reward(f: Path) -> None:
         reward_model.save(f / REWARD)
-        if isinstance(model, OffPolicyAlgorithm) and f.name.startswith(CHECKPOINT):  # resuming needs the buffer; best does not
+
+    def save_resumable(f: Path) -> None:  # resuming an off-policy run needs its buffer too; best/ does not
+        save_reward(f)
+        if isinstance(model, OffPolicyAlgorithm):
             model.save_replay_buffer(f / REPLAY_BUFFER)
 
     best_at = [state["best_at"]]
@@ -405,7 +403,7 @@ def _train_rl(
         curve=state["curve"],
         best=state["best"] if state["best"] is not None else -np.inf,
         verbose=1,
-        obs_transform=_ordinary_state if spec.absorbing else None,
+        obs_transform=ordinary_observation if spec.absorbing else None,
     )
     started, wall_before = time.monotonic(), state["train_wall_s"]
 
@@ -419,7 +417,7 @@ def _train_rl(
         }
 
     checkpoints = RunCheckpointCallback(
-        checkpoint, checkpoint_every_s, checkpoint_every_steps, extra=save_reward, state=run_state
+        checkpoint, checkpoint_every_s, checkpoint_every_steps, extra=save_resumable, state=run_state
     )
     callbacks: list[BaseCallback] = [
         SAILReplayCallback(reward_model) if sail is None else sail.callback(train_freq=spec.n_g, rollouts=spec.disc_rollouts),
