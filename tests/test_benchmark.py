@@ -1,4 +1,5 @@
 import json
+import time
 
 import pytest
 from test_runner import tiny_spec
@@ -145,3 +146,22 @@ def test_one_value_for_a_grid_key_is_a_grid_of_one():
     assert [s.name for s in specs] == ["LunarLander-goal-terminal/gail+as/seed_1"]
     with pytest.raises(ValueError, match="seeds: expected a int"):
         grid_from_config({"tasks": ["CartPole-v1"], "seeds": ["a"], "demos": "d.npz"})
+
+
+def test_status_shows_runs_under_way_on_any_node(tmp_path):
+    from sb3_sail.experiments.checkpoint import atomic_json
+    from sb3_sail.experiments.progress import PROGRESS
+
+    specs = grid(["CartPole-v1"], ["gail", "red"], [0], demos="d.npz", total_steps=5000)
+    run_benchmark([], tmp_path, progress=False)
+    (tmp_path / "grid.json").write_text(json.dumps([s.to_dict() for s in specs]))
+    folder = tmp_path / specs[0].name
+    folder.mkdir(parents=True)
+    progress = {"num_timesteps": 1200, "total_steps": 5000, "host": "node-7", "pid": 1, "updated": time.time()}
+    atomic_json(folder / PROGRESS, progress)
+    assert grid_status(tmp_path) == [
+        (specs[0].name, "running on node-7: at 1,200 of 5,000 steps"),
+        (specs[1].name, "not started"),
+    ]
+    atomic_json(folder / PROGRESS, {**progress, "updated": time.time() - 3600})  # its process died an hour ago
+    assert grid_status(tmp_path)[0] == (specs[0].name, "not started")

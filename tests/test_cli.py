@@ -170,3 +170,13 @@ def test_train_finds_the_shipped_demonstrations_from_any_directory(tmp_path):
     assert out.returncode == 0, out.stderr
     assert json.loads((tmp_path / "run" / "spec.json").read_text())["demos"] == "shipped:LunarLander"
     assert "LunarLander" in out.stdout and "best policy" in out.stdout
+
+
+def test_the_ray_backend_without_ray_says_which_extra_to_install(tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "ray", None)  # import ray fails, as without the extra
+    bench = ["benchmark", "--tasks", "CartPole-v1", "--methods", "gail", "--seeds", "0", "--set", "demos=d.npz"]
+    assert main([*bench, "--out", str(tmp_path / "b"), "--backend", "ray"]) == 2
+    assert 'pip install "sb3-sail[ray]"' in capsys.readouterr().err
+    assert not (tmp_path / "b").exists()  # said before anything is written
+    assert main([*bench, "--out", str(tmp_path / "b"), "--address", "auto"]) == 2
+    assert "for backend='ray' only" in capsys.readouterr().err

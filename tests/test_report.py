@@ -190,3 +190,42 @@ def test_training_episodes_over_the_last_quarter(results, cartpole_demos, tmp_pa
         "| Hopper-v4 | GAIL | 450 ± 100 | 900.0 | 500 |" in text and "SAIL-b | " not in text.split("## Training episodes")[1]
     )
     assert (tmp_path / "out" / "episode_lengths.png").stat().st_size > 10_000
+
+
+def _write_runs(results, root):
+    for r in results:
+        spec = r["spec"]
+        folder = root / spec["task"] / spec["method"] / f"seed_{spec['seed']}"
+        folder.mkdir(parents=True)
+        (folder / "result.json").write_text(json.dumps(r))
+
+
+def test_report_gives_iqm_and_intervals_from_its_results_csv(results, tmp_path):
+    import csv
+
+    pytest.importorskip("rliable")
+    from sb3_sail.experiments.aggregate import interval_estimates, score_matrices
+
+    walker = [fake_result(m, s, [f], [f], [f]) for m, s, f in (("gail", 0, 600.0), ("gail", 1, 2400.0), ("sail-b", 0, 2700.0))]
+    for r in walker:
+        r["spec"]["task"] = "Walker2d-v4"
+    _write_runs(results + walker, tmp_path / "bench")
+    text = write_report(tmp_path / "bench", tmp_path / "out", reps=500).read_text()
+    with open(tmp_path / "out" / "results.csv") as f:
+        rows = list(csv.DictReader(f))
+    across = interval_estimates(score_matrices(rows)["all tasks"], reps=500)
+    # gail's four runs score 0.3, 0.133 (Hopper) and 0.2, 0.8 (Walker2d): their IQM drops the lowest and the highest
+    assert across["gail"]["IQM"].point == pytest.approx((0.2 + 0.3) / 2)
+    assert across["gail"]["Mean"].point == pytest.approx((0.3 + 0.4 / 3 + 0.2 + 0.8) / 4)
+    assert f"| GAIL | 2 | 0, 1 | {across['gail']['Median']} | {across['gail']['IQM']} | {across['gail']['Mean']} |" in text
+    hopper = interval_estimates(score_matrices(rows, per_task=True)["Hopper-v4"], reps=500, names=("IQM",))
+    assert f"| GAIL | 650.0 ± 250.0 | 0.22 | {hopper['gail']['IQM']} | 1650.0 ± 550.0 |" in text
+    assert (tmp_path / "out" / "aggregate.png").stat().st_size > 10_000
+    assert write_report(tmp_path / "bench", tmp_path / "again", reps=500).read_text() == text.replace("/out", "/again")
+
+
+def test_report_without_rliable_says_which_extra_to_install(results, tmp_path, monkeypatch):
+    monkeypatch.setitem(__import__("sys").modules, "rliable", None)
+    _write_runs(results, tmp_path / "bench")
+    text = write_report(tmp_path / "bench", tmp_path / "out").read_text()
+    assert 'pip install "sb3-sail[stats]"' in text and "IQM" not in text.split("## Hopper-v4")[1].splitlines()[4]

@@ -8,7 +8,7 @@ from importlib.util import find_spec
 
 # Checked when any part of the layer is imported (the `sb3-sail` command included), so a
 # plug-in-only install gets the line to run rather than a bare ModuleNotFoundError.
-_NEEDS = {"yaml": "pyyaml", "sb3_contrib": "sb3-contrib", "tensorboard": "tensorboard", "tqdm": "tqdm"}
+_NEEDS = {"yaml": "pyyaml", "sb3_contrib": "sb3-contrib", "tensorboard": "tensorboard", "tqdm": "tqdm", "rich": "rich"}
 _missing = [package for module, package in _NEEDS.items() if find_spec(module) is None]
 if _missing:
     raise ImportError(

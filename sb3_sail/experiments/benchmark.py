@@ -1,5 +1,6 @@
 """
-A grid of runs (tasks x methods x seeds) executed by worker processes on this machine.
+A grid of runs (tasks x methods x seeds) executed by worker processes on this machine, or by
+Ray on a cluster (:mod:`sb3_sail.experiments.ray_backend`).
 
 Each run is a :class:`~sb3_sail.experiments.spec.RunSpec` in its own folder ``ROOT/task/method/seed_N``
 (see :mod:`sb3_sail.experiments.runner`). A finished run has written ``result.json`` atomically; starting
@@ -12,17 +13,19 @@ from __future__ import annotations
 
 import contextlib
 import multiprocessing
+import socket
 import time
 import traceback
-from collections.abc import Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+import uuid
+from collections.abc import Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from tqdm.auto import tqdm
-
 from sb3_sail.experiments.checkpoint import atomic_json, read_json, read_state
+from sb3_sail.experiments.progress import GridProgress, ProgressFileCallback, read_progress
+from sb3_sail.experiments.ray_backend import DRIVER, import_ray, run_on_ray
 from sb3_sail.experiments.runner import changed_settings, read_result
 from sb3_sail.experiments.spec import ALL_METHODS, RunSpec, uses_discriminator, uses_support
 
@@ -161,21 +164,19 @@ class RunOutcome:
     message: str = ""
 
 
-def _run_one(spec_dict: dict[str, Any], folder: str, checkpoint_every_s: float) -> RunOutcome:
-    """One run in a worker: output to ``folder/log.txt``, a failure to ``folder/error.txt``."""
-    import torch as th
-
+def _run_one(spec_dict: dict[str, Any], folder: str, checkpoint_every_s: float, threads: int = 1) -> RunOutcome:
+    """One run in a worker: output to ``folder/log.txt``, a failure to ``folder/error.txt``, steps to ``progress.json``."""
     from sb3_sail.experiments.runner import train
 
-    th.set_num_threads(1)  # one core per worker: the networks are small
     spec = RunSpec.from_dict(spec_dict)
     path = Path(folder)
     path.mkdir(parents=True, exist_ok=True)
     (path / "error.txt").unlink(missing_ok=True)
     start = time.monotonic()
+    steps = ProgressFileCallback(path, spec.total_steps) if spec.method != "bc" else None
     with open(path / "log.txt", "a") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
         try:
-            result = train(spec, path, checkpoint_every_s=checkpoint_every_s)
+            result = train(spec, path, checkpoint_every_s=checkpoint_every_s, callback=steps, threads=threads)
         except Exception as error:
             (path / "error.txt").write_text(traceback.format_exc())
             return RunOutcome(spec.name, "failed", time.monotonic() - start, f"{type(error).__name__}: {error}")
@@ -184,23 +185,45 @@ def _run_one(spec_dict: dict[str, Any], folder: str, checkpoint_every_s: float) 
     return RunOutcome(spec.name, "done", time.monotonic() - start)
 
 
+BACKENDS = ("local", "ray")
+
+
 def run_benchmark(
     specs: Sequence[RunSpec],
     root: str | Path,
     workers: int = 2,
     checkpoint_every_s: float = 600.0,
     progress: bool = True,
+    backend: str = "local",
+    address: str | None = None,
+    cpus_per_run: int = 1,
+    poll_s: float = 2.0,
 ) -> list[RunOutcome]:
     """
     Run every spec not finished yet, ``workers`` at a time.
 
     :param specs: the runs (e.g. from :func:`grid`)
     :param root: the benchmark folder; each run goes to ``root / spec.name``
-    :param workers: worker processes (one core each); 1 runs in this process
+    :param workers: worker processes of the local backend (1 runs in this process); CPUs of a
+        new local Ray (times ``cpus_per_run``)
     :param checkpoint_every_s: seconds between each run's checkpoints
-    :param progress: show a progress bar over runs
+    :param progress: show a bar of finished runs and one of steps per run under way
+    :param backend: ``"local"`` (a process pool on this machine) or ``"ray"`` (a Ray task per run,
+        see :mod:`sb3_sail.experiments.ray_backend`)
+    :param address: the Ray cluster to join (``"auto"``, ``"HOST:PORT"``); ``None``: the Ray this
+        process already joined, or a new local one
+    :param cpus_per_run: CPUs (and torch threads) of each run
+    :param poll_s: seconds between reads of the runs' step counts
     :return: one outcome per spec, in the order of ``specs``
     """
+    if backend not in BACKENDS:
+        raise ValueError(f"backend: one of {', '.join(BACKENDS)}, got {backend!r}.")
+    if address is not None and backend != "ray":
+        raise ValueError("address: a Ray cluster's address, for backend='ray' only.")
+    if cpus_per_run < 1:
+        raise ValueError(f"cpus_per_run must be at least 1, got {cpus_per_run}.")
+    if backend == "ray":
+        import_ray()  # a missing extra is said before anything is written
     root = Path(root)
     root.mkdir(parents=True, exist_ok=True)
     names = [spec.name for spec in specs]
@@ -227,30 +250,66 @@ def run_benchmark(
             outcomes[spec.name] = RunOutcome(spec.name, "finished before", 0.0)
         else:
             todo.append(spec)
-    bar = tqdm(total=len(specs), initial=len(specs) - len(todo), desc="runs", unit="run", disable=not progress)
-    jobs = [(spec.to_dict(), str(root / spec.name), checkpoint_every_s) for spec in todo]
-    if workers <= 1:
-        for job in jobs:
-            outcome = _run_one(*job)
-            outcomes[outcome.name] = outcome
-            _report(bar, outcome)
+    jobs = [(spec.to_dict(), str(root / spec.name), checkpoint_every_s, cpus_per_run) for spec in todo]
+    folders = {spec.name: root / spec.name for spec in todo}
+    started = {spec.name: time.monotonic() for spec in todo}
+    if backend == "ray":
+        token = uuid.uuid4().hex
+        atomic_json(root / DRIVER, {"token": token, "host": socket.gethostname(), "started": time.time()})
+        events = run_on_ray(jobs, list(folders), root, token, address, cpus_per_run, workers * cpus_per_run, poll_s)
     else:
-        # spawn: fresh interpreters, no forked torch thread pools
-        with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-            for future in as_completed([pool.submit(_run_one, *job) for job in jobs]):
-                outcome = future.result()
-                outcomes[outcome.name] = outcome
-                _report(bar, outcome)
-    bar.close()
+        events = _run_local(jobs, list(folders), workers, poll_s)
+    with GridProgress(len(specs), len(specs) - len(todo), enabled=progress) as display:
+        for event in events:
+            if event is not None:
+                name, outcome = event
+                if not isinstance(outcome, RunOutcome):  # the worker itself failed: its node, its process
+                    outcome = _failed_outside(name, outcome, folders[name], time.monotonic() - started[name])
+                outcomes[name] = outcome
+                folders.pop(name)
+                detail = f"{outcome.wall_s / 60:.1f} min" if outcome.status == "done" else outcome.message
+                display.finished(name, f"{name}: {outcome.status} ({detail})")
+            display.poll(folders)
     return [outcomes[name] for name in names]
+
+
+def _run_local(
+    jobs: Sequence[tuple[Any, ...]], names: Sequence[str], workers: int, poll_s: float
+) -> Iterator[tuple[str, Any] | None]:
+    """:return: yields ``(name, outcome or exception)`` per finished run, ``None`` after ``poll_s`` without one"""
+    if workers <= 1:
+        for job, name in zip(jobs, names, strict=True):
+            yield name, _run_one(*job)
+        return
+    # spawn: fresh interpreters, no forked torch thread pools
+    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        pending = {pool.submit(_run_one, *job): name for job, name in zip(jobs, names, strict=True)}
+        while pending:
+            done, _ = wait(pending, timeout=poll_s, return_when=FIRST_COMPLETED)
+            if not done:
+                yield None
+            for future in done:
+                name = pending.pop(future)
+                error = future.exception()
+                yield name, future.result() if error is None else error
+
+
+def _failed_outside(name: str, error: BaseException, folder: Path, wall_s: float) -> RunOutcome:
+    """:return: the outcome of a run whose worker failed outside the run (``error.txt`` written here)"""
+    cause = getattr(error, "cause", None) or error  # a Ray task's own exception
+    message = f"{type(cause).__name__}: {cause}"
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "error.txt").write_text(f"The worker of this run failed outside it:\n{message}\n")
+    return RunOutcome(name, "failed", wall_s, message)
 
 
 def grid_status(root: str | Path) -> list[tuple[str, str]]:
     """
     :param root: a benchmark folder
     :return: ``(run name, status)`` for every run of its ``grid.json``: ``finished``,
-        ``failed: <last line of error.txt>``, ``at N of M steps``, ``started, no checkpoint yet``
-        or ``not started``
+        ``failed: <last line of error.txt>``, ``running on HOST: at N of M steps`` (from its
+        ``progress.json``, on any node), ``at N of M steps`` (its checkpoint), ``started, no
+        checkpoint yet`` or ``not started``
     """
     root = Path(root)
     rows = []
@@ -258,10 +317,13 @@ def grid_status(root: str | Path) -> list[tuple[str, str]]:
         spec = RunSpec.from_dict(data)
         folder = root / spec.name
         state = read_state(folder / "checkpoint")
+        steps = read_progress(folder)
         if read_result(folder) is not None:
             status = "finished"
         elif (folder / "error.txt").exists():
             status = "failed: " + (folder / "error.txt").read_text().strip().splitlines()[-1]
+        elif steps is not None and steps["running"]:
+            status = f"running on {steps['host']}: at {steps['num_timesteps']:,} of {steps['total_steps']:,} steps"
         elif state is not None and "bc_batches" in state:
             status = f"at {state['bc_batches']:,} of {spec.bc_batches:,} batches"
         elif state is not None:
@@ -272,12 +334,6 @@ def grid_status(root: str | Path) -> list[tuple[str, str]]:
             status = "not started"
         rows.append((spec.name, status))
     return rows
-
-
-def _report(bar: tqdm, outcome: RunOutcome) -> None:
-    bar.update(1)
-    detail = f"{outcome.wall_s / 60:.1f} min" if outcome.status == "done" else outcome.message
-    bar.write(f"{outcome.name}: {outcome.status} ({detail})")
 
 
 def _read_grid(path: Path) -> list[dict[str, Any]]:

@@ -136,9 +136,20 @@ def _benchmark(args: argparse.Namespace) -> int:
     # the command line wins over the config file and each of its grids
     overrides = {**{k: v for k, v in given.items() if v}, **_command_line_settings(args)}
     specs = grid_from_config(config, overrides)
-    print(f"{len(specs)} runs in {args.out}, {args.workers} workers")
+    if args.backend == "ray":
+        where = f"Ray at {args.address}" if args.address else f"a local Ray of {args.workers * args.cpus_per_run} CPUs"
+    else:
+        where = f"{args.workers} workers"
+    print(f"{len(specs)} runs in {args.out}, {where}")
     outcomes = run_benchmark(
-        specs, args.out, workers=args.workers, checkpoint_every_s=args.checkpoint_every, progress=not args.no_progress
+        specs,
+        args.out,
+        workers=args.workers,
+        checkpoint_every_s=args.checkpoint_every,
+        progress=not args.no_progress,
+        backend=args.backend,
+        address=args.address,
+        cpus_per_run=args.cpus_per_run,
     )
     failed = [o for o in outcomes if o.status == "failed"]
     for outcome in failed:
@@ -169,7 +180,7 @@ def _report(args: argparse.Namespace) -> int:
         out.mkdir(parents=True, exist_ok=True)
         print(f"{len(results)} runs written to {write_results_csv(results, out / 'results.csv')}")
         return 0
-    path = write_report(args.root, out, title=args.title)
+    path = write_report(args.root, out, title=args.title, reps=args.reps)
     print(f"report written to {path}")
     return 0
 
@@ -222,7 +233,21 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--variants", nargs="+", choices=VARIANTS, help="LunarLander variants (default: default)")
     bench.add_argument("--absorbing", choices=("no", "yes", "both"), help="absorbing states, where they apply (default: no)")
     bench.add_argument("--out", type=Path, required=True, help="benchmark folder")
-    bench.add_argument("--workers", type=int, default=2, help="worker processes, one core each (default: %(default)s)")
+    bench.add_argument(
+        "--workers", type=int, default=2, help="runs at a time on this machine (default: %(default)s; ray: a local Ray's size)"
+    )
+    bench.add_argument(
+        "--backend",
+        choices=("local", "ray"),
+        default="local",
+        help='local: a process pool here (default); ray: a Ray task per run (pip install "sb3-sail[ray]")',
+    )
+    bench.add_argument(
+        "--address", help="the Ray cluster to join (HOST:PORT of `ray start --head`, or auto); default: a local Ray"
+    )
+    bench.add_argument(
+        "--cpus-per-run", type=_positive_int, default=1, help="CPUs (torch threads) of each run (default: %(default)s)"
+    )
     bench.add_argument("--no-progress", action="store_true")
     _add_settings(bench)
     bench.set_defaults(func=_benchmark)
@@ -235,6 +260,9 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("root", type=Path, help="benchmark folder")
     report.add_argument("--out", type=Path, help="output folder (default: ROOT/report)")
     report.add_argument("--title", default="Benchmark")
+    report.add_argument(
+        "--reps", type=_positive_int, default=10_000, help="bootstrap replications of the intervals (default: %(default)s)"
+    )
     report.add_argument(
         "--csv-only", action="store_true", help="write only OUT/results.csv (e.g. for an archive whose reward models are gone)"
     )
@@ -254,7 +282,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return args.func(args)
     # The user's errors (a file, a setting): one line. Anything else is a bug and keeps its traceback.
-    except (ValueError, FileNotFoundError, IsADirectoryError, NotADirectoryError) as error:
+    # An ImportError here is a missing extra, and says which one to install.
+    except (ValueError, FileNotFoundError, IsADirectoryError, NotADirectoryError, ImportError) as error:
         if args.debug:
             raise
         print(f"sb3-sail {args.command}: error: {error}", file=sys.stderr)

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import csv
 import io
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -26,6 +26,16 @@ from typing import Any
 import numpy as np
 
 from sb3_sail.data import SHIPPED_PREFIX, shipped_demos
+from sb3_sail.experiments.aggregate import (
+    METRICS,
+    REPS,
+    Interval,
+    ScoreMatrix,
+    import_rliable,
+    interval_estimates,
+    plot_intervals,
+    score_matrices,
+)
 from sb3_sail.experiments.checkpoint import atomic_json, atomic_text, read_json
 from sb3_sail.experiments.spec import METHOD_LABELS as RUN_METHOD_LABELS
 from sb3_sail.experiments.spec import RunSpec
@@ -218,33 +228,47 @@ def _pm(pair: tuple[float | None, float | None]) -> str:
     return "unknown" if pair[0] is None or pair[1] is None else f"{pair[0]:.1f} ± {pair[1]:.1f}"
 
 
-def markdown_table(task: str, summaries: dict[str, MethodSummary], results: Sequence[dict[str, Any]]) -> str:
-    """:return: the Markdown table of one task, methods in the paper's order, with the expert and the paper's numbers"""
+def markdown_table(
+    task: str,
+    summaries: dict[str, MethodSummary],
+    results: Sequence[dict[str, Any]],
+    iqm: Mapping[str, Interval] | None = None,
+) -> str:
+    """
+    :param iqm: per method, the IQM of the normalised final returns over seeds and its 95%
+        interval (:mod:`~sb3_sail.experiments.aggregate`); without it, no such column
+    :return: the Markdown table of one task, methods in the paper's order, with the expert and the paper's numbers
+    """
     runs = [r for r in results if labels(r)[0] == task]
     episodes = runs[0]["spec"]["final_episodes"] if runs else 50
     paper = PAPER_RESULTS.get(_task_key(task), {})
+    iqm_head, iqm_rule = (" IQM, normalised [95% CI] |", "---|") if iqm is not None else ("", "")
     lines = [
-        f"| method | mean over seeds, final policy ({episodes} runs each) | normalised | mean over seeds, best checkpoint "
-        f"| best seed, best checkpoint | best seed, final policy | seeds | paper (best of 5) |",
-        "|---|---|---|---|---|---|---|---|",
+        f"| method | mean over seeds, final policy ({episodes} runs each) | normalised |{iqm_head} mean over seeds, best "
+        f"checkpoint | best seed, best checkpoint | best seed, final policy | seeds | paper (best of 5) |",
+        "|---|---|---|" + iqm_rule + "---|---|---|---|---|",
     ]
     for method in METHOD_ORDER:
         if method not in summaries:
             continue
         s = summaries[method]
         paper_cell = _pm(paper[method]) if method in paper else "-"
+        iqm_cell = "" if iqm is None else f" {iqm[method] if method in iqm else '-'} |"
         lines.append(
-            f"| {METHOD_LABELS[method]} | {_pm(s.seeds_final)} | {s.normalized:.2f} | {_pm(s.seeds_best)} "
+            f"| {METHOD_LABELS[method]} | {_pm(s.seeds_final)} | {s.normalized:.2f} |{iqm_cell} {_pm(s.seeds_best)} "
             f"| {_pm(s.best)} (seed {s.best_seed}) | {_pm(s.best_seed_final)} | {len(s.seeds)} | {paper_cell} |"
         )
     if runs:
         expert, random = runs[0]["expert"], runs[0]["random"]
         paper_expert = _pm(paper["expert"]) if "expert" in paper else "-"
+        blank = "" if iqm is None else " |"
         lines.append(
             f"| expert | {_pm((expert['mean'], expert['std']))} "
-            f"({expert.get('episodes')} runs) | 1.00 | | | | | {paper_expert} |"
+            f"({expert.get('episodes')} runs) | 1.00 |{blank} | | | | {paper_expert} |"
         )
-        lines.append(f"| random | {_pm((random['mean'], random['std']))} ({len(random['returns'])} runs) | 0.00 | | | | | |")
+        lines.append(
+            f"| random | {_pm((random['mean'], random['std']))} ({len(random['returns'])} runs) | 0.00 |{blank} | | | | |"
+        )
     return "\n".join(lines)
 
 
@@ -551,13 +575,15 @@ def write_results_csv(results: Sequence[dict[str, Any]], path: str | Path) -> Pa
     return path
 
 
-def write_report(root: str | Path, out: str | Path, title: str = "Benchmark") -> Path:
+def write_report(root: str | Path, out: str | Path, title: str = "Benchmark", reps: int = REPS) -> Path:
     """
     Write ``out/README.md`` (one table per task), ``out/curves.png``, ``out/histograms.png``,
     ``out/episode_lengths.png`` (where runs recorded their training episodes), ``out/goal_rewards.png``
-    (LunarLander), ``out/summary.json`` and ``out/results.csv`` (one row per run, :data:`RESULTS_COLUMNS`)
-    from the finished runs under ``root``.
+    (LunarLander), ``out/aggregate.png`` (IQM, median, mean, optimality gap with their intervals;
+    with the ``stats`` extra), ``out/summary.json`` and ``out/results.csv`` (one row per run,
+    :data:`RESULTS_COLUMNS`) from the finished runs under ``root``.
 
+    :param reps: bootstrap replications of the confidence intervals
     :return: the Markdown file
     """
     results = load_results(root)
@@ -574,7 +600,9 @@ def write_report(root: str | Path, out: str | Path, title: str = "Benchmark") ->
         "",
         f"Made by `sb3-sail report {root}` from {len(results)} finished runs" + (f" of {expected}." if expected else "."),
     ]
-    parts += _task_sections(results, summaries)
+    stats = _statistics(results, reps)
+    parts += _task_sections(results, summaries, stats[0] if stats else None)
+    parts += _aggregate_section(stats[1] if stats else None, out / "aggregate.png", reps)
     parts += _variant_section(summaries)
     parts += ["", "![training curves](curves.png)", "", "![return histograms](histograms.png)", ""]
     parts += _episodes_section(results, out / "episode_lengths.png")
@@ -586,7 +614,59 @@ def write_report(root: str | Path, out: str | Path, title: str = "Benchmark") ->
     return path
 
 
-def _task_sections(results: Sequence[dict[str, Any]], summaries: dict[str, dict[str, MethodSummary]]) -> list[str]:
+Statistics = tuple[dict[str, dict[str, Interval]], dict[str, ScoreMatrix]]
+
+
+def _statistics(results: Sequence[dict[str, Any]], reps: int) -> Statistics | None:
+    """:return: per task the IQM of each method, and each method's matrix over all tasks; ``None`` without rliable"""
+    try:
+        import_rliable()
+    except ImportError:
+        return None
+    rows = results_rows(results)
+    per_task = {
+        task: {method: est["IQM"] for method, est in interval_estimates(matrices, reps, names=("IQM",)).items()}
+        for task, matrices in score_matrices(rows, per_task=True).items()
+    }
+    return per_task, score_matrices(rows).get("all tasks", {})
+
+
+def _aggregate_section(matrices: dict[str, ScoreMatrix] | None, figure: Path, reps: int) -> list[str]:
+    if matrices is None:
+        return ["", '(IQM and bootstrap confidence intervals need rliable: `pip install "sb3-sail[stats]"`.)']
+    if not matrices:
+        return []
+    estimates = interval_estimates(matrices, reps)
+    order = [m for m in METHOD_ORDER if m in estimates]
+    plot_intervals(estimates, figure, order)
+    parts = [
+        "",
+        "## Across tasks",
+        "",
+        "Expert-normalised final return, `(final - random) / (expert - random)` per run; point estimates and 95% "
+        f"stratified bootstrap confidence intervals over seeds within each task ({reps:,} replications), as rliable "
+        "computes them (Agarwal et al., 2021). Optimality gap: how far below the expert, lower is better.",
+        "",
+        "| method | tasks | seeds | " + " | ".join(METRICS) + " |",
+        "|---|---|---|" + "---|" * len(METRICS),
+    ]
+    left_out = []
+    for method in order + sorted(m for m in estimates if m not in order):
+        m = matrices[method]
+        label = METHOD_LABELS.get(method, method)
+        cells = " | ".join(str(estimates[method][k]) for k in METRICS)
+        parts.append(f"| {label} | {len(m.tasks)} | {', '.join(map(str, m.seeds))} | {cells} |")
+        left_out += [f"{label} on {run}" for run in m.left_out]
+    if left_out:
+        parts += ["", "Left out (a seed not run on every task of the method): " + "; ".join(left_out) + "."]
+    return [*parts, "", f"![aggregate metrics]({figure.name})"]
+
+
+def _task_sections(
+    results: Sequence[dict[str, Any]],
+    summaries: dict[str, dict[str, MethodSummary]],
+    iqm: dict[str, dict[str, Interval]] | None = None,
+) -> list[str]:
     parts: list[str] = []
     for task, by_method in summaries.items():
         runs = [r for r in results if labels(r)[0] == task]
@@ -603,7 +683,7 @@ def _task_sections(results: Sequence[dict[str, Any]], summaries: dict[str, dict[
             + _schedule(spec)
             + "; environment return, deterministic policies.",
             "",
-            markdown_table(task, by_method, results),
+            markdown_table(task, by_method, results, None if iqm is None else iqm.get(task, {})),
         ]
     return parts
 

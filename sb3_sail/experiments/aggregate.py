@@ -1,0 +1,190 @@
+"""
+Aggregate statistics of expert-normalised final returns, as ``rliable`` computes them
+(Agarwal et al., 2021, "Deep Reinforcement Learning at the Edge of the Statistical Precipice"):
+the interquartile mean (IQM), median, mean and optimality gap, with 95% stratified bootstrap
+confidence intervals over runs (seeds), strata being the tasks.
+
+Computed from the rows of a report's ``results.csv`` (:data:`~sb3_sail.experiments.report.RESULTS_COLUMNS`):
+the score of a run is ``(final_mean - random_mean) / (expert_mean - random_mean)``, a task is a
+``(task, variant)`` pair. rliable needs a matrix of runs x tasks, so each method's matrix has the
+seeds it has on every one of its tasks; :func:`score_matrices` says which runs that leaves out.
+Needs the ``stats`` extra (``pip install "sb3-sail[stats]"``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "METRICS",
+    "Interval",
+    "ScoreMatrix",
+    "import_rliable",
+    "interval_estimates",
+    "normalised_score",
+    "plot_intervals",
+    "score_matrices",
+]
+
+#: rliable's aggregate metrics, in the order of its figures
+METRICS = ("Median", "IQM", "Mean", "Optimality gap")
+#: bootstrap replications (rliable's default is 50,000: a report of 30 task-method pairs would take minutes)
+REPS = 10_000
+
+
+def import_rliable() -> tuple[Any, Any]:
+    """:return: rliable's ``library`` and ``metrics`` modules; an ``ImportError`` naming the extra without them"""
+    try:
+        from rliable import library, metrics
+    except ImportError as error:
+        raise ImportError(f'IQM and bootstrap intervals need rliable: pip install "sb3-sail[stats]" ({error})') from error
+    return library, metrics
+
+
+def normalised_score(row: Mapping[str, Any]) -> float | None:
+    """:return: the expert-normalised final return of a ``results.csv`` row; ``None`` without the expert's return"""
+    if row["expert_mean"] in ("", None):
+        return None
+    expert, random = float(row["expert_mean"]), float(row["random_mean"])
+    return (float(row["final_mean"]) - random) / (expert - random)
+
+
+@dataclass(frozen=True)
+class ScoreMatrix:
+    """One method's scores: ``scores[i, j]`` is seed ``seeds[i]`` on task ``tasks[j]``."""
+
+    scores: np.ndarray
+    tasks: tuple[str, ...]
+    seeds: tuple[int, ...]
+    left_out: tuple[str, ...]  # "task seed N" of runs without a seed common to every task
+
+
+def _method_key(row: Mapping[str, Any], several_algos: bool) -> str:
+    return f"{row['method']} ({row['algo']})" if several_algos else str(row["method"])
+
+
+def _task_key(row: Mapping[str, Any]) -> str:
+    """:return: the report's task label: ``LunarLander-no-terminal`` for a variant"""
+    return str(row["task"]) if row["variant"] in ("", "default") else f"{row['task']}-{row['variant']}"
+
+
+def score_matrices(rows: Sequence[Mapping[str, Any]], per_task: bool = False) -> dict[str, dict[str, ScoreMatrix]]:
+    """
+    :param rows: ``results.csv`` rows (BC's too: its ``algo`` is ``bc``, and the method names it)
+    :param per_task: one matrix per task (one column) instead of one over all of a method's tasks
+    :return: ``{group: {method: matrix}}``; the group is ``"all tasks"`` or, with ``per_task``,
+        the task. A method is keyed ``"method (algo)"`` when the rows hold several on-policy or
+        off-policy algorithms. Rows without the expert's return are left out.
+    """
+    scored = [(row, score) for row in rows if (score := normalised_score(row)) is not None]
+    several_algos = len({row["algo"] for row, _ in scored if row["algo"] != "bc"}) > 1
+    by_group: dict[str, dict[str, dict[str, dict[int, float]]]] = {}
+    for row, score in scored:
+        task = _task_key(row)
+        group = task if per_task else "all tasks"
+        cell = by_group.setdefault(group, {}).setdefault(_method_key(row, several_algos), {}).setdefault(task, {})
+        cell[int(row["seed"])] = score
+    out: dict[str, dict[str, ScoreMatrix]] = {}
+    for group, by_method in by_group.items():
+        for method, by_task in by_method.items():
+            tasks = tuple(sorted(by_task))
+            seeds = tuple(sorted(set.intersection(*(set(by_task[t]) for t in tasks))))
+            if not seeds:
+                continue
+            left_out = tuple(f"{t} seed {s}" for t in tasks for s in sorted(by_task[t]) if s not in seeds)
+            scores = np.array([[by_task[t][s] for t in tasks] for s in seeds])
+            out.setdefault(group, {})[method] = ScoreMatrix(scores, tasks, seeds, left_out)
+    return out
+
+
+@dataclass(frozen=True)
+class Interval:
+    """A point estimate and its 95% confidence interval."""
+
+    point: float
+    low: float
+    high: float
+
+    def __str__(self) -> str:
+        return f"{self.point:.2f} [{self.low:.2f}, {self.high:.2f}]"
+
+
+@contextmanager
+def _numpy_seed(seed: int) -> Iterator[None]:
+    """rliable's bootstrap draws from numpy's global generator (its ``random_state`` does not reach it)."""
+    state = np.random.get_state()
+    np.random.seed(seed)
+    try:
+        yield
+    finally:
+        np.random.set_state(state)
+
+
+def interval_estimates(
+    matrices: Mapping[str, ScoreMatrix], reps: int = REPS, seed: int = 0, names: Sequence[str] = METRICS
+) -> dict[str, dict[str, Interval]]:
+    """
+    :param matrices: ``{method: matrix}`` (one group of :func:`score_matrices`)
+    :param reps: bootstrap replications
+    :param seed: seeds the bootstrap, so a report made again prints the same intervals
+    :param names: which of :data:`METRICS`
+    :return: ``{method: {metric: interval}}``, from ``rliable.library.get_interval_estimates``
+        (percentile intervals, runs resampled within each task)
+    """
+    library, metrics = import_rliable()
+    functions = {
+        "Median": metrics.aggregate_median,
+        "IQM": metrics.aggregate_iqm,
+        "Mean": metrics.aggregate_mean,
+        "Optimality gap": metrics.aggregate_optimality_gap,
+    }
+    unknown = set(names) - set(functions)
+    if unknown:
+        raise ValueError(f"names: unknown metrics {sorted(unknown)}, expected some of {METRICS}.")
+
+    def aggregates(scores: np.ndarray) -> np.ndarray:
+        return np.array([functions[name](scores) for name in names])
+
+    with _numpy_seed(seed):
+        points, intervals = library.get_interval_estimates(
+            {method: m.scores for method, m in matrices.items()}, aggregates, reps=reps
+        )
+    return {
+        method: {
+            name: Interval(float(points[method][i]), float(intervals[method][0, i]), float(intervals[method][1, i]))
+            for i, name in enumerate(names)
+        }
+        for method in matrices
+    }
+
+
+def plot_intervals(estimates: Mapping[str, Mapping[str, Interval]], path: str | Path, order: Sequence[str] = ()) -> Path:
+    """
+    rliable's figure of the aggregate metrics: a point and its interval per method and metric.
+
+    :param estimates: :func:`interval_estimates`
+    :param order: methods from the top (the others follow, sorted)
+    :return: ``path``
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from rliable import plot_utils
+
+    methods = [m for m in order if m in estimates] + sorted(m for m in estimates if m not in order)
+    points = {m: np.array([estimates[m][k].point for k in METRICS]) for m in methods}
+    intervals = {m: np.array([[estimates[m][k].low, estimates[m][k].high] for k in METRICS]).T for m in methods}
+    fig, _ = plot_utils.plot_interval_estimates(
+        points, intervals, metric_names=list(METRICS), algorithms=methods[::-1], xlabel="expert-normalised final return"
+    )
+    path = Path(path)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return path
