@@ -204,7 +204,7 @@ def test_report_gives_iqm_and_intervals_from_its_results_csv(results, tmp_path):
     import csv
 
     pytest.importorskip("rliable")
-    from sb3_sail.experiments.aggregate import interval_estimates, score_matrices
+    from sb3_sail.experiments.aggregate import interval_estimates, score_sets
 
     walker = [fake_result(m, s, [f], [f], [f]) for m, s, f in (("gail", 0, 600.0), ("gail", 1, 2400.0), ("sail-b", 0, 2700.0))]
     for r in walker:
@@ -213,12 +213,12 @@ def test_report_gives_iqm_and_intervals_from_its_results_csv(results, tmp_path):
     text = write_report(tmp_path / "bench", tmp_path / "out", reps=500).read_text()
     with open(tmp_path / "out" / "results.csv") as f:
         rows = list(csv.DictReader(f))
-    across = interval_estimates(score_matrices(rows)["all tasks"], reps=500)
+    across = interval_estimates(score_sets(rows)["all tasks"], reps=500)
     # gail's four runs score 0.3, 0.133 (Hopper) and 0.2, 0.8 (Walker2d): their IQM drops the lowest and the highest
     assert across["gail"]["IQM"].point == pytest.approx((0.2 + 0.3) / 2)
     assert across["gail"]["Mean"].point == pytest.approx((0.3 + 0.4 / 3 + 0.2 + 0.8) / 4)
-    assert f"| GAIL | 2 | 0, 1 | {across['gail']['Median']} | {across['gail']['IQM']} | {across['gail']['Mean']} |" in text
-    hopper = interval_estimates(score_matrices(rows, per_task=True)["Hopper-v4"], reps=500, names=("IQM",))
+    assert f"| GAIL | 2 | 4 | {across['gail']['Median']} | {across['gail']['IQM']} | {across['gail']['Mean']} |" in text
+    hopper = interval_estimates(score_sets(rows, per_task=True)["Hopper-v4"], reps=500, names=("IQM",))
     assert f"| GAIL | 650.0 ± 250.0 | 0.22 | {hopper['gail']['IQM']} | 1650.0 ± 550.0 |" in text
     assert (tmp_path / "out" / "aggregate.png").stat().st_size > 10_000
     assert write_report(tmp_path / "bench", tmp_path / "again", reps=500).read_text() == text.replace("/out", "/again")

@@ -6,14 +6,17 @@ confidence intervals over runs (seeds), strata being the tasks.
 
 Computed from the rows of a report's ``results.csv`` (:data:`~sb3_sail.experiments.report.RESULTS_COLUMNS`):
 the score of a run is ``(final_mean - random_mean) / (expert_mean - random_mean)``, a task is a
-``(task, variant)`` pair. rliable needs a matrix of runs x tasks, so each method's matrix has the
-seeds it has on every one of its tasks; :func:`score_matrices` says which runs that leaves out.
+``(task, variant)`` pair. Where every task of a method has as many runs, rliable gets its runs x
+tasks matrix and computes everything itself; where tasks have different numbers of seeds (5 on
+Hopper, 3 elsewhere), it gets one array per task (its ``StratifiedIndependentBootstrap``), the
+IQM pools every run as rliable's does, and the median, mean and optimality gap are taken over
+the tasks' means, so a task with more seeds does not weigh more.
 Needs the ``stats`` extra (``pip install "sb3-sail[stats]"``).
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,12 +27,12 @@ import numpy as np
 __all__ = [
     "METRICS",
     "Interval",
-    "ScoreMatrix",
+    "Scores",
     "import_rliable",
     "interval_estimates",
     "normalised_score",
     "plot_intervals",
-    "score_matrices",
+    "score_sets",
 ]
 
 #: rliable's aggregate metrics, in the order of its figures
@@ -56,13 +59,21 @@ def normalised_score(row: Mapping[str, Any]) -> float | None:
 
 
 @dataclass(frozen=True)
-class ScoreMatrix:
-    """One method's scores: ``scores[i, j]`` is seed ``seeds[i]`` on task ``tasks[j]``."""
+class Scores:
+    """One method's normalised final returns: ``per_task[j][i]`` is seed ``seeds[j][i]`` on task ``tasks[j]``."""
 
-    scores: np.ndarray
     tasks: tuple[str, ...]
-    seeds: tuple[int, ...]
-    left_out: tuple[str, ...]  # "task seed N" of runs without a seed common to every task
+    seeds: tuple[tuple[int, ...], ...]
+    per_task: tuple[np.ndarray, ...]
+
+    @property
+    def rectangular(self) -> bool:
+        """Every task has as many runs: rliable's runs x tasks matrix."""
+        return len({len(a) for a in self.per_task}) == 1
+
+    def rliable_input(self) -> np.ndarray | list[np.ndarray]:
+        """:return: the runs x tasks matrix when :attr:`rectangular`, else one array of runs per task"""
+        return np.stack(self.per_task, axis=1) if self.rectangular else list(self.per_task)
 
 
 def _method_key(row: Mapping[str, Any], several_algos: bool) -> str:
@@ -74,11 +85,11 @@ def _task_key(row: Mapping[str, Any]) -> str:
     return str(row["task"]) if row["variant"] in ("", "default") else f"{row['task']}-{row['variant']}"
 
 
-def score_matrices(rows: Sequence[Mapping[str, Any]], per_task: bool = False) -> dict[str, dict[str, ScoreMatrix]]:
+def score_sets(rows: Sequence[Mapping[str, Any]], per_task: bool = False) -> dict[str, dict[str, Scores]]:
     """
     :param rows: ``results.csv`` rows (BC's too: its ``algo`` is ``bc``, and the method names it)
-    :param per_task: one matrix per task (one column) instead of one over all of a method's tasks
-    :return: ``{group: {method: matrix}}``; the group is ``"all tasks"`` or, with ``per_task``,
+    :param per_task: one set per task instead of one over all of a method's tasks
+    :return: ``{group: {method: scores}}``; the group is ``"all tasks"`` or, with ``per_task``,
         the task. A method is keyed ``"method (algo)"`` when the rows hold several on-policy or
         off-policy algorithms. Rows without the expert's return are left out.
     """
@@ -90,17 +101,17 @@ def score_matrices(rows: Sequence[Mapping[str, Any]], per_task: bool = False) ->
         group = task if per_task else "all tasks"
         cell = by_group.setdefault(group, {}).setdefault(_method_key(row, several_algos), {}).setdefault(task, {})
         cell[int(row["seed"])] = score
-    out: dict[str, dict[str, ScoreMatrix]] = {}
-    for group, by_method in by_group.items():
-        for method, by_task in by_method.items():
-            tasks = tuple(sorted(by_task))
-            seeds = tuple(sorted(set.intersection(*(set(by_task[t]) for t in tasks))))
-            if not seeds:
-                continue
-            left_out = tuple(f"{t} seed {s}" for t in tasks for s in sorted(by_task[t]) if s not in seeds)
-            scores = np.array([[by_task[t][s] for t in tasks] for s in seeds])
-            out.setdefault(group, {})[method] = ScoreMatrix(scores, tasks, seeds, left_out)
-    return out
+    return {
+        group: {
+            method: Scores(
+                tasks=tuple(sorted(by_task)),
+                seeds=tuple(tuple(sorted(by_task[t])) for t in sorted(by_task)),
+                per_task=tuple(np.array([by_task[t][s] for s in sorted(by_task[t])]) for t in sorted(by_task)),
+            )
+            for method, by_task in by_method.items()
+        }
+        for group, by_method in by_group.items()
+    }
 
 
 @dataclass(frozen=True)
@@ -126,11 +137,26 @@ def _numpy_seed(seed: int) -> Iterator[None]:
         np.random.set_state(state)
 
 
+def _ragged_metrics() -> dict[str, Callable[..., float]]:
+    """The metrics on one array of runs per task (tasks with different numbers of seeds)."""
+    from scipy.stats import trim_mean
+
+    def task_means(per_task: tuple[np.ndarray, ...]) -> np.ndarray:
+        return np.array([a.mean() for a in per_task])
+
+    return {
+        "Median": lambda *per_task: float(np.median(task_means(per_task))),
+        "IQM": lambda *per_task: float(trim_mean(np.concatenate(per_task), proportiontocut=0.25)),
+        "Mean": lambda *per_task: float(np.mean(task_means(per_task))),
+        "Optimality gap": lambda *per_task: 1.0 - float(np.mean([np.minimum(a, 1.0).mean() for a in per_task])),
+    }
+
+
 def interval_estimates(
-    matrices: Mapping[str, ScoreMatrix], reps: int = REPS, seed: int = 0, names: Sequence[str] = METRICS
+    sets: Mapping[str, Scores], reps: int = REPS, seed: int = 0, names: Sequence[str] = METRICS
 ) -> dict[str, dict[str, Interval]]:
     """
-    :param matrices: ``{method: matrix}`` (one group of :func:`score_matrices`)
+    :param sets: ``{method: scores}`` (one group of :func:`score_sets`)
     :param reps: bootstrap replications
     :param seed: seeds the bootstrap, so a report made again prints the same intervals
     :param names: which of :data:`METRICS`
@@ -138,30 +164,31 @@ def interval_estimates(
         (percentile intervals, runs resampled within each task)
     """
     library, metrics = import_rliable()
-    functions = {
+    on_matrix = {
         "Median": metrics.aggregate_median,
         "IQM": metrics.aggregate_iqm,
         "Mean": metrics.aggregate_mean,
         "Optimality gap": metrics.aggregate_optimality_gap,
     }
-    unknown = set(names) - set(functions)
+    unknown = set(names) - set(on_matrix)
     if unknown:
         raise ValueError(f"names: unknown metrics {sorted(unknown)}, expected some of {METRICS}.")
+    ragged = _ragged_metrics()
 
-    def aggregates(scores: np.ndarray) -> np.ndarray:
-        return np.array([functions[name](scores) for name in names])
+    def aggregates(*scores: np.ndarray) -> np.ndarray:
+        if len(scores) == 1 and scores[0].ndim == 2:  # a runs x tasks matrix
+            return np.array([on_matrix[name](scores[0]) for name in names])
+        return np.array([ragged[name](*scores) for name in names])
 
-    with _numpy_seed(seed):
-        points, intervals = library.get_interval_estimates(
-            {method: m.scores for method, m in matrices.items()}, aggregates, reps=reps
-        )
-    return {
-        method: {
+    out = {}
+    for method, scores in sets.items():
+        with _numpy_seed(seed):  # each method's intervals as if computed alone
+            points, intervals = library.get_interval_estimates({method: scores.rliable_input()}, aggregates, reps=reps)
+        out[method] = {
             name: Interval(float(points[method][i]), float(intervals[method][0, i]), float(intervals[method][1, i]))
             for i, name in enumerate(names)
         }
-        for method in matrices
-    }
+    return out
 
 
 def plot_intervals(estimates: Mapping[str, Mapping[str, Interval]], path: str | Path, order: Sequence[str] = ()) -> Path:

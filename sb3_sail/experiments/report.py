@@ -30,11 +30,11 @@ from sb3_sail.experiments.aggregate import (
     METRICS,
     REPS,
     Interval,
-    ScoreMatrix,
+    Scores,
     import_rliable,
     interval_estimates,
     plot_intervals,
-    score_matrices,
+    score_sets,
 )
 from sb3_sail.experiments.checkpoint import atomic_json, atomic_text, read_json
 from sb3_sail.experiments.spec import METHOD_LABELS as RUN_METHOD_LABELS
@@ -614,29 +614,29 @@ def write_report(root: str | Path, out: str | Path, title: str = "Benchmark", re
     return path
 
 
-Statistics = tuple[dict[str, dict[str, Interval]], dict[str, ScoreMatrix]]
+Statistics = tuple[dict[str, dict[str, Interval]], dict[str, Scores]]
 
 
 def _statistics(results: Sequence[dict[str, Any]], reps: int) -> Statistics | None:
-    """:return: per task the IQM of each method, and each method's matrix over all tasks; ``None`` without rliable"""
+    """:return: per task the IQM of each method, and each method's scores over all tasks; ``None`` without rliable"""
     try:
         import_rliable()
     except ImportError:
         return None
     rows = results_rows(results)
     per_task = {
-        task: {method: est["IQM"] for method, est in interval_estimates(matrices, reps, names=("IQM",)).items()}
-        for task, matrices in score_matrices(rows, per_task=True).items()
+        task: {method: est["IQM"] for method, est in interval_estimates(sets, reps, names=("IQM",)).items()}
+        for task, sets in score_sets(rows, per_task=True).items()
     }
-    return per_task, score_matrices(rows).get("all tasks", {})
+    return per_task, score_sets(rows).get("all tasks", {})
 
 
-def _aggregate_section(matrices: dict[str, ScoreMatrix] | None, figure: Path, reps: int) -> list[str]:
-    if matrices is None:
+def _aggregate_section(sets: dict[str, Scores] | None, figure: Path, reps: int) -> list[str]:
+    if sets is None:
         return ["", '(IQM and bootstrap confidence intervals need rliable: `pip install "sb3-sail[stats]"`.)']
-    if not matrices:
+    if not sets:
         return []
-    estimates = interval_estimates(matrices, reps)
+    estimates = interval_estimates(sets, reps)
     order = [m for m in METHOD_ORDER if m in estimates]
     plot_intervals(estimates, figure, order)
     parts = [
@@ -647,18 +647,20 @@ def _aggregate_section(matrices: dict[str, ScoreMatrix] | None, figure: Path, re
         f"stratified bootstrap confidence intervals over seeds within each task ({reps:,} replications), as rliable "
         "computes them (Agarwal et al., 2021). Optimality gap: how far below the expert, lower is better.",
         "",
-        "| method | tasks | seeds | " + " | ".join(METRICS) + " |",
+        "| method | tasks | runs | " + " | ".join(METRICS) + " |",
         "|---|---|---|" + "---|" * len(METRICS),
     ]
-    left_out = []
     for method in order + sorted(m for m in estimates if m not in order):
-        m = matrices[method]
-        label = METHOD_LABELS.get(method, method)
+        scores = sets[method]
         cells = " | ".join(str(estimates[method][k]) for k in METRICS)
-        parts.append(f"| {label} | {len(m.tasks)} | {', '.join(map(str, m.seeds))} | {cells} |")
-        left_out += [f"{label} on {run}" for run in m.left_out]
-    if left_out:
-        parts += ["", "Left out (a seed not run on every task of the method): " + "; ".join(left_out) + "."]
+        runs = sum(len(s) for s in scores.seeds)
+        parts.append(f"| {METHOD_LABELS.get(method, method)} | {len(scores.tasks)} | {runs} | {cells} |")
+    if any(not s.rectangular for s in sets.values()):
+        parts += [
+            "",
+            "Tasks with different numbers of seeds: the IQM pools every run; the median, mean and optimality gap "
+            "are over the tasks' means, so a task with more seeds does not weigh more.",
+        ]
     return [*parts, "", f"![aggregate metrics]({figure.name})"]
 
 
