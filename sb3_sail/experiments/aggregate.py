@@ -191,12 +191,18 @@ def interval_estimates(
     return out
 
 
-def plot_intervals(estimates: Mapping[str, Mapping[str, Interval]], path: str | Path, order: Sequence[str] = ()) -> Path:
+def plot_intervals(
+    estimates: Mapping[str, Mapping[str, Interval]],
+    path: str | Path,
+    order: Sequence[str] = (),
+    labels: Mapping[str, str] | None = None,
+) -> Path:
     """
     rliable's figure of the aggregate metrics: a point and its interval per method and metric.
 
     :param estimates: :func:`interval_estimates`
     :param order: methods from the top (the others follow, sorted)
+    :param labels: the name shown for each method (default: its key)
     :return: ``path``
     """
     import matplotlib
@@ -206,10 +212,19 @@ def plot_intervals(estimates: Mapping[str, Mapping[str, Interval]], path: str | 
     from rliable import plot_utils
 
     methods = [m for m in order if m in estimates] + sorted(m for m in estimates if m not in order)
-    points = {m: np.array([estimates[m][k].point for k in METRICS]) for m in methods}
-    intervals = {m: np.array([[estimates[m][k].low, estimates[m][k].high] for k in METRICS]).T for m in methods}
+    name = {m: (labels or {}).get(m, m) for m in methods}
+    points = {name[m]: np.array([estimates[m][k].point for k in METRICS]) for m in methods}
+    intervals = {name[m]: np.array([[estimates[m][k].low, estimates[m][k].high] for k in METRICS]).T for m in methods}
+    row_height = 0.45
     fig, _ = plot_utils.plot_interval_estimates(
-        points, intervals, metric_names=list(METRICS), algorithms=methods[::-1], xlabel="expert-normalised final return"
+        points,
+        intervals,
+        metric_names=list(METRICS),
+        algorithms=[name[m] for m in methods[::-1]],
+        row_height=row_height,
+        # below the tick labels (about 0.5 in), whatever the number of rows
+        xlabel_y_coordinate=-0.55 / (row_height * len(methods)),
+        xlabel="expert-normalised final return",
     )
     path = Path(path)
     fig.savefig(path, dpi=110, bbox_inches="tight")

@@ -638,7 +638,7 @@ def _aggregate_section(sets: dict[str, Scores] | None, figure: Path, reps: int) 
         return []
     estimates = interval_estimates(sets, reps)
     order = [m for m in METHOD_ORDER if m in estimates]
-    plot_intervals(estimates, figure, order)
+    plot_intervals(estimates, figure, order, METHOD_LABELS)
     parts = [
         "",
         "## Across tasks",
