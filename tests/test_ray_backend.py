@@ -79,7 +79,7 @@ def test_a_node_that_does_not_see_the_folder_fails_its_runs_with_a_message(local
 
     (tmp_path / "driver.json").write_text(json.dumps({"token": "the driver's"}))
     with pytest.raises(FileNotFoundError, match="the nodes must share it at the same path"):
-        _run_on_node((), str(tmp_path), "another driver's")
+        _run_on_node(print, (), str(tmp_path), "another driver's")
 
 
 def test_a_killed_driver_started_again_keeps_the_finished_runs(local_ray, demos_file, tmp_path):

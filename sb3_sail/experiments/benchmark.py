@@ -256,7 +256,7 @@ def run_benchmark(
     if backend == "ray":
         token = uuid.uuid4().hex
         atomic_json(root / DRIVER, {"token": token, "host": socket.gethostname(), "started": time.time()})
-        events = run_on_ray(jobs, list(folders), root, token, address, cpus_per_run, workers * cpus_per_run, poll_s)
+        events = run_on_ray(_run_one, jobs, list(folders), root, token, address, cpus_per_run, workers * cpus_per_run, poll_s)
     else:
         events = _run_local(jobs, list(folders), workers, poll_s)
     with GridProgress(len(specs), len(specs) - len(todo), enabled=progress) as display:

@@ -12,7 +12,7 @@ the driver wrote, and fails with a message saying so if it does not.
 from __future__ import annotations
 
 import socket
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -33,10 +33,8 @@ def import_ray() -> Any:
     return ray
 
 
-def _run_on_node(job: tuple[Any, ...], root: str, token: str) -> Any:
-    """One run in a Ray worker, once it has checked that it sees the driver's benchmark folder."""
-    from sb3_sail.experiments.benchmark import _run_one
-
+def _run_on_node(run_one: Callable[..., Any], job: tuple[Any, ...], root: str, token: str) -> Any:
+    """``run_one(*job)`` in a Ray worker, once it has checked that it sees the driver's benchmark folder."""
     driver = Path(root) / DRIVER
     seen = read_json(driver).get("token") if driver.exists() else None
     if seen != token:
@@ -44,10 +42,11 @@ def _run_on_node(job: tuple[Any, ...], root: str, token: str) -> Any:
             f"{root} on node {socket.gethostname()} is not the driver's benchmark folder ({DRIVER} "
             f"{'missing' if seen is None else 'of another driver'}): the nodes must share it at the same path."
         )
-    return _run_one(*job)
+    return run_one(*job)
 
 
 def run_on_ray(
+    run_one: Callable[..., Any],
     jobs: Sequence[tuple[Any, ...]],
     names: Sequence[str],
     root: Path,
@@ -60,7 +59,8 @@ def run_on_ray(
     """
     Submit each job of :func:`~sb3_sail.experiments.benchmark.run_benchmark` as a Ray task.
 
-    :param jobs: the arguments of ``_run_one``, one tuple per run
+    :param run_one: runs one job (a module-level function: Ray's workers import it by name)
+    :param jobs: the arguments of ``run_one``, one tuple per run
     :param names: the run of each job
     :param root: the benchmark folder
     :param token: the driver's token in ``root / DRIVER``
@@ -79,7 +79,7 @@ def run_on_ray(
         ray.init(include_dashboard=False, log_to_driver=False, **kwargs)
     try:
         task = ray.remote(_run_on_node).options(num_cpus=cpus_per_run, max_retries=0)
-        pending = {task.remote(job, str(root), token): name for job, name in zip(jobs, names, strict=True)}
+        pending = {task.remote(run_one, job, str(root), token): name for job, name in zip(jobs, names, strict=True)}
         while pending:
             ready, _ = ray.wait(list(pending), num_returns=1, timeout=poll_s)
             if not ready:
