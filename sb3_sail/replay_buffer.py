@@ -74,6 +74,7 @@ class SAILReplayBuffer(ReplayBuffer):
         self.absorbing, self.absorbing_per_episode = absorbing, absorbing_per_episode
         self.reward_model = None
         self.last_reward_mean = float("nan")
+        self.last_r_red_mean = float("nan")  # the support term of the same batch (SAIL, SAIL-b, RED)
 
     # ------------------------------------------------------------------ the reward
     def env_actions(self, actions: np.ndarray) -> np.ndarray:
@@ -119,8 +120,11 @@ class SAILReplayBuffer(ReplayBuffer):
     def _get_samples(self, batch_inds: np.ndarray, env: VecNormalize | None = None) -> ReplayBufferSamples:
         env_indices = np.random.randint(0, high=self.n_envs, size=(len(batch_inds),))
         obs, acts = self.transitions(batch_inds, env_indices)
-        rewards = self._reward_model()(obs, acts)
+        parts = self._reward_model().components(obs, acts)
+        rewards = parts["reward"].astype(np.float32, copy=False)
         self.last_reward_mean = float(rewards.mean())
+        if "r_red" in parts:
+            self.last_r_red_mean = float(parts["r_red"].mean())
         data = (
             self._normalize_obs(obs, env),
             self.actions[batch_inds, env_indices, :],

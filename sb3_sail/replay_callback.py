@@ -26,7 +26,8 @@ class SAILReplayCallback(BaseCallback):
     ``disc_kwargs={"grad_penalty": 10.0}`` (without it, on Hopper, the discriminator separated
     the agent's pairs from the expert's within 3k steps and the reward was ~0 everywhere).
 
-    Logged under ``sail/``: ``reward_mean`` (learned reward of the latest sampled batch), and
+    Logged under ``sail/``: ``reward_mean`` and ``r_red_mean`` (learned reward and its support
+    term on the latest sampled batch), and
     after each update ``disc_loss``, ``disc_acc_agent``, ``disc_acc_expert``, ``disc_entropy``,
     ``disc_updates``. The schedule follows ``model.num_timesteps``, so a resumed run keeps it.
 
@@ -115,6 +116,9 @@ class SAILReplayCallback(BaseCallback):
         self.logger.record("sail/disc_updates", self.reward_model.n_disc_updates)
         if np.isfinite(buffer.last_reward_mean):
             self.logger.record("sail/reward_mean", buffer.last_reward_mean)
+        r_red = getattr(buffer, "last_r_red_mean", float("nan"))  # a buffer pickled before 0.4.1 has none
+        if np.isfinite(r_red):
+            self.logger.record("sail/r_red_mean", r_red)
         if self.verbose >= 1:
             print(
                 f"sail: discriminator update {self.reward_model.n_disc_updates}: "

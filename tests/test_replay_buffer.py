@@ -57,6 +57,10 @@ def test_rewards_are_the_current_models_on_the_stored_pairs(pendulum_demos):
         reward.train_discriminator(*buffer.sample_pairs(64))
     after = buffer._get_samples(inds).rewards.numpy().ravel()
     np.testing.assert_allclose(after, reward(obs, acts), rtol=1e-5)
+    # what SAILReplayCallback logs: the batch's reward and support term
+    parts = reward.components(obs, acts)
+    assert buffer.last_reward_mean == pytest.approx(parts["reward"].mean(), rel=1e-5)
+    assert buffer.last_r_red_mean == pytest.approx(parts["r_red"].mean(), rel=1e-5) and 0 < buffer.last_r_red_mean <= 1
     assert np.abs(after - before).max() > 1e-3  # the same transitions, relabelled by the update
     assert buffer.sample(32).rewards.shape == (32, 1)
 
