@@ -23,9 +23,16 @@ TIMINGS = {"wall_s", "train_wall_s", "previous_wall_s"}
 
 @pytest.fixture(scope="module")
 def local_ray():
+    # Ray runs its workers at nice 15: beside other jobs (CI's second stage, a benchmark) they would starve
+    before = os.environ.get("RAY_worker_niceness")
+    os.environ["RAY_worker_niceness"] = "0"
     ray.init(num_cpus=2, include_dashboard=False, _node_ip_address="127.0.0.1", log_to_driver=False)
     yield ray.get_runtime_context().gcs_address
     ray.shutdown()
+    if before is None:
+        del os.environ["RAY_worker_niceness"]
+    else:
+        os.environ["RAY_worker_niceness"] = before
 
 
 @pytest.fixture
