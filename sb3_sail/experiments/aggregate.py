@@ -16,13 +16,15 @@ Needs the ``stats`` extra (``pip install "sb3-sail[stats]"``).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from sb3_sail.experiments.spec import task_label
 
 __all__ = [
     "METRICS",
@@ -80,11 +82,6 @@ def _method_key(row: Mapping[str, Any], several_algos: bool) -> str:
     return f"{row['method']} ({row['algo']})" if several_algos else str(row["method"])
 
 
-def _task_key(row: Mapping[str, Any]) -> str:
-    """:return: the report's task label: ``LunarLander-no-terminal`` for a variant"""
-    return str(row["task"]) if row["variant"] in ("", "default") else f"{row['task']}-{row['variant']}"
-
-
 def score_sets(rows: Sequence[Mapping[str, Any]], per_task: bool = False) -> dict[str, dict[str, Scores]]:
     """
     :param rows: ``results.csv`` rows (BC's too: its ``algo`` is ``bc``, and the method names it)
@@ -97,21 +94,20 @@ def score_sets(rows: Sequence[Mapping[str, Any]], per_task: bool = False) -> dic
     several_algos = len({row["algo"] for row, _ in scored if row["algo"] != "bc"}) > 1
     by_group: dict[str, dict[str, dict[str, dict[int, float]]]] = {}
     for row, score in scored:
-        task = _task_key(row)
+        task = task_label(str(row["task"]), str(row["variant"]))
         group = task if per_task else "all tasks"
         cell = by_group.setdefault(group, {}).setdefault(_method_key(row, several_algos), {}).setdefault(task, {})
         cell[int(row["seed"])] = score
-    return {
-        group: {
-            method: Scores(
+    out: dict[str, dict[str, Scores]] = {}
+    for group, by_method in by_group.items():
+        for method, by_task in by_method.items():
+            cells = [sorted(by_task[task].items()) for task in sorted(by_task)]
+            out.setdefault(group, {})[method] = Scores(
                 tasks=tuple(sorted(by_task)),
-                seeds=tuple(tuple(sorted(by_task[t])) for t in sorted(by_task)),
-                per_task=tuple(np.array([by_task[t][s] for s in sorted(by_task[t])]) for t in sorted(by_task)),
+                seeds=tuple(tuple(seed for seed, _ in cell) for cell in cells),
+                per_task=tuple(np.array([score for _, score in cell]) for cell in cells),
             )
-            for method, by_task in by_method.items()
-        }
-        for group, by_method in by_group.items()
-    }
+    return out
 
 
 @dataclass(frozen=True)
@@ -191,6 +187,12 @@ def interval_estimates(
     return out
 
 
+def in_order(methods: Iterable[str], order: Sequence[str]) -> list[str]:
+    """:return: ``methods``, those of ``order`` first in its order, the others after them, sorted"""
+    methods = list(methods)
+    return [m for m in order if m in methods] + sorted(m for m in methods if m not in order)
+
+
 def plot_intervals(
     estimates: Mapping[str, Mapping[str, Interval]],
     path: str | Path,
@@ -211,7 +213,7 @@ def plot_intervals(
     import matplotlib.pyplot as plt
     from rliable import plot_utils
 
-    methods = [m for m in order if m in estimates] + sorted(m for m in estimates if m not in order)
+    methods = in_order(estimates, order)
     name = {m: (labels or {}).get(m, m) for m in methods}
     points = {name[m]: np.array([estimates[m][k].point for k in METRICS]) for m in methods}
     intervals = {name[m]: np.array([[estimates[m][k].low, estimates[m][k].high] for k in METRICS]).T for m in methods}

@@ -32,6 +32,7 @@ from sb3_sail.experiments.aggregate import (
     Interval,
     Scores,
     import_rliable,
+    in_order,
     interval_estimates,
     plot_intervals,
     score_sets,
@@ -637,8 +638,7 @@ def _aggregate_section(sets: dict[str, Scores] | None, figure: Path, reps: int) 
     if not sets:
         return []
     estimates = interval_estimates(sets, reps)
-    order = [m for m in METHOD_ORDER if m in estimates]
-    plot_intervals(estimates, figure, order, METHOD_LABELS)
+    plot_intervals(estimates, figure, METHOD_ORDER, METHOD_LABELS)
     parts = [
         "",
         "## Across tasks",
@@ -650,7 +650,7 @@ def _aggregate_section(sets: dict[str, Scores] | None, figure: Path, reps: int) 
         "| method | tasks | runs | " + " | ".join(METRICS) + " |",
         "|---|---|---|" + "---|" * len(METRICS),
     ]
-    for method in order + sorted(m for m in estimates if m not in order):
+    for method in in_order(estimates, METHOD_ORDER):
         scores = sets[method]
         cells = " | ".join(str(estimates[method][k]) for k in METRICS)
         runs = sum(len(s) for s in scores.seeds)

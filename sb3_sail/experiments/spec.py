@@ -55,6 +55,11 @@ _INT_FIELDS = (
 _COUNT_FIELDS = tuple(name for name in _INT_FIELDS if name not in ("seed", "eval_every", "bc_init"))
 
 
+def task_label(task: str, variant: str) -> str:
+    """:return: the task with its variant, e.g. ``LunarLander-no-terminal`` (a results.csv row's ``task`` and ``variant``)"""
+    return task if variant in ("default", "") else f"{task}-{variant}"
+
+
 @dataclass(frozen=True)
 class RunSpec:
     """
@@ -244,7 +249,7 @@ class RunSpec:
     @property
     def task_label(self) -> str:
         """:return: the task with its variant, e.g. ``LunarLander-no-terminal``"""
-        return self.task if self.variant == "default" else f"{self.task}-{self.variant}"
+        return task_label(self.task, self.variant)
 
     @property
     def method_label(self) -> str:
