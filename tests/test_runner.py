@@ -299,3 +299,11 @@ def test_off_policy_refuses_cloning(pendulum_demos_file):
         tiny_sac_spec(pendulum_demos_file, "gail", bc_init=100)
     with pytest.raises(ValueError, match="BC is its own method"):
         tiny_sac_spec(pendulum_demos_file, "bc")
+
+
+def test_off_policy_discriminator_steps_every_disc_every_environment_steps(pendulum_demos_file, tmp_path):
+    result = train(tiny_sac_spec(pendulum_demos_file, "gail", disc_every=4), tmp_path / "run")
+    # steps 101..600 after learning_starts=100; a discriminator step on every 4th
+    assert result["disc_updates"] == 125 and result["policy_updates"] == 500
+    with pytest.raises(ValueError, match="disc_every is the off-policy discriminator's schedule"):
+        RunSpec.for_task("Pendulum-v1", "gail", demos=str(pendulum_demos_file), disc_every=4)

@@ -420,7 +420,7 @@ def _train_rl(
         checkpoint, checkpoint_every_s, checkpoint_every_steps, extra=save_resumable, state=run_state
     )
     callbacks: list[BaseCallback] = [
-        SAILReplayCallback(reward_model) if sail is None else sail.callback(train_freq=spec.n_g, rollouts=spec.disc_rollouts),
+        SAILReplayCallback(reward_model, train_freq=spec.disc_every) if sail is None else sail.callback(train_freq=spec.n_g, rollouts=spec.disc_rollouts),
         evaluations,
         episodes,
         checkpoints,

@@ -44,6 +44,7 @@ _INT_FIELDS = (
     "total_steps",
     "n_g",
     "disc_rollouts",
+    "disc_every",
     "n_envs",
     "eval_every",
     "eval_episodes",
@@ -83,6 +84,9 @@ class RunSpec:
         package's first versions, which made the first LunarLander and Hopper benchmarks);
         1 as the paper (OpenAI baselines' GAIL), a discriminator ``n_g`` times slower, which let
         SAIL-b stand still on Hopper (``docs/results/mujoco/screening.md``)
+    :param disc_every: off-policy only: environment steps between discriminator steps
+        (:class:`~sb3_sail.SAILReplayCallback`'s ``train_freq``); 1: DAC's schedule, one per
+        environment step. On-policy, ``n_g`` and ``disc_rollouts`` set the schedule
     :param normalize: normalise the policy's observations (``VecNormalize``, reward untouched)
     :param algo: ``"trpo"`` (sb3-contrib, the paper's settings), ``"ppo"`` (SB3 defaults), or
         off-policy ``"sac"`` or ``"td3"`` (rl-zoo's MuJoCo settings, rewards relabelled at
@@ -121,6 +125,7 @@ class RunSpec:
     disc_lr: float = 3e-4
     n_g: int = 3
     disc_rollouts: int = 3
+    disc_every: int = 1
     normalize: bool = True
     algo: str = "trpo"
     n_envs: int = 8
@@ -185,6 +190,10 @@ class RunSpec:
             raise ValueError(
                 f"disc_rollouts ({self.disc_rollouts}) cannot exceed n_g "
                 f"({self.n_g}): an update sees the rollouts since the last one."
+            )
+        if self.disc_every != 1 and not self.off_policy:
+            raise ValueError(
+                f"disc_every is the off-policy discriminator's schedule; {self.algo} runs use n_g and disc_rollouts."
             )
         if self.bc_init < 0:
             raise ValueError(f"bc_init must be >= 0 (0: no behavioural-cloning initialisation), got {self.bc_init}.")
