@@ -419,8 +419,12 @@ def _train_rl(
     checkpoints = RunCheckpointCallback(
         checkpoint, checkpoint_every_s, checkpoint_every_steps, extra=save_resumable, state=run_state
     )
+    if sail is None:
+        sail_callback: BaseCallback = SAILReplayCallback(reward_model, train_freq=spec.disc_every)
+    else:
+        sail_callback = sail.callback(train_freq=spec.n_g, rollouts=spec.disc_rollouts)
     callbacks: list[BaseCallback] = [
-        SAILReplayCallback(reward_model, train_freq=spec.disc_every) if sail is None else sail.callback(train_freq=spec.n_g, rollouts=spec.disc_rollouts),
+        sail_callback,
         evaluations,
         episodes,
         checkpoints,
