@@ -10,7 +10,7 @@ import torch as th
 import torch.nn.functional as F
 from torch import nn
 
-from sb3_sail.networks import RunningNorm, mlp
+from sb3_sail.networks import Moments, RunningNorm, mlp, moments, pooled
 
 __all__ = ["Discriminator"]
 
@@ -58,6 +58,7 @@ class Discriminator(nn.Module):
         self.obs_norm = RunningNorm(obs_dim)
         self.net = mlp(obs_dim + act_dim, net_arch, 1, nn.Tanh)
         self.optimizer = th.optim.Adam(self.net.parameters(), lr=learning_rate)
+        self._expert_moments: tuple[th.Tensor, Moments] | None = None
 
     def forward(self, x: th.Tensor) -> th.Tensor:
         """
@@ -116,7 +117,10 @@ class Discriminator(nn.Module):
         :return: statistics averaged over the gradient steps
         """
         batch_size = len(agent) if batch_size is None else batch_size
-        self.obs_norm.update(th.cat([agent, expert])[:, : self.obs_dim])
+        # the expert's moments are the same at every update: an off-policy run updates at every step
+        if self._expert_moments is None or self._expert_moments[0] is not expert:
+            self._expert_moments = (expert, moments(expert[:, : self.obs_dim]))
+        self.obs_norm.update_moments(*pooled(moments(agent[:, : self.obs_dim]), self._expert_moments[1]))
         totals: dict[str, float] = {}
         steps = 0
         for _ in range(epochs):

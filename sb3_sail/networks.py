@@ -7,7 +7,7 @@ from collections.abc import Sequence
 import torch as th
 from torch import nn
 
-__all__ = ["RunningNorm", "mlp"]
+__all__ = ["Moments", "RunningNorm", "mlp", "moments", "pooled"]
 
 
 def mlp(in_dim: int, hidden: Sequence[int], out_dim: int, activation: type[nn.Module]) -> nn.Sequential:
@@ -19,6 +19,25 @@ def mlp(in_dim: int, hidden: Sequence[int], out_dim: int, activation: type[nn.Mo
         last = size
     layers.append(nn.Linear(last, out_dim))
     return nn.Sequential(*layers)
+
+
+Moments = tuple[th.Tensor, th.Tensor, int]
+
+
+def moments(x: th.Tensor) -> Moments:
+    """:return: the mean and (biased) variance of the rows of ``x`` in float64, and their count"""
+    x = x.to(th.float64)
+    return x.mean(0), x.var(0, unbiased=False), x.shape[0]
+
+
+def pooled(a: Moments, b: Moments) -> Moments:
+    """:return: the :func:`moments` of the rows of two batches together (Chan et al.'s formula)"""
+    (mean_a, var_a, n_a), (mean_b, var_b, n_b) = a, b
+    n = n_a + n_b
+    delta = mean_b - mean_a
+    mean = mean_a + delta * n_b / n
+    var = (var_a * n_a + var_b * n_b + delta.pow(2) * n_a * n_b / n) / n
+    return mean, var, n
 
 
 class RunningNorm(nn.Module):
@@ -45,8 +64,12 @@ class RunningNorm(nn.Module):
 
     @th.no_grad()
     def update(self, x: th.Tensor) -> None:
-        x = x.to(th.float64)
-        batch_mean, batch_var, batch_count = x.mean(0), x.var(0, unbiased=False), x.shape[0]
+        """:param x: a batch of rows"""
+        self.update_moments(*moments(x))
+
+    @th.no_grad()
+    def update_moments(self, batch_mean: th.Tensor, batch_var: th.Tensor, batch_count: int) -> None:
+        """Update with a batch given by its :func:`moments`."""
         delta = batch_mean - self.mean
         total = self.count + batch_count
         m2 = self.var * self.count + batch_var * batch_count + delta.pow(2) * self.count * batch_count / total

@@ -7,7 +7,9 @@ buffer full of rewards of discriminators long gone. This buffer stores raw trans
 (the observation before ``VecNormalize``, the action, the next observation, done and the
 time-limit flag) and relabels every batch with the current reward model, so a sample drawn
 after a discriminator update follows that update. The environment's own reward is kept in the
-buffer but never reaches the algorithm.
+buffer but never reaches the algorithm. The support term ``r_red`` does not change in training
+(its estimator is fitted once), so it is computed once per stored transition; only the
+discriminator is evaluated on every batch.
 """
 
 from __future__ import annotations
@@ -73,6 +75,9 @@ class SAILReplayBuffer(ReplayBuffer):
             raise ValueError(f"Absorbing states need a flat Box observation space, got {observation_space}.")
         self.absorbing, self.absorbing_per_episode = absorbing, absorbing_per_episode
         self.reward_model = None
+        # r_red of each stored transition (NaN: not computed yet) and the reward model it is of
+        self._r_red: np.ndarray | None = None
+        self._r_red_of: SAILReward | None = None
         self.last_reward_mean = float("nan")
         self.last_r_red_mean = float("nan")  # the support term of the same batch (SAIL, SAIL-b, RED)
 
@@ -117,10 +122,26 @@ class SAILReplayBuffer(ReplayBuffer):
         env_indices = np.random.randint(0, high=self.n_envs, size=batch_size)
         return self.transitions(batch_inds, env_indices)
 
+    def _support(self, batch_inds: np.ndarray, env_indices: np.ndarray, obs: np.ndarray, acts: np.ndarray) -> np.ndarray:
+        """:return: ``r_red`` of the sampled transitions, computed once per stored transition and reward model"""
+        model = self._reward_model()
+        if self._r_red is None or self._r_red_of is not model:
+            self._r_red = np.full((self.buffer_size, self.n_envs), np.nan, dtype=np.float32)
+            self._r_red_of = model
+        r_red = self._r_red[batch_inds, env_indices]
+        missing = np.isnan(r_red)
+        if missing.any():
+            r_red[missing] = model.support(obs[missing], acts[missing])
+            self._r_red[batch_inds[missing], env_indices[missing]] = r_red[missing]
+        return r_red
+
     def _get_samples(self, batch_inds: np.ndarray, env: VecNormalize | None = None) -> ReplayBufferSamples:
         env_indices = np.random.randint(0, high=self.n_envs, size=(len(batch_inds),))
         obs, acts = self.transitions(batch_inds, env_indices)
-        parts = self._reward_model().components(obs, acts)
+        model = self._reward_model()
+        # the support estimator is fixed after its fit: only the discriminator's part is new in each batch
+        r_red = self._support(batch_inds, env_indices, obs, acts) if model.red is not None else None
+        parts = model.components(obs, acts, r_red=r_red)
         rewards = parts["reward"].astype(np.float32, copy=False)
         self.last_reward_mean = float(rewards.mean())
         if "r_red" in parts:
@@ -136,7 +157,20 @@ class SAILReplayBuffer(ReplayBuffer):
         )
         return ReplayBufferSamples(*tuple(map(self.to_torch, data)))
 
-    # ------------------------------------------------------------------ absorbing states
+    # ------------------------------------------------------------------ storing
+    def _add_row(
+        self,
+        obs: np.ndarray,
+        next_obs: np.ndarray,
+        action: np.ndarray,
+        reward: np.ndarray,
+        done: np.ndarray,
+        infos: list[dict[str, Any]],
+    ) -> None:
+        if self._r_red is not None:  # the row written now replaces an older transition
+            self._r_red[self.pos] = np.nan
+        super().add(obs, next_obs, action, reward, done, infos)
+
     def add(
         self,
         obs: np.ndarray,
@@ -147,21 +181,21 @@ class SAILReplayBuffer(ReplayBuffer):
         infos: list[dict[str, Any]],
     ) -> None:
         if not self.absorbing:
-            super().add(obs, next_obs, action, reward, done, infos)
+            self._add_row(obs, next_obs, action, reward, done, infos)
             return
         done = np.asarray(done, dtype=bool).reshape(self.n_envs)
         truncated = np.array([info.get("TimeLimit.truncated", False) for info in infos], dtype=bool)
         terminal = done & ~truncated
         if not terminal.any():
-            super().add(obs, next_obs, action, reward, done, infos)
+            self._add_row(obs, next_obs, action, reward, done, infos)
             return
         absorbing = np.tile(absorbing_observation(self.obs_shape[0]), (self.n_envs, 1)).astype(self.observations.dtype)
         next_obs = np.array(next_obs, copy=True)
         next_obs[terminal] = absorbing[terminal]
-        super().add(obs, next_obs, action, reward, done & ~terminal, infos)
+        self._add_row(obs, next_obs, action, reward, done & ~terminal, infos)
         no_info: list[dict[str, Any]] = [{} for _ in range(self.n_envs)]
         for _ in range(self.absorbing_per_episode):
-            super().add(absorbing, absorbing, self._random_actions(), np.zeros(self.n_envs), np.zeros(self.n_envs), no_info)
+            self._add_row(absorbing, absorbing, self._random_actions(), np.zeros(self.n_envs), np.zeros(self.n_envs), no_info)
 
     def _random_actions(self) -> np.ndarray:
         """:return: one random action per environment, as the algorithm stores them"""
@@ -177,4 +211,9 @@ class SAILReplayBuffer(ReplayBuffer):
         # and is attached again by the callback when training resumes
         state = self.__dict__.copy()
         state["reward_model"] = None
+        state["_r_red"], state["_r_red_of"] = None, None  # recomputed from the attached model
         return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        # a buffer pickled by an earlier version lacks the attributes added since
+        self.__dict__.update({"_r_red": None, "_r_red_of": None, "last_r_red_mean": float("nan"), **state})

@@ -116,9 +116,8 @@ class SAILReplayCallback(BaseCallback):
         self.logger.record("sail/disc_updates", self.reward_model.n_disc_updates)
         if np.isfinite(buffer.last_reward_mean):
             self.logger.record("sail/reward_mean", buffer.last_reward_mean)
-        r_red = getattr(buffer, "last_r_red_mean", float("nan"))  # a buffer pickled before 0.4.1 has none
-        if np.isfinite(r_red):
-            self.logger.record("sail/r_red_mean", r_red)
+        if np.isfinite(buffer.last_r_red_mean):
+            self.logger.record("sail/r_red_mean", buffer.last_r_red_mean)
         if self.verbose >= 1:
             print(
                 f"sail: discriminator update {self.reward_model.n_disc_updates}: "

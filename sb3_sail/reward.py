@@ -200,20 +200,37 @@ class SAILReward:
         return th.from_numpy(self.inputs(obs, acts))
 
     @th.no_grad()
-    def components(self, obs: np.ndarray, acts: np.ndarray) -> dict[str, np.ndarray]:
+    def components(self, obs: np.ndarray, acts: np.ndarray, r_red: np.ndarray | None = None) -> dict[str, np.ndarray]:
         """
+        :param r_red: the support term of these pairs, if the caller kept it from :meth:`support`
+            (it does not change in training), to skip the support estimator
         :return: ``reward`` and, where the method has them, ``logits`` (expert is high) and
             ``r_red``, each of shape ``(N,)``
         """
         x = self.features(obs, acts)
         logits = self.disc(x) if self.disc is not None else None
-        r_red = self.red(x[:, : self._red_dim]) if self.red is not None else None
-        out = {"reward": combine(self.method, logits, r_red).numpy()}
+        support = None
+        if self.red is not None:
+            support = self.red(x[:, : self._red_dim]) if r_red is None else th.as_tensor(r_red, dtype=th.float32)
+        out = {"reward": combine(self.method, logits, support).numpy()}
         if logits is not None:
             out["logits"] = logits.numpy()
-        if r_red is not None:
-            out["r_red"] = r_red.numpy()
+        if support is not None:
+            out["r_red"] = support.numpy()
         return out
+
+    @th.no_grad()
+    def support(self, obs: np.ndarray, acts: np.ndarray) -> np.ndarray:
+        """
+        The support term ``r_red`` of raw pairs. The support estimator is fitted once, when the
+        reward model is made, so a pair's ``r_red`` stays what it was: a replay buffer computes
+        it once per stored pair.
+
+        :return: ``r_red``, float32 of shape ``(N,)``
+        """
+        if self.red is None:
+            raise ValueError(f"{self.method} has no support estimator.")
+        return self.red(self.features(obs, acts)[:, : self._red_dim]).numpy()
 
     def __call__(self, obs: np.ndarray, acts: np.ndarray) -> np.ndarray:
         """

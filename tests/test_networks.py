@@ -1,7 +1,7 @@
 import numpy as np
 import torch as th
 
-from sb3_sail.networks import RunningNorm, mlp
+from sb3_sail.networks import RunningNorm, mlp, moments, pooled
 
 
 def test_running_norm_matches_full_batch_statistics():
@@ -14,6 +14,20 @@ def test_running_norm_matches_full_batch_statistics():
     np.testing.assert_allclose(norm.var.numpy(), data.var(0), rtol=1e-4)
     z = norm(th.as_tensor(data, dtype=th.float32)).numpy()
     np.testing.assert_allclose(z.mean(0), 0.0, atol=1e-3)
+
+
+def test_pooled_moments_are_those_of_both_batches_together():
+    rng = np.random.default_rng(1)
+    a, b = th.as_tensor(rng.normal(0.0, 1.0, (256, 3))), th.as_tensor(rng.normal(5.0, 3.0, (8000, 3)))
+    mean, var, n = pooled(moments(a), moments(b))
+    whole_mean, whole_var, whole_n = moments(th.cat([a, b]))
+    assert n == whole_n == 8256
+    np.testing.assert_allclose(mean.numpy(), whole_mean.numpy(), rtol=1e-12)
+    np.testing.assert_allclose(var.numpy(), whole_var.numpy(), rtol=1e-12)
+    one, other = RunningNorm(3), RunningNorm(3)
+    one.update(th.cat([a, b]))
+    other.update_moments(mean, var, n)
+    np.testing.assert_allclose(other.var.numpy(), one.var.numpy(), rtol=1e-12)
 
 
 def test_running_norm_clips_extreme_inputs():

@@ -146,3 +146,43 @@ def test_saved_buffer_leaves_the_reward_model_out(pendulum_demos, tmp_path):
     model.load_replay_buffer(tmp_path / "buffer.pkl")
     assert isinstance(model.replay_buffer, SAILReplayBuffer) and model.replay_buffer.reward_model is None
     np.testing.assert_array_equal(model.replay_buffer.observations, buffer.observations)
+
+
+def test_support_term_is_computed_once_per_stored_transition(pendulum_demos, monkeypatch):
+    model = SAC(
+        "MlpPolicy",
+        gym.make("Pendulum-v1"),
+        buffer_size=100,
+        learning_starts=10_000,
+        seed=0,
+        replay_buffer_class=SAILReplayBuffer,
+    )
+    model.learn(120)  # the buffer has wrapped: rows 0-19 rewritten
+    buffer = model.replay_buffer
+    reward = SAILReward(buffer.observation_space, buffer.action_space, pendulum_demos, "sail-b", red_kwargs=FAST_RED, seed=0)
+    buffer.reward_model = reward
+    asked: list[int] = []
+    support = reward.support
+    monkeypatch.setattr(reward, "support", lambda obs, acts: asked.append(len(obs)) or support(obs, acts))
+    inds = np.arange(0, 100, 2)
+    first = buffer._get_samples(inds).rewards.numpy().ravel()
+    again = buffer._get_samples(np.concatenate([inds, inds + 1])).rewards.numpy().ravel()
+    assert asked == [50, 50]  # the second batch asked only for the pairs not seen before
+    np.testing.assert_allclose(again[:50], first, rtol=1e-6)
+    obs, acts = buffer.transitions(np.arange(100), np.zeros(100, dtype=int))
+    np.testing.assert_allclose(again, reward(obs[np.r_[inds, inds + 1]], acts[np.r_[inds, inds + 1]]), rtol=1e-5)
+    # a step stored over row 20 makes its support term new; the other rows keep theirs
+    model.learn(1, reset_num_timesteps=False)
+    buffer._get_samples(np.arange(100))
+    assert asked[-1] == 1
+    # another reward model: every support term is its own
+    buffer.reward_model = SAILReward(
+        buffer.observation_space, buffer.action_space, pendulum_demos, "sail", red_kwargs=FAST_RED, seed=1
+    )
+    samples = buffer._get_samples(inds)
+    np.testing.assert_allclose(
+        buffer.last_r_red_mean,
+        buffer.reward_model.support(*buffer.transitions(inds, np.zeros(50, dtype=int))).mean(),
+        rtol=1e-5,
+    )
+    assert samples.rewards.shape == (50, 1)
