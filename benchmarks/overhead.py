@@ -5,14 +5,15 @@ Trains sb3-contrib TRPO with the paper's settings for the same number of steps o
 environment's own reward and with SAIL-b, with 1 environment and with 8 vectorised ones, and
 prints steps per second for each and the ratio. With ``--algo sac``: SB3's SAC (rl-zoo's
 settings, 1 environment, training from step 1000) on the environment's reward against SAC
-with ``SAILReplayBuffer`` and ``SAILReplayCallback`` (the reward of each sampled batch, one
-discriminator step per environment step). The reward's cost (support-estimator fit,
+with ``SAILReplayBuffer`` and ``SAILReplayCallback`` as the runner makes them (the reward of
+each sampled batch, absorbing states and a gradient penalty as DAC, a discriminator step every
+``--disc-every`` environment steps). The reward's cost (support-estimator fit,
 per-step inference, discriminator updates) is all inside the timed ``learn`` calls; the
 demonstrations only need the right shapes, so when no demonstrations file is given they are
 4 x 1000 pairs recorded from a random policy (the paper's amount, subsampled every 20).
 
     python benchmarks/overhead.py --env Hopper-v4 --steps 30000
-    python benchmarks/overhead.py --env Hopper-v4 --steps 5000 --algo sac
+    python benchmarks/overhead.py --env Hopper-v4 --steps 5000 --algo sac --disc-every 1 10
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from stable_baselines3 import SAC
 from stable_baselines3.common.env_util import make_vec_env
 
 from sb3_sail import (
+    AbsorbingIndicatorWrapper,
     Demonstrations,
     SAILReplayBuffer,
     SAILReplayCallback,
@@ -35,17 +37,26 @@ from sb3_sail import (
     load_demos,
     resolve_env_id,
 )
-from sb3_sail.experiments.hyperparams import off_policy_kwargs, paper_trpo_kwargs
+from sb3_sail.experiments.hyperparams import OFF_POLICY_GRAD_PENALTY, off_policy_kwargs, paper_trpo_kwargs
 from sb3_sail.rollouts import collect_demos
 
 
-def timed_run(env_id: str, n_envs: int, steps: int, demos, sail: bool, seed: int, algo: str = "trpo") -> tuple[float, float]:
+def timed_run(
+    env_id: str, n_envs: int, steps: int, demos, sail: bool, seed: int, algo: str = "trpo", disc_every: int = 1
+) -> tuple[float, float]:
     """:return: seconds to set the reward up (the support estimator's one-off fit), seconds of ``learn``"""
-    venv = make_vec_env(env_id, n_envs=n_envs, seed=seed)
+    # off-policy SAIL-b as the runner makes it: DAC's absorbing states and gradient penalty
+    absorbing = sail and algo == "sac"
+    venv = make_vec_env(env_id, n_envs=n_envs, seed=seed, wrapper_class=AbsorbingIndicatorWrapper if absorbing else None)
     callback = None
     start = time.perf_counter()
     if sail and algo == "sac":
-        callback = SAILReplayCallback(SAILReward(venv.observation_space, venv.action_space, demos, "sail-b", seed=seed))
+        limit = venv.get_attr("spec")[0].max_episode_steps
+        reward = SAILReward(
+            venv.observation_space, venv.action_space, demos, "sail-b", seed=seed, absorbing=True,
+            max_episode_steps=limit, absorbing_pairs="once", disc_kwargs={"grad_penalty": OFF_POLICY_GRAD_PENALTY},
+        )  # fmt: skip
+        callback = SAILReplayCallback(reward, train_freq=disc_every)
     elif sail:
         venv = VecSAILWrapper(venv, demos, method="sail-b", seed=seed)
         callback = venv.callback()
@@ -53,7 +64,7 @@ def timed_run(env_id: str, n_envs: int, steps: int, demos, sail: bool, seed: int
     if algo == "sac":
         kwargs = {**off_policy_kwargs("sac", steps), "learning_starts": 1000}
         if sail:
-            kwargs["replay_buffer_class"] = SAILReplayBuffer
+            kwargs.update(replay_buffer_class=SAILReplayBuffer, replay_buffer_kwargs={"absorbing": True})
         model = SAC("MlpPolicy", venv, seed=seed, **kwargs)
     else:
         model = TRPO("MlpPolicy", venv, seed=seed, **paper_trpo_kwargs(n_envs))
@@ -72,6 +83,10 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=1, help="alternate the runs this many times, report the best")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--algo", choices=("trpo", "sac"), default="trpo", help="sac: 1 environment only")
+    parser.add_argument(
+        "--disc-every", type=int, nargs="+", default=[1],
+        help="sac: environment steps between discriminator steps, one row each (1: DAC's schedule)",
+    )  # fmt: skip
     args = parser.parse_args()
     env_id = resolve_env_id(args.env)
     env = gym.make(env_id)
@@ -85,18 +100,22 @@ def main() -> None:
     demos = demos.subsample(every=20, seed=args.seed)
     th.set_num_threads(1)  # both runs alike; small networks gain nothing from more threads
     print(f"{env_id}: {args.algo.upper()}, {args.steps} steps per run, {len(demos)} expert pairs, torch threads=1")
+    if args.algo == "sac":
+        print("SAIL-b: absorbing states, gradient penalty 10 (the runner's off-policy reward)")
     print(
-        f"{'n_envs':>6} {'env reward steps/s':>19} {'SAIL-b steps/s':>15} "
+        f"{'n_envs':>6} {'disc every':>10} {'env reward steps/s':>19} {'SAIL-b steps/s':>15} "
         f"{'learn ratio':>12} {'RED fit (s, once)':>18} {'ratio incl. fit':>16}"
     )
-    for n_envs in (1,) if args.algo == "sac" else (1, 8):
+    rows = [(1, k) for k in args.disc_every] if args.algo == "sac" else [(1, 1), (8, 1)]
+    for n_envs, disc_every in rows:
         base, sail, setup = float("inf"), float("inf"), float("inf")
         for _ in range(args.repeats):  # alternate, so drifts of the machine hit both alike
             base = min(base, timed_run(env_id, n_envs, args.steps, demos, False, args.seed, args.algo)[1])
-            fit, learn = timed_run(env_id, n_envs, args.steps, demos, True, args.seed, args.algo)
+            fit, learn = timed_run(env_id, n_envs, args.steps, demos, True, args.seed, args.algo, disc_every)
             sail, setup = min(sail, learn), min(setup, fit)
+        every = str(disc_every) if args.algo == "sac" else "-"
         print(
-            f"{n_envs:>6} {args.steps / base:>19.0f} {args.steps / sail:>15.0f} {sail / base:>11.3f}x"
+            f"{n_envs:>6} {every:>10} {args.steps / base:>19.0f} {args.steps / sail:>15.0f} {sail / base:>11.3f}x"
             f" {setup:>18.2f} {(sail + setup) / base:>15.3f}x"
         )
 

@@ -158,18 +158,11 @@ class SAILReplayBuffer(ReplayBuffer):
         return ReplayBufferSamples(*tuple(map(self.to_torch, data)))
 
     # ------------------------------------------------------------------ storing
-    def _add_row(
-        self,
-        obs: np.ndarray,
-        next_obs: np.ndarray,
-        action: np.ndarray,
-        reward: np.ndarray,
-        done: np.ndarray,
-        infos: list[dict[str, Any]],
-    ) -> None:
-        if self._r_red is not None:  # the row written now replaces an older transition
+    def _add_row(self, *transitions: Any) -> None:
+        """SB3's ``add`` (same arguments), forgetting the support terms of the row it overwrites."""
+        if self._r_red is not None:
             self._r_red[self.pos] = np.nan
-        super().add(obs, next_obs, action, reward, done, infos)
+        super().add(*transitions)
 
     def add(
         self,
