@@ -37,7 +37,7 @@ from sb3_sail import (
     load_demos,
     resolve_env_id,
 )
-from sb3_sail.experiments.hyperparams import OFF_POLICY_GRAD_PENALTY, off_policy_kwargs, paper_trpo_kwargs
+from sb3_sail.experiments.hyperparams import off_policy_kwargs, off_policy_reward_kwargs, paper_trpo_kwargs
 from sb3_sail.rollouts import collect_demos
 
 
@@ -52,10 +52,9 @@ def timed_run(
     start = time.perf_counter()
     if sail and algo == "sac":
         limit = venv.get_attr("spec")[0].max_episode_steps
-        reward = SAILReward(
-            venv.observation_space, venv.action_space, demos, "sail-b", seed=seed, absorbing=True,
-            max_episode_steps=limit, absorbing_pairs="once", disc_kwargs={"grad_penalty": OFF_POLICY_GRAD_PENALTY},
-        )  # fmt: skip
+        reward_kwargs = off_policy_reward_kwargs({"absorbing": True, "disc_kwargs": {}})
+        spaces = venv.observation_space, venv.action_space
+        reward = SAILReward(*spaces, demos, "sail-b", seed=seed, max_episode_steps=limit, **reward_kwargs)
         callback = SAILReplayCallback(reward, train_freq=disc_every)
     elif sail:
         venv = VecSAILWrapper(venv, demos, method="sail-b", seed=seed)

@@ -26,7 +26,7 @@ from stable_baselines3.common.env_util import make_vec_env
 from sb3_sail.experiments.checkpoint import RunCheckpointCallback, atomic_json, learn_remaining, resume_or_create
 from sb3_sail.experiments.evaluation import EvalCurveCallback, evaluate, model_policy
 from sb3_sail.experiments.hyperparams import off_policy_kwargs
-from sb3_sail.experiments.runner import _CURVE_SEED, FINAL_SEED
+from sb3_sail.experiments.runner import CURVE_SEED, FINAL_SEED
 
 BUFFER = "replay_buffer.pkl"
 
@@ -53,7 +53,7 @@ def main() -> None:
         model.load_replay_buffer(checkpoint / BUFFER)
         print(f"resuming from {model.num_timesteps} steps")
     curve = EvalCurveCallback(
-        lambda: gym.make(args.env), args.steps // 20, 5, _CURVE_SEED + args.seed, curve=state["curve"], verbose=1
+        lambda: gym.make(args.env), args.steps // 20, 5, CURVE_SEED + args.seed, curve=state["curve"], verbose=1
     )
     saves = RunCheckpointCallback(
         checkpoint, 600.0, extra=lambda folder: model.save_replay_buffer(folder / BUFFER), state=lambda: {"curve": curve.curve}

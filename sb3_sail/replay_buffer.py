@@ -122,9 +122,10 @@ class SAILReplayBuffer(ReplayBuffer):
         env_indices = np.random.randint(0, high=self.n_envs, size=batch_size)
         return self.transitions(batch_inds, env_indices)
 
-    def _support(self, batch_inds: np.ndarray, env_indices: np.ndarray, obs: np.ndarray, acts: np.ndarray) -> np.ndarray:
+    def _support(
+        self, model: SAILReward, batch_inds: np.ndarray, env_indices: np.ndarray, obs: np.ndarray, acts: np.ndarray
+    ) -> np.ndarray:
         """:return: ``r_red`` of the sampled transitions, computed once per stored transition and reward model"""
-        model = self._reward_model()
         if self._r_red is None or self._r_red_of is not model:
             self._r_red = np.full((self.buffer_size, self.n_envs), np.nan, dtype=np.float32)
             self._r_red_of = model
@@ -140,7 +141,7 @@ class SAILReplayBuffer(ReplayBuffer):
         obs, acts = self.transitions(batch_inds, env_indices)
         model = self._reward_model()
         # the support estimator is fixed after its fit: only the discriminator's part is new in each batch
-        r_red = self._support(batch_inds, env_indices, obs, acts) if model.red is not None else None
+        r_red = self._support(model, batch_inds, env_indices, obs, acts) if model.red is not None else None
         parts = model.components(obs, acts, r_red=r_red)
         rewards = parts["reward"].astype(np.float32, copy=False)
         self.last_reward_mean = float(rewards.mean())

@@ -69,3 +69,15 @@ def test_off_policy_settings_are_the_zoos_with_one_gradient_step_per_step():
     assert td3["buffer_size"] == 1_000_000 and td3["learning_rate"] == 1e-3 and td3["policy_kwargs"]["net_arch"] == [400, 300]
     with pytest.raises(ValueError, match="No off-policy settings"):
         off_policy_kwargs("trpo", 1000)
+
+
+def test_off_policy_reward_kwargs_put_dacs_defaults_under_the_users_settings():
+    from sb3_sail.experiments.hyperparams import OFF_POLICY_GRAD_PENALTY, off_policy_reward_kwargs
+
+    assert off_policy_reward_kwargs({"disc_kwargs": {"learning_rate": 1e-4}}) == {
+        "absorbing_pairs": "once",
+        "disc_kwargs": {"grad_penalty": OFF_POLICY_GRAD_PENALTY, "learning_rate": 1e-4},
+    }
+    mine = {"absorbing_pairs": "time-limit", "disc_kwargs": {"grad_penalty": 0.0}}
+    assert off_policy_reward_kwargs(mine) == mine
+    assert off_policy_reward_kwargs({"red_kwargs": {}}) == {"absorbing_pairs": "once", "red_kwargs": {}}  # RED: no penalty

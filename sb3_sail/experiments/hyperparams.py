@@ -20,6 +20,7 @@ __all__ = [
     "TASKS",
     "TaskDefaults",
     "off_policy_kwargs",
+    "off_policy_reward_kwargs",
     "paper_trpo_kwargs",
     "task_defaults",
 ]
@@ -56,6 +57,20 @@ OFF_POLICY = ("sac", "td3")
 #: discriminator step per environment step without it separated Hopper's agent and expert pairs
 #: perfectly within 3k steps, and the learned reward was ~0 everywhere (docs/results/offpolicy)
 OFF_POLICY_GRAD_PENALTY = 10.0
+
+
+def off_policy_reward_kwargs(reward_kwargs: dict[str, Any]) -> dict[str, Any]:
+    """
+    :param reward_kwargs: keyword arguments of :class:`~sb3_sail.SAILReward`, ``disc_kwargs``
+        among them where the method has a discriminator
+    :return: them with DAC's defaults for an off-policy run underneath: one absorbing pair per
+        terminated trajectory (the buffer holds one absorbing step per termination) and
+        :data:`OFF_POLICY_GRAD_PENALTY` (its discriminator steps as often as the critic)
+    """
+    out = {"absorbing_pairs": "once", **reward_kwargs}
+    if "disc_kwargs" in out:
+        out["disc_kwargs"] = {"grad_penalty": OFF_POLICY_GRAD_PENALTY, **out["disc_kwargs"]}
+    return out
 
 
 def off_policy_kwargs(algo: str, total_steps: int) -> dict[str, Any]:

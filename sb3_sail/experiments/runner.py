@@ -57,7 +57,7 @@ from sb3_sail.experiments.evaluation import (
     model_policy,
     random_policy,
 )
-from sb3_sail.experiments.hyperparams import OFF_POLICY_GRAD_PENALTY, PAPER_NET_ARCH, off_policy_kwargs, paper_trpo_kwargs
+from sb3_sail.experiments.hyperparams import PAPER_NET_ARCH, off_policy_kwargs, off_policy_reward_kwargs, paper_trpo_kwargs
 from sb3_sail.experiments.spec import RunSpec, uses_discriminator
 from sb3_sail.experiments.threads import DEFAULT_THREADS, torch_threads
 from sb3_sail.pretrain import pretrain_policy
@@ -74,7 +74,8 @@ ALGO_CLASSES: dict[str, type[BaseAlgorithm]] = {"trpo": TRPO, "ppo": PPO, "sac":
 #: an off-policy run's replay buffer in its checkpoint (rewards are relabelled, so it is all raw transitions)
 REPLAY_BUFFER = "replay_buffer.pkl"
 # Evaluation seeds far from the training seeds, the same for every method.
-_CURVE_SEED, _RANDOM_SEED = 50_000, 200_000
+#: seed of a run's evaluation episodes along training (plus the run's seed)
+CURVE_SEED, _RANDOM_SEED = 50_000, 200_000
 #: seed of the first episode of a run's final evaluations (plus the run's seed); the later episodes continue its RNG
 FINAL_SEED = 100_000
 
@@ -356,10 +357,7 @@ def _train_rl(
             sail = VecSAILWrapper(venv, reward_model=reward_model, absorbing=spec.absorbing)
     elif spec.off_policy:
         limit = venv.get_attr("spec")[0].max_episode_steps if spec.absorbing else None
-        reward_kwargs = _reward_kwargs(spec)
-        reward_kwargs.setdefault("absorbing_pairs", "once")  # the buffer holds one absorbing step per termination, as DAC
-        if "disc_kwargs" in reward_kwargs:  # DAC's regulariser: its discriminator steps as often as the critic
-            reward_kwargs["disc_kwargs"] = {"grad_penalty": OFF_POLICY_GRAD_PENALTY, **reward_kwargs["disc_kwargs"]}
+        reward_kwargs = off_policy_reward_kwargs(_reward_kwargs(spec))
         spaces = venv.observation_space, venv.action_space
         reward_model = SAILReward(*spaces, used, spec.method, seed=spec.seed, max_episode_steps=limit, **reward_kwargs)
     else:
@@ -398,7 +396,7 @@ def _train_rl(
         env_maker(spec),
         spec.eval_interval,
         spec.eval_episodes,
-        _CURVE_SEED + spec.seed,
+        CURVE_SEED + spec.seed,
         on_best,
         curve=state["curve"],
         best=state["best"] if state["best"] is not None else -np.inf,
@@ -474,7 +472,7 @@ def _train_bc(spec: RunSpec, folder: Path, used: Demonstrations) -> dict[str, An
             # imitation's BC logs a tensor that requires grad as a float: a harmless warning per batch
             warnings.filterwarnings("ignore", message="Converting a tensor with requires_grad=True", category=UserWarning)
             trainer.train(n_batches=chunk, progress_bar=False)
-        returns = evaluate(make_env, model_policy(trainer.policy), spec.eval_episodes, _CURVE_SEED + spec.seed)
+        returns = evaluate(make_env, model_policy(trainer.policy), spec.eval_episodes, CURVE_SEED + spec.seed)
         curve.append([done, float(np.mean(returns)), float(np.std(returns))])
         if curve[-1][1] > best:
             best, best_at = curve[-1][1], done
