@@ -106,6 +106,17 @@ def test_report_says_when_runs_saw_the_crash_flag(results, tmp_path):
     ) in text
 
 
+def test_report_says_when_the_reward_saw_unclipped_actions(results, tmp_path):
+    result = {**results[0], "spec": RunSpec.for_task("Ant-v4", "sail-b", 0, total_steps=3000, raw_actions=True).to_dict()}
+    folder = tmp_path / "bench" / "Ant-v4" / "sail-b" / "seed_0"
+    folder.mkdir(parents=True)
+    (folder / "result.json").write_text(json.dumps(result))
+    assert (
+        "pairs); the reward sees the sampled actions, unclipped (raw_actions); discriminator"
+        in write_report(tmp_path / "bench", tmp_path / "out").read_text()
+    )
+
+
 def test_report_says_which_discriminator_schedule_and_start_the_runs_had(results, tmp_path):
     paper = RunSpec.for_task("Hopper-v4", "gail", 0, total_steps=3000, disc_rollouts=1, bc_init=0)
     folder = tmp_path / "bench" / "Hopper-v4" / "gail" / "seed_0"

@@ -682,6 +682,7 @@ def _task_sections(
             + (f" subsampled every {spec['subsample']}" if spec["subsample"] > 1 else " (full)")
             + f" ({runs[0]['demo_pairs']} pairs)"
             + ("; crash flag in the observation (the paper's numbers are without it)" if spec.get("crash_flag") else "")
+            + ("; the reward sees the sampled actions, unclipped (raw_actions)" if spec.get("raw_actions") else "")
             + _schedule(spec)
             + "; environment return, deterministic policies.",
             "",

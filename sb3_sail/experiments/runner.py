@@ -39,6 +39,7 @@ from sb3_sail.absorbing import AbsorbingIndicatorWrapper, AbsorbingStateWrapper,
 from sb3_sail.compat import resolve_env_id
 from sb3_sail.data import SHIPPED_PREFIX
 from sb3_sail.demos import Demonstrations, load_demos
+from sb3_sail.experiments.actions import UnclippedActions
 from sb3_sail.experiments.checkpoint import (
     RunCheckpointCallback,
     atomic_json,
@@ -87,7 +88,12 @@ def env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
         flag in the observation if the run has it (the policy needs it; it changes nothing else)
     """
     env_id = resolve_env_id(spec.task)
-    return lambda: _with_crash_flag(spec, gym.make(env_id))
+    return lambda: _with_crash_flag(spec, _with_raw_actions(spec, gym.make(env_id)))
+
+
+def _with_raw_actions(spec: RunSpec, env: gym.Env) -> gym.Env:
+    # evaluations too: the policy's action is clipped to the bounds before the task sees it, as SB3 does
+    return UnclippedActions(env) if spec.raw_actions else env
 
 
 def _with_crash_flag(spec: RunSpec, env: gym.Env) -> gym.Env:
@@ -108,8 +114,11 @@ def training_env_id(spec: RunSpec) -> str:
 
 
 def _wrap_for_training(spec: RunSpec, env: gym.Env) -> gym.Env:
-    """:return: ``env`` with the run's crash flag, then its absorbing states (their indicator comes last)"""
-    env = _with_crash_flag(spec, env)
+    """
+    :return: ``env`` with the run's unclipped actions, its crash flag, then its absorbing states (their indicator
+        comes last)
+    """
+    env = _with_crash_flag(spec, _with_raw_actions(spec, env))
     if not spec.absorbing:
         return env
     # off-policy: the replay buffer stores the absorbing transitions (DAC); on-policy: the episode plays them out

@@ -108,6 +108,10 @@ class RunSpec:
     :param variant: LunarLander's terminal variant to train on: ``"default"``, ``"no-terminal"``
         or ``"goal-terminal"`` (:mod:`sb3_sail.experiments.lunar_lander`); evaluation always uses the default
     :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`); not with BC or no-terminal
+    :param raw_actions: the reward model sees the policy's sampled Box actions before they are
+        clipped to the action space (:class:`~sb3_sail.experiments.actions.UnclippedActions`), as
+        the paper's OpenAI baselines code did; the environment still gets them clipped, and
+        evaluations are unchanged. Off by default: DESIGN's invariant clips both sides
     :param crash_flag: append LunarLander's crash indicator to the observations
         (:class:`~sb3_sail.experiments.lunar_lander.CrashFlag`), in training and evaluation alike; the
         demonstrations get 0 (they precede any crash)
@@ -139,6 +143,7 @@ class RunSpec:
     variant: str = "default"
     absorbing: bool = False
     crash_flag: bool = False
+    raw_actions: bool = False
 
     def __post_init__(self) -> None:
         for name in _INT_FIELDS:  # 2e5 from YAML or the command line is a float
@@ -160,7 +165,7 @@ class RunSpec:
             raise ValueError(f"gamma must be in (0, 1], got {self.gamma}.")
         if self.disc_lr <= 0:
             raise ValueError(f"disc_lr must be > 0, got {self.disc_lr}.")
-        for name in ("normalize", "absorbing", "crash_flag"):
+        for name in ("normalize", "absorbing", "crash_flag", "raw_actions"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} must be true or false, got {getattr(self, name)!r}.")
         for name in ("task", "method", "demos", "algo", "variant"):
@@ -213,6 +218,11 @@ class RunSpec:
             raise ValueError(f"The {self.variant} variant is LunarLander's; {self.task} has only the default.")
         if self.crash_flag and not self.task.startswith("LunarLander"):
             raise ValueError(f"crash_flag is LunarLander's crash indicator; {self.task} has none.")
+        if self.raw_actions and (self.method == "bc" or self.off_policy):
+            raise ValueError(
+                "raw_actions shows a learned reward the on-policy sampled actions; "
+                f"{'BC has no learned reward' if self.method == 'bc' else self.algo + ' squashes its actions to the bounds'}."
+            )
         if self.absorbing and (self.method == "bc" or self.variant == "no-terminal"):
             raise ValueError(
                 "Absorbing states apply to learned rewards on environments with terminal states: "

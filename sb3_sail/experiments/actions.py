@@ -1,0 +1,45 @@
+"""
+Box actions as the policy sampled them, for the learned reward: the paper's action path.
+
+SB3 clips a Gaussian policy's sampled action to the action space before ``env.step``, so a
+reward wrapper sees the clipped action, and so does the discriminator. Beyond a bound every
+sample is the same action to the reward: nothing pulls a policy mean that has drifted past a
+bound back, and on Ant-v4 the imitators' deterministic actions end on a bound in about half of
+their components (the expert's in 0.3%). OpenAI baselines' TRPO and GAIL, which made the
+paper's numbers, sent the sampled action to MuJoCo unclipped (the simulator clamps controls to
+their range) and gave the discriminator the sampled action. :class:`UnclippedActions` does the
+same for a run (``RunSpec.raw_actions``): the environment still gets the action clipped to its
+bounds, so its reward and dynamics are gymnasium's, while the reward model sees the sampled one.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+__all__ = ["UnclippedActions"]
+
+
+class UnclippedActions(gym.ActionWrapper):
+    """
+    Declare a Box action space SB3 never clips to, and clip each action to the real bounds here.
+
+    The declared bounds are float32's largest finite numbers (SB3 refuses infinite ones), so
+    wrappers above this one, a reward wrapper included, receive the policy's sampled action.
+
+    :param env: an environment with a ``Box`` action space
+    """
+
+    def __init__(self, env: gym.Env) -> None:
+        super().__init__(env)
+        if not isinstance(env.action_space, spaces.Box):
+            raise TypeError(f"UnclippedActions needs a Box action space, got {env.action_space}.")
+        self.bounds = env.action_space
+        wide = np.finfo(np.float32).max
+        self.action_space = spaces.Box(-wide, wide, env.action_space.shape, np.float32)
+
+    def action(self, action: Any) -> np.ndarray:
+        return np.clip(np.asarray(action, dtype=self.bounds.dtype), self.bounds.low, self.bounds.high)
