@@ -6,6 +6,7 @@ the experiment layer (:mod:`sb3_sail.experiments`) builds on them and is never i
 """
 
 from sb3_sail.absorbing import AbsorbingIndicatorWrapper, AbsorbingStateWrapper, pad_absorbing
+from sb3_sail.actions import UnclippedActions
 from sb3_sail.callback import SAILCallback
 from sb3_sail.compat import lunar_lander_id, resolve_env_id
 from sb3_sail.demos import Demonstrations, load_demos
@@ -35,6 +36,7 @@ __all__ = [
     "SAILReward",
     "SAILWrapper",
     "SupportEstimator",
+    "UnclippedActions",
     "VecSAILWrapper",
     "__version__",
     "load_demos",

@@ -3,7 +3,10 @@ import json
 import numpy as np
 import pytest
 from conftest import FAST_RED, StopAt
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.vec_env import unwrap_vec_wrapper
 
+from sb3_sail import VecSAILWrapper
 from sb3_sail.experiments.evaluation import evaluate
 from sb3_sail.experiments.runner import env_maker, load_run_policy, read_result, train
 from sb3_sail.experiments.spec import ALL_METHODS, RunSpec
@@ -307,3 +310,41 @@ def test_off_policy_discriminator_steps_every_disc_every_environment_steps(pendu
     assert result["disc_updates"] == 125 and result["policy_updates"] == 500
     with pytest.raises(ValueError, match="disc_every is the off-policy discriminator's schedule"):
         RunSpec.for_task("Pendulum-v1", "gail", demos=str(pendulum_demos_file), disc_every=4)
+
+
+class LargestAction(BaseCallback):
+    """The largest |action| the reward wrapper was given."""
+
+    def __init__(self):
+        super().__init__()
+        self.largest = 0.0
+
+    def _on_step(self) -> bool:
+        wrapper = unwrap_vec_wrapper(self.training_env, VecSAILWrapper)
+        self.largest = max(self.largest, float(np.abs(wrapper._actions).max()))
+        return True
+
+
+@pytest.mark.parametrize("raw", [False, True])
+def test_the_reward_sees_the_sampled_action_only_with_raw_actions(raw, pendulum_demos, tmp_path):
+    demos_file = tmp_path / "pendulum.npz"
+    pendulum_demos.save(demos_file)
+    spec = RunSpec.for_task(
+        "Pendulum-v1",
+        "gail",
+        demos=str(demos_file),
+        raw_actions=raw,
+        n_trajectories=2,
+        subsample=5,
+        total_steps=1024,
+        n_envs=2,
+        eval_every=1024,
+        eval_episodes=1,
+        final_episodes=2,
+        bc_init=0,
+        algo_kwargs={"policy_kwargs": {"log_std_init": 1.5}},  # std 4.5 against Pendulum's bound of 2
+    )
+    seen = LargestAction()
+    result = train(spec, tmp_path / "run", callback=seen)
+    assert (seen.largest > 2.0) == raw
+    assert np.isfinite(result["final"]["returns"]).all()

@@ -87,3 +87,10 @@ def test_yaml_reads_2e5_as_a_number_as_the_command_line_does(tmp_path):
     settings = load_yaml(path)
     assert settings == {"total_steps": 200000.0, "disc_lr": 1e-4, "task": "Hopper-v4"}
     assert RunSpec.for_task("Hopper-v4", "gail", total_steps=settings["total_steps"]).total_steps == 200_000
+
+
+def test_raw_actions_are_refused_where_no_on_policy_reward_samples_them():
+    with pytest.raises(ValueError, match="squashes"):
+        RunSpec.for_task("Pendulum-v1", "gail", demos="x.npz", algo="sac", raw_actions=True)
+    with pytest.raises(ValueError, match="BC"):
+        RunSpec.for_task("Pendulum-v1", "bc", demos="x.npz", raw_actions=True)

@@ -36,10 +36,10 @@ from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
 from sb3_sail.absorbing import AbsorbingIndicatorWrapper, AbsorbingStateWrapper, ordinary_observation
+from sb3_sail.actions import UnclippedActions
 from sb3_sail.compat import resolve_env_id
 from sb3_sail.data import SHIPPED_PREFIX
 from sb3_sail.demos import Demonstrations, load_demos
-from sb3_sail.experiments.actions import UnclippedActions
 from sb3_sail.experiments.checkpoint import (
     RunCheckpointCallback,
     atomic_json,

@@ -109,7 +109,7 @@ class RunSpec:
         or ``"goal-terminal"`` (:mod:`sb3_sail.experiments.lunar_lander`); evaluation always uses the default
     :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`); not with BC or no-terminal
     :param raw_actions: the reward model sees the policy's sampled Box actions before they are
-        clipped to the action space (:class:`~sb3_sail.experiments.actions.UnclippedActions`), as
+        clipped to the action space (:class:`~sb3_sail.UnclippedActions`), as
         the paper's OpenAI baselines code did; the environment still gets them clipped, and
         evaluations are unchanged. Off by default: DESIGN's invariant clips both sides
     :param crash_flag: append LunarLander's crash indicator to the observations

@@ -8,8 +8,11 @@ bound back, and on Ant-v4 the imitators' deterministic actions end on a bound in
 their components (the expert's in 0.3%). OpenAI baselines' TRPO and GAIL, which made the
 paper's numbers, sent the sampled action to MuJoCo unclipped (the simulator clamps controls to
 their range) and gave the discriminator the sampled action. :class:`UnclippedActions` does the
-same for a run (``RunSpec.raw_actions``): the environment still gets the action clipped to its
-bounds, so its reward and dynamics are gymnasium's, while the reward model sees the sampled one.
+same: put it below the reward wrapper (``make_vec_env(env_id, wrapper_class=UnclippedActions)``,
+then :class:`~sb3_sail.VecSAILWrapper`; the runner's ``raw_actions``). The environment still
+gets the action clipped to its bounds, so its reward and dynamics are gymnasium's, while the
+reward model sees the sampled one. Evaluate through the same wrapper: SB3's ``predict`` no
+longer clips to the real bounds.
 """
 
 from __future__ import annotations
