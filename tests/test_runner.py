@@ -325,26 +325,30 @@ class LargestAction(BaseCallback):
         return True
 
 
-@pytest.mark.parametrize("raw", [False, True])
-def test_the_reward_sees_the_sampled_action_only_with_raw_actions(raw, pendulum_demos, tmp_path):
+def test_the_reward_sees_the_sampled_action_only_with_raw_actions(pendulum_demos, tmp_path):
     demos_file = tmp_path / "pendulum.npz"
     pendulum_demos.save(demos_file)
-    spec = RunSpec.for_task(
-        "Pendulum-v1",
-        "gail",
-        demos=str(demos_file),
-        raw_actions=raw,
-        n_trajectories=2,
-        subsample=5,
-        total_steps=1024,
-        n_envs=2,
-        eval_every=1024,
-        eval_episodes=1,
-        final_episodes=2,
-        bc_init=0,
-        algo_kwargs={"policy_kwargs": {"log_std_init": 1.5}},  # std 4.5 against Pendulum's bound of 2
-    )
-    seen = LargestAction()
-    result = train(spec, tmp_path / "run", callback=seen)
-    assert (seen.largest > 2.0) == raw
-    assert np.isfinite(result["final"]["returns"]).all()
+    largest, results = {}, {}
+    for raw in (False, True):
+        spec = RunSpec.for_task(
+            "Pendulum-v1",
+            "gail",
+            demos=str(demos_file),
+            raw_actions=raw,
+            n_trajectories=2,
+            subsample=5,
+            total_steps=1024,
+            n_envs=2,
+            eval_every=1024,
+            eval_episodes=1,
+            final_episodes=2,
+            bc_init=0,
+            algo_kwargs={"policy_kwargs": {"log_std_init": 1.5}},  # std 4.5 against Pendulum's bound of 2
+        )
+        seen = LargestAction()
+        results[raw] = train(spec, tmp_path / f"raw_{raw}", callback=seen)
+        largest[raw] = seen.largest
+    assert largest[True] > 2.0 >= largest[False]
+    assert np.isfinite(results[True]["final"]["returns"]).all()
+    # the random policy that normalises scores samples the task's bounds, not the wide declared space
+    assert results[True]["random"] == results[False]["random"]
