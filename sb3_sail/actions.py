@@ -4,8 +4,8 @@ Box actions as the policy sampled them, for the learned reward: the paper's acti
 SB3 clips a Gaussian policy's sampled action to the action space before ``env.step``, so a
 reward wrapper sees the clipped action, and so does the discriminator. Beyond a bound every
 sample is the same action to the reward: nothing pulls a policy mean that has drifted past a
-bound back, and on Ant-v4 the imitators' deterministic actions end on a bound in about half of
-their components (the expert's in 0.3%). OpenAI baselines' TRPO and GAIL, which made the
+bound back: on Ant-v4, SAIL-b's final policy after 5M steps acts on a bound in 32% of its
+action components, the expert's demonstrations in 0.3%. OpenAI baselines' TRPO and GAIL, which made the
 paper's numbers, sent the sampled action to MuJoCo unclipped (the simulator clamps controls to
 their range) and gave the discriminator the sampled action. :class:`UnclippedActions` does the
 same: put it below the reward wrapper (``make_vec_env(env_id, wrapper_class=UnclippedActions)``,

@@ -220,7 +220,7 @@ class RunSpec:
             raise ValueError(f"crash_flag is LunarLander's crash indicator; {self.task} has none.")
         if self.raw_actions and (self.method == "bc" or self.off_policy):
             raise ValueError(
-                "raw_actions shows a learned reward the on-policy sampled actions; "
+                "raw_actions gives an on-policy learned reward the actions as sampled; "
                 f"{'BC has no learned reward' if self.method == 'bc' else self.algo + ' squashes its actions to the bounds'}."
             )
         if self.absorbing and (self.method == "bc" or self.variant == "no-terminal"):
