@@ -33,8 +33,7 @@ def main() -> None:
     spec = RunSpec.from_dict(read_json(f"{args.run}/spec.json"))
     policy = load_run_policy(args.run, args.which)
     env = env_maker(spec)()
-    bounds = getattr(env, "bounds", env.action_space)  # UnclippedActions keeps the real ones
-    low, high = bounds.low, bounds.high
+    low, high = env.unwrapped.action_space.low, env.unwrapped.action_space.high  # not UnclippedActions' wide space
 
     def on_bound(acts: np.ndarray) -> float:
         return float(((acts <= low + 1e-3) | (acts >= high - 1e-3)).mean())

@@ -318,8 +318,8 @@ def _train(
     if outcome is None:
         return None
     make_env = env_maker(spec)
-    with make_env() as probe:  # raw_actions: the task's own bounds, not the space UnclippedActions declares
-        action_space = probe.unwrapped.action_space if spec.raw_actions else probe.action_space
+    with make_env() as probe:  # the task's own bounds (UnclippedActions declares a wider space)
+        action_space = probe.unwrapped.action_space
     result = {
         "spec": spec.to_dict(),
         "env_id": resolve_env_id(spec.task),
