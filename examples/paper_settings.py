@@ -4,15 +4,19 @@ SAIL-b with the paper's settings on a MuJoCo task: the wiring behind ``examples/
 Everything here is plain SB3 + sb3-sail, readable top to bottom:
 
 1. load the shipped demonstrations, keep the first ``n_trajectories`` and every 20th pair;
-2. ``VecSAILWrapper`` replaces the reward (the environment's is kept in ``info``), then
+2. ``UnclippedActions`` under each environment lets the reward see the policy's sampled
+   actions (the environment still gets them clipped to the bounds), as in the paper's code:
+   without it, SAIL-b's Ant policy drifted onto its bounds (``docs/results/mujoco/README.md``);
+   ``--clip-actions`` leaves it out;
+3. ``VecSAILWrapper`` replaces the reward (the environment's is kept in ``info``), then
    ``VecNormalize`` normalises the policy's observations only (as OpenAI baselines' policy did);
-3. sb3-contrib's TRPO with OpenAI baselines' settings (the paper's) trains unchanged; the
+4. sb3-contrib's TRPO with OpenAI baselines' settings (the paper's) trains unchanged; the
    wrapper's callback trains the discriminator every ``n_G`` rollouts, on each of them;
-4. before that, the policy's mean action is cloned from the demonstrations (``pretrain_policy``):
+5. before that, the policy's mean action is cloned from the demonstrations (``pretrain_policy``):
    not in the paper, but without it (and with the paper's one discriminator step per update)
    SAIL-b stood still on Hopper on some seeds (``docs/results/mujoco/screening.md``);
    ``--bc-init 0`` leaves it out;
-5. the policy is evaluated on the environment's own reward, deterministically.
+6. the policy is evaluated on the environment's own reward, deterministically.
 
 For checkpoints, resuming, training curves and the other methods use ``sb3-sail train``.
 """
@@ -30,7 +34,7 @@ from sb3_contrib import TRPO
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import VecNormalize
 
-from sb3_sail import VecSAILWrapper, load_demos, pretrain_policy
+from sb3_sail import UnclippedActions, VecSAILWrapper, load_demos, pretrain_policy
 from sb3_sail.experiments.hyperparams import paper_trpo_kwargs
 
 
@@ -43,6 +47,9 @@ def run(task: str, total_steps: int, n_trajectories: int, disc_lr: float, n_g: i
     parser.add_argument("--demos", default=f"shipped:{task}", help="demonstrations .npz (default: the ones the package ships)")
     parser.add_argument("--eval-episodes", type=int, default=50)
     parser.add_argument("--bc-init", type=int, default=1000, help="behavioural-cloning steps first, 0: none")
+    parser.add_argument(
+        "--clip-actions", action="store_true", help="the reward sees the clipped actions (the default before 0.5)"
+    )
     parser.add_argument("--save", type=Path, default=None, help="folder for the policy, normaliser and reward model")
     args = parser.parse_args()
     th.set_num_threads(1)  # small networks: threads cost more than they give
@@ -52,8 +59,10 @@ def run(task: str, total_steps: int, n_trajectories: int, disc_lr: float, n_g: i
     demos = demos.take(n_trajectories).subsample(every=20, seed=args.seed)
     print(f"{task}: {len(demos)} expert pairs from {n_trajectories} trajectories; expert return {expert:.1f}")
 
+    # below the reward wrapper: the environment gets the clipped action, the reward the sampled one
+    wrapper_class = None if args.clip_actions else UnclippedActions
     venv = VecSAILWrapper(
-        make_vec_env(task, n_envs=args.n_envs, seed=args.seed),
+        make_vec_env(task, n_envs=args.n_envs, seed=args.seed, wrapper_class=wrapper_class),
         demos,
         method="sail-b",
         disc_kwargs={"learning_rate": disc_lr},
@@ -71,6 +80,8 @@ def run(task: str, total_steps: int, n_trajectories: int, disc_lr: float, n_g: i
 
     venv.training = False  # freeze the normaliser for evaluation
     env = gym.make(task)  # the environment's own reward and termination
+    if wrapper_class is not None:  # SB3's predict no longer clips to the real bounds
+        env = UnclippedActions(env)
     returns = []
     for episode in range(args.eval_episodes):
         obs, _ = env.reset(seed=args.seed + 1000 + episode)

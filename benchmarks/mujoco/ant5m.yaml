@@ -6,3 +6,4 @@ total_steps: 5000000
 tasks: [Ant-v4]
 methods: [sail-b, gail]
 seeds: [0]
+raw_actions: false  # the reward saw the clipped actions (the default before 0.5)

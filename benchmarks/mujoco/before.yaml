@@ -9,3 +9,4 @@ reward_kwargs: {red_kwargs: {calibration_folds: 1, calibration_quantile: 0.5}}
 # remedy.yaml's runs had the discriminator schedule and start of before 0.3
 disc_rollouts: 1
 bc_init: 0
+raw_actions: false  # the reward saw the clipped actions (the default before 0.5)

@@ -6,3 +6,4 @@ total_steps: 1000000
 tasks: [Walker2d-v4]
 methods: [sail-b]
 seeds: [1]
+raw_actions: false  # the reward saw the clipped actions (the default before 0.5)

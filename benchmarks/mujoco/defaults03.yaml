@@ -17,3 +17,4 @@ grids:
   - tasks: [HalfCheetah-v4]
     methods: [gail]
     seeds: [0, 1, 2]
+raw_actions: false  # the reward saw the clipped actions (the default before 0.5)

@@ -13,3 +13,4 @@ grids:
   - tasks: [Ant-v4]
     methods: [sail-b, gail]
     seeds: [0, 1, 2]
+raw_actions: false  # the reward saw the clipped actions (the default before 0.5)

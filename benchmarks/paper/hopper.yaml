@@ -7,3 +7,4 @@ tasks: [Hopper-v4]
 methods: [bc, red, gail, gail-b, sail, sail-b]
 seeds: [0, 1, 2]
 total_steps: 1000000
+raw_actions: false  # the reward saw the clipped actions (the default before 0.5)

@@ -8,3 +8,4 @@ final_episodes: 10
 methods: [sail-b]
 bc_init: 1000
 disc_rollouts: 3
+raw_actions: false  # the reward saw the clipped actions (the default before 0.5)

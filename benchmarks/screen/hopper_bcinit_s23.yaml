@@ -9,3 +9,4 @@ methods: [sail-b]
 bc_init: 1000
 # the discriminator schedule it ran with (the default before 0.3)
 disc_rollouts: 1
+raw_actions: false  # the reward saw the clipped actions (the default before 0.5)

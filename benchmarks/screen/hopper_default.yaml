@@ -7,3 +7,4 @@ methods: [sail-b]
 # the discriminator schedule it ran with (the default before 0.3)
 disc_rollouts: 1
 bc_init: 0  # no cloned start (the default before 0.3)
+raw_actions: false  # the reward saw the clipped actions (the default before 0.5)

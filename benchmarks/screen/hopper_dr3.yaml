@@ -7,3 +7,4 @@ final_episodes: 10
 methods: [sail-b]
 disc_rollouts: 3
 bc_init: 0  # the discriminator schedule alone
+raw_actions: false  # the reward saw the clipped actions (the default before 0.5)

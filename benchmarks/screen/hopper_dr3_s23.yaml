@@ -8,3 +8,4 @@ final_episodes: 10
 methods: [sail-b]
 disc_rollouts: 3
 bc_init: 0  # no cloned start (the default before 0.3)
+raw_actions: false  # the reward saw the clipped actions (the default before 0.5)

@@ -7,3 +7,4 @@ final_episodes: 10
 methods: [sail-b]
 n_g: 1
 bc_init: 0  # no cloned start (the default before 0.3)
+raw_actions: false  # the reward saw the clipped actions (the default before 0.5)

@@ -7,3 +7,4 @@ seeds: [5, 6, 7]
 total_steps: 300000
 final_episodes: 10
 methods: [sail-b]
+raw_actions: false  # the reward saw the clipped actions (the default before 0.5)

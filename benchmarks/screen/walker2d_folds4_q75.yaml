@@ -8,3 +8,4 @@ reward_kwargs: {red_kwargs: {calibration_folds: 4, calibration_quantile: 0.75}}
 # the discriminator schedule it ran with (the default before 0.3)
 disc_rollouts: 1
 bc_init: 0  # no cloned start (the default before 0.3)
+raw_actions: false  # the reward saw the clipped actions (the default before 0.5)

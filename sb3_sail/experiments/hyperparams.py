@@ -112,6 +112,9 @@ class TaskDefaults:
     :param bc_init: Adam steps of behavioural cloning of the policy's mean action before
         adversarial training (not in the paper; see ``docs/results/mujoco/screening.md``)
     :param normalize: normalise the policy's observations (baselines' MlpPolicy does)
+    :param raw_actions: the on-policy learned reward sees the policy's sampled Box actions
+        before SB3 clips them (:class:`~sb3_sail.UnclippedActions`), as in the paper's OpenAI
+        baselines code; version 0.5 for the MuJoCo tasks (``docs/results/mujoco/README.md``)
     :param demos: the demonstrations (``"shipped:<task>"``: those :mod:`sb3_sail.data` ships)
     """
 
@@ -124,6 +127,7 @@ class TaskDefaults:
     disc_rollouts: int = 3
     bc_init: int = 1000
     normalize: bool = True
+    raw_actions: bool = False
     demos: str = ""
 
     def as_dict(self) -> dict[str, Any]:
@@ -131,12 +135,12 @@ class TaskDefaults:
 
 
 TASKS: dict[str, TaskDefaults] = {
-    "Hopper-v4": TaskDefaults(3_000_000, 4, demos="shipped:Hopper-v4"),
-    "Reacher-v4": TaskDefaults(1_000_000, 80, demos="shipped:Reacher-v4"),
-    "HalfCheetah-v4": TaskDefaults(3_000_000, 4, demos="shipped:HalfCheetah-v4"),
-    "Walker2d-v4": TaskDefaults(3_000_000, 4, demos="shipped:Walker2d-v4"),
-    "Ant-v4": TaskDefaults(5_000_000, 4, disc_lr=1e-4, demos="shipped:Ant-v4"),
-    "Humanoid-v4": TaskDefaults(30_000_000, 80, disc_lr=1e-4, n_g=5, disc_rollouts=5, demos="shipped:Humanoid-v4"),
+    "Hopper-v4": TaskDefaults(3_000_000, 4, raw_actions=True, demos="shipped:Hopper-v4"),
+    "Reacher-v4": TaskDefaults(1_000_000, 80, raw_actions=True, demos="shipped:Reacher-v4"),
+    "HalfCheetah-v4": TaskDefaults(3_000_000, 4, raw_actions=True, demos="shipped:HalfCheetah-v4"),
+    "Walker2d-v4": TaskDefaults(3_000_000, 4, raw_actions=True, demos="shipped:Walker2d-v4"),
+    "Ant-v4": TaskDefaults(5_000_000, 4, disc_lr=1e-4, raw_actions=True, demos="shipped:Ant-v4"),
+    "Humanoid-v4": TaskDefaults(30_000_000, 80, disc_lr=1e-4, n_g=5, disc_rollouts=5, raw_actions=True, demos="shipped:Humanoid-v4"),
     # The paper gives no LunarLander budget or subsampling; 10 full episodes and 400k steps
     # (what examples/lunar_lander.py measured to land) are ours.
     "LunarLander": TaskDefaults(400_000, 10, subsample=1, normalize=False, demos="shipped:LunarLander"),
