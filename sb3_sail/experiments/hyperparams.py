@@ -140,7 +140,9 @@ TASKS: dict[str, TaskDefaults] = {
     "HalfCheetah-v4": TaskDefaults(3_000_000, 4, raw_actions=True, demos="shipped:HalfCheetah-v4"),
     "Walker2d-v4": TaskDefaults(3_000_000, 4, raw_actions=True, demos="shipped:Walker2d-v4"),
     "Ant-v4": TaskDefaults(5_000_000, 4, disc_lr=1e-4, raw_actions=True, demos="shipped:Ant-v4"),
-    "Humanoid-v4": TaskDefaults(30_000_000, 80, disc_lr=1e-4, n_g=5, disc_rollouts=5, raw_actions=True, demos="shipped:Humanoid-v4"),
+    "Humanoid-v4": TaskDefaults(
+        30_000_000, 80, disc_lr=1e-4, n_g=5, disc_rollouts=5, raw_actions=True, demos="shipped:Humanoid-v4"
+    ),
     # The paper gives no LunarLander budget or subsampling; 10 full episodes and 400k steps
     # (what examples/lunar_lander.py measured to land) are ours.
     "LunarLander": TaskDefaults(400_000, 10, subsample=1, normalize=False, demos="shipped:LunarLander"),
