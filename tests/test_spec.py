@@ -96,10 +96,12 @@ def test_raw_actions_are_refused_where_no_on_policy_reward_samples_them():
         RunSpec.for_task("Pendulum-v1", "bc", demos="x.npz", raw_actions=True)
 
 
-def test_on_policy_learned_rewards_see_the_sampled_actions_on_the_mujoco_tasks_by_default():
+def test_support_rewards_see_the_sampled_actions_on_the_mujoco_tasks_by_default():
     # version 0.5: the paper's action path where it was measured; a spec without the field is 0.4's
     assert all(RunSpec.for_task(task, "sail-b").raw_actions for task in ("Hopper-v4", "Ant-v4", "Walker2d-v5"))
-    assert RunSpec.for_task("Hopper-v4", "gail").raw_actions
+    assert RunSpec.for_task("Hopper-v4", "sail").raw_actions and RunSpec.for_task("Hopper-v4", "red").raw_actions
+    assert not RunSpec.for_task("Hopper-v4", "gail").raw_actions  # the discriminator alone did worse with them
+    assert not RunSpec.for_task("Hopper-v4", "gail-b").raw_actions
     assert not RunSpec.for_task("Hopper-v4", "bc").raw_actions  # no learned reward
     assert not RunSpec.for_task("Hopper-v4", "sail-b", algo="sac").raw_actions  # SAC squashes its actions
     assert not RunSpec.for_task("LunarLander-v3", "sail-b").raw_actions  # Discrete actions

@@ -112,9 +112,10 @@ class TaskDefaults:
     :param bc_init: Adam steps of behavioural cloning of the policy's mean action before
         adversarial training (not in the paper; see ``docs/results/mujoco/screening.md``)
     :param normalize: normalise the policy's observations (baselines' MlpPolicy does)
-    :param raw_actions: the on-policy learned reward sees the policy's sampled Box actions
-        before SB3 clips them (:class:`~sb3_sail.UnclippedActions`), as in the paper's OpenAI
-        baselines code; version 0.5 for the MuJoCo tasks (``docs/results/mujoco/README.md``)
+    :param raw_actions: an on-policy learned reward with a support term sees the policy's
+        sampled Box actions before SB3 clips them (:class:`~sb3_sail.UnclippedActions`), as in
+        the paper's OpenAI baselines code; version 0.5 for the MuJoCo tasks
+        (``docs/results/mujoco/README.md``)
     :param demos: the demonstrations (``"shipped:<task>"``: those :mod:`sb3_sail.data` ships)
     """
 

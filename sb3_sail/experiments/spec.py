@@ -111,9 +111,9 @@ class RunSpec:
     :param raw_actions: the reward model sees the policy's sampled Box actions before they are
         clipped to the action space (:class:`~sb3_sail.UnclippedActions`), as
         the paper's OpenAI baselines code did; the environment still gets them clipped, and
-        evaluations are unchanged. :meth:`for_task` turns it on for on-policy adversarial runs on
-        the MuJoCo tasks (version 0.5); the field's own default is off, what a spec written
-        before version 0.5 ran with
+        evaluations are unchanged. :meth:`for_task` turns it on for on-policy runs of the methods
+        with a support term (RED, SAIL, SAIL-b) on the MuJoCo tasks (version 0.5); the field's
+        own default is off, what a spec written before version 0.5 ran with
     :param crash_flag: append LunarLander's crash indicator to the observations
         (:class:`~sb3_sail.experiments.lunar_lander.CrashFlag`), in training and evaluation alike; the
         demonstrations get 0 (they precede any crash)
@@ -244,8 +244,10 @@ class RunSpec:
                 f"Unknown setting(s) {', '.join(sorted(unknown))}; known: "
                 f"{', '.join(f.name for f in dataclasses.fields(cls))}."
             )
-        if method == "bc":  # cloning is the method itself, not an initialisation, and has no learned reward
-            defaults.update(bc_init=0, raw_actions=False)
+        if method == "bc":  # cloning is the method itself, not an initialisation
+            defaults["bc_init"] = 0
+        if not uses_support(method):  # GAIL's discriminator alone did worse on sampled actions (version 0.5)
+            defaults["raw_actions"] = False
         if overrides.get("algo") in OFF_POLICY:  # DAC's setting: one environment, raw observations, no cloning
             defaults.update(n_envs=1, normalize=False, bc_init=0, raw_actions=False)
         if "n_g" in overrides and "disc_rollouts" not in overrides:  # every rollout since the last update
