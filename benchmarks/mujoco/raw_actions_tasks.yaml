@@ -15,3 +15,6 @@ grids:
   - tasks: [Walker2d-v4]
     methods: [sail-b]
     seeds: [0, 1, 2]
+  - tasks: [Reacher-v4]  # added after the others had run (its expert acts far inside its bounds)
+    methods: [sail-b]
+    seeds: [0, 1, 2]
