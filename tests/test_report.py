@@ -126,6 +126,18 @@ def test_report_says_which_discriminator_schedule_and_start_the_runs_had(results
     assert "discriminator: one gradient step (the paper's) every 3 iterations; no cloned start" in text
 
 
+@pytest.mark.parametrize(
+    "disc_every, says",
+    [(1, "one gradient step per environment step (DAC's schedule)"), (10, "one gradient step every 10 environment steps")],
+)
+def test_report_says_the_off_policy_discriminator_schedule_of_the_runs(results, tmp_path, disc_every, says):
+    spec = RunSpec.for_task("Hopper-v4", "sail-b", 0, total_steps=3000, algo="sac", disc_every=disc_every)
+    folder = tmp_path / "bench" / "Hopper-v4" / "sail-b" / "seed_0"
+    folder.mkdir(parents=True)
+    (folder / "result.json").write_text(json.dumps({**results[0], "spec": spec.to_dict()}))
+    assert f"discriminator: {says}, no cloned start" in write_report(tmp_path / "bench", tmp_path / "out").read_text()
+
+
 def test_no_results(tmp_path):
     with pytest.raises(FileNotFoundError, match="No finished runs"):
         write_report(tmp_path, tmp_path / "out")

@@ -694,7 +694,13 @@ def _task_sections(
 def _schedule(spec: dict[str, Any]) -> str:
     """:return: the two settings where the defaults depart from the paper, as the run had them"""
     if spec.get("algo") in ("sac", "td3"):
-        return "; discriminator: one gradient step per environment step (DAC's schedule), no cloned start"
+        every = spec.get("disc_every", 1)
+        steps = (
+            "one gradient step per environment step (DAC's schedule)"
+            if every == 1
+            else f"one gradient step every {every} environment steps"
+        )
+        return f"; discriminator: {steps}, no cloned start"
     rollouts = spec.get("disc_rollouts", 1)
     steps = "one gradient step (the paper's)" if rollouts == 1 else f"{rollouts} gradient steps"
     return f"; discriminator: {steps} every {spec['n_g']} iterations" + (
