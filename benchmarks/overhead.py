@@ -11,8 +11,11 @@ each sampled batch, absorbing states and a gradient penalty as DAC, a discrimina
 per-step inference, discriminator updates) is all inside the timed ``learn`` calls; the
 demonstrations only need the right shapes, so when no demonstrations file is given they are
 4 x 1000 pairs recorded from a random policy (the paper's amount, subsampled every 20).
+``--rewards batch step`` times TRPO both ways ``SAILCallback`` can reward a rollout: in one
+batch at its end (its default) and step by step, as the wrapper does without the callback.
 
     python benchmarks/overhead.py --env Hopper-v4 --steps 30000
+    python benchmarks/overhead.py --env Hopper-v4 --steps 61440 --repeats 2 --rewards batch step
     python benchmarks/overhead.py --env Hopper-v4 --steps 5000 --algo sac --disc-every 1 10
 """
 
@@ -42,7 +45,15 @@ from sb3_sail.rollouts import collect_demos
 
 
 def timed_run(
-    env_id: str, n_envs: int, steps: int, demos, sail: bool, seed: int, algo: str = "trpo", disc_every: int = 1
+    env_id: str,
+    n_envs: int,
+    steps: int,
+    demos,
+    sail: bool,
+    seed: int,
+    algo: str = "trpo",
+    disc_every: int = 1,
+    batch_rewards: bool = True,
 ) -> tuple[float, float]:
     """:return: seconds to set the reward up (the support estimator's one-off fit), seconds of ``learn``"""
     # off-policy SAIL-b as the runner makes it: DAC's absorbing states and gradient penalty
@@ -58,7 +69,7 @@ def timed_run(
         callback = SAILReplayCallback(reward, train_freq=disc_every)
     elif sail:
         venv = VecSAILWrapper(venv, demos, method="sail-b", seed=seed)
-        callback = venv.callback()
+        callback = venv.callback(batch_rewards=batch_rewards)
     setup = time.perf_counter() - start
     if algo == "sac":
         kwargs = {**off_policy_kwargs("sac", steps), "learning_starts": 1000}
@@ -86,6 +97,10 @@ def main() -> None:
         "--disc-every", type=int, nargs="+", default=[1],
         help="sac: environment steps between discriminator steps, one row each (1: DAC's schedule)",
     )  # fmt: skip
+    parser.add_argument(
+        "--rewards", choices=("batch", "step"), nargs="+", default=["batch"],
+        help="trpo: a rollout's rewards in one batch at its end (the default) or step by step, one row each",
+    )  # fmt: skip
     args = parser.parse_args()
     env_id = resolve_env_id(args.env)
     env = gym.make(env_id)
@@ -102,19 +117,22 @@ def main() -> None:
     if args.algo == "sac":
         print("SAIL-b: absorbing states, gradient penalty 10 (the runner's off-policy reward)")
     print(
-        f"{'n_envs':>6} {'disc every':>10} {'env reward steps/s':>19} {'SAIL-b steps/s':>15} "
+        f"{'n_envs':>6} {'disc every':>10} {'rewards':>7} {'env reward steps/s':>19} {'SAIL-b steps/s':>15} "
         f"{'learn ratio':>12} {'RED fit (s, once)':>18} {'ratio incl. fit':>16}"
     )
-    rows = [(1, k) for k in args.disc_every] if args.algo == "sac" else [(1, 1), (8, 1)]
-    for n_envs, disc_every in rows:
+    if args.algo == "sac":
+        rows = [(1, k, "sampled") for k in args.disc_every]
+    else:
+        rows = [(n, 1, mode) for n in (1, 8) for mode in args.rewards]
+    for n_envs, disc_every, mode in rows:
         base, sail, setup = float("inf"), float("inf"), float("inf")
         for _ in range(args.repeats):  # alternate, so drifts of the machine hit both alike
             base = min(base, timed_run(env_id, n_envs, args.steps, demos, False, args.seed, args.algo)[1])
-            fit, learn = timed_run(env_id, n_envs, args.steps, demos, True, args.seed, args.algo, disc_every)
+            fit, learn = timed_run(env_id, n_envs, args.steps, demos, True, args.seed, args.algo, disc_every, mode == "batch")
             sail, setup = min(sail, learn), min(setup, fit)
         every = str(disc_every) if args.algo == "sac" else "-"
         print(
-            f"{n_envs:>6} {every:>10} {args.steps / base:>19.0f} {args.steps / sail:>15.0f} {sail / base:>11.3f}x"
+            f"{n_envs:>6} {every:>10} {mode:>7} {args.steps / base:>19.0f} {args.steps / sail:>15.0f} {sail / base:>11.3f}x"
             f" {setup:>18.2f} {(sail + setup) / base:>15.3f}x"
         )
 

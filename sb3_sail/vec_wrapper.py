@@ -17,6 +17,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepR
 
 from sb3_sail.absorbing import AbsorbingStateWrapper
 from sb3_sail.callback import SAILCallback
+from sb3_sail.pairs import PairBuffer
 from sb3_sail.reward import SAILReward
 from sb3_sail.wrapper import ENV_REWARD_KEY, DemosLike, build_reward_model, pair_buffer_for
 
@@ -84,6 +85,8 @@ class VecSAILWrapper(VecEnvWrapper):
             venv.observation_space, venv.action_space, expert_demos, method, reward_model, **reward_kwargs
         )
         self.pairs = pair_buffer_for(self.reward_model)
+        # set by the callback during a rollout it rewards in one batch at the rollout's end
+        self.deferred: PairBuffer | None = None
         self._last_obs: Any = None  # the last observations (VecEnvObs), the pairs' states
         self._actions: np.ndarray | None = None
 
@@ -102,7 +105,11 @@ class VecSAILWrapper(VecEnvWrapper):
             raise RuntimeError("Call reset() before step().")
         # Auto-reset returns the next episode's first observation in obs, but the pair that
         # earned this reward is the previous observation and this action.
-        rewards = self.reward_model(self._last_obs, self._actions).astype(np.float32)
+        if self.deferred is not None:
+            self.deferred.add(self._last_obs, self._actions)
+            rewards = np.zeros(self.num_envs, np.float32)
+        else:
+            rewards = self.reward_model(self._last_obs, self._actions).astype(np.float32)
         self.pairs.add(self._last_obs, self._actions)
         for info, env_reward in zip(infos, env_rewards, strict=False):
             info[ENV_REWARD_KEY] = float(env_reward)

@@ -133,6 +133,8 @@ class SAILWrapper(gym.Wrapper):
             env.observation_space, env.action_space, expert_demos, method, reward_model, **reward_kwargs
         )
         self.pairs = pair_buffer_for(self.reward_model)
+        # set by the callback during a rollout it rewards in one batch at the rollout's end
+        self.deferred: PairBuffer | None = None
         self._last_obs: np.ndarray | None = None
 
     def reset(self, **kwargs: Any) -> tuple[Any, dict[str, Any]]:
@@ -145,7 +147,11 @@ class SAILWrapper(gym.Wrapper):
             raise gym.error.ResetNeeded("Call reset() before step().")
         obs, env_reward, terminated, truncated, info = self.env.step(action)
         prev_obs, act = np.asarray(self._last_obs)[None], np.asarray(action)[None]
-        reward = float(self.reward_model(prev_obs, act)[0])
+        if self.deferred is not None:
+            self.deferred.add(prev_obs, act)
+            reward = 0.0
+        else:
+            reward = float(self.reward_model(prev_obs, act)[0])
         self.pairs.add(prev_obs, act)
         info[ENV_REWARD_KEY] = env_reward
         self._last_obs = obs

@@ -6,11 +6,12 @@ import pytest
 from conftest import FAST_RED
 from sb3_contrib import TRPO
 from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.logger import configure
 from stable_baselines3.common.monitor import Monitor
-from stable_baselines3.common.vec_env import SubprocVecEnv
+from stable_baselines3.common.vec_env import SubprocVecEnv, VecEnv, VecMonitor, VecNormalize
 
 from sb3_sail import SAILCallback, SAILWrapper, VecSAILWrapper
 from sb3_sail.rollouts import collect_demos
@@ -140,3 +141,69 @@ def test_with_the_callback_there_is_no_warning(cartpole_demos, recwarn):
         if terminated or truncated:
             obs, _ = env.reset()
     assert not [w for w in recwarn if "without its callback" in str(w.message)]
+
+
+class StepRewards(BaseCallback):
+    """Keeps the rewards the algorithm received at each step."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.rewards: list[np.ndarray] = []
+
+    def _on_step(self) -> bool:
+        self.rewards.append(np.array(self.locals["rewards"], copy=True))
+        return True
+
+
+def one_ppo_rollout(make_env, demos, batch_rewards: bool):
+    env = make_env(demos)
+    model = PPO("MlpPolicy", env, n_steps=256, n_epochs=1, policy_kwargs=TINY, seed=0)
+    callback = env.callback(batch_rewards=batch_rewards)
+    steps = StepRewards()
+    model.learn(256 * (env.num_envs if isinstance(env, VecEnv) else 1), callback=[callback, steps])
+    return model.rollout_buffer, callback, np.concatenate(steps.rewards)
+
+
+def _vec(demos):
+    venv = VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=2, seed=0), demos, red_kwargs=FAST_RED, seed=0)
+    return VecNormalize(venv, norm_reward=False)
+
+
+def _single(demos):
+    env = gym.make("Pendulum-v1")
+    env.reset(seed=0)
+    return SAILWrapper(env, demos, red_kwargs=FAST_RED, seed=0)
+
+
+@pytest.mark.parametrize("make_env", [_vec, _single], ids=["vec+VecNormalize", "single"])
+def test_a_rollout_rewarded_in_one_batch_gets_the_step_by_step_rewards(make_env, random_box_demos):
+    batch, batched, paid = one_ppo_rollout(make_env, random_box_demos, batch_rewards=True)
+    step, stepwise, paid_stepwise = one_ppo_rollout(make_env, random_box_demos, batch_rewards=False)
+    assert batched.batches_rewards and not stepwise.batches_rewards
+    assert np.all(paid == 0) and np.all(paid_stepwise > 0)  # SAIL-b's reward is positive
+    np.testing.assert_allclose(batch.observations, step.observations)  # the same rollout
+    # Pendulum's 200-step limit falls inside the rollout: SB3's bootstrap of the truncation is kept
+    np.testing.assert_allclose(batch.rewards, step.rewards, rtol=2e-4, atol=1e-6)
+    np.testing.assert_allclose(batch.returns, step.returns, rtol=2e-4, atol=1e-5)
+    np.testing.assert_allclose(batch.advantages, step.advantages, rtol=2e-4, atol=1e-5)
+
+
+def test_rewards_are_served_step_by_step_where_a_batch_would_not_reach_the_algorithm(random_box_demos):
+    def trained(venv):
+        model = PPO("MlpPolicy", venv, n_steps=32, policy_kwargs=TINY, seed=0)
+        callback = sail.callback()
+        model.learn(64, callback=callback)
+        return callback
+
+    sail = VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=2, seed=0), random_box_demos, red_kwargs=FAST_RED, seed=0)
+    assert not trained(VecNormalize(sail, norm_reward=True)).batches_rewards  # it normalises each step's reward
+    assert not trained(VecMonitor(sail)).batches_rewards  # it sums each step's reward
+    assert trained(VecNormalize(sail, norm_reward=False)).batches_rewards
+    # after training, a step is rewarded as it happens
+    sail.reset()
+    obs = sail._last_obs
+    action = np.zeros((2, 1), np.float32)
+    sail.step_async(action)
+    _, rewards, _, _ = sail.step_wait()
+    np.testing.assert_allclose(rewards, sail.reward_model(obs, action), rtol=1e-6)
+    assert np.all(rewards > 0)

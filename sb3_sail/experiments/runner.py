@@ -357,7 +357,7 @@ def _train_rl(
     )
     checkpoint = folder / CHECKPOINT
     state = read_state(checkpoint)
-    # On-policy, the wrapper rewards each step; off-policy, the replay buffer relabels each batch
+    # On-policy, the wrapper's callback rewards each rollout; off-policy, the replay buffer relabels each batch
     # and the environment keeps its own reward (which the algorithm never sees).
     sail: VecSAILWrapper | None = None
     if state is not None:
