@@ -3,12 +3,13 @@ Wall-time cost of the SAIL-b reward against plain TRPO (or SAC), in one process.
 
 Trains sb3-contrib TRPO with the paper's settings for the same number of steps on the
 environment's own reward and with SAIL-b, with 1 environment and with 8 vectorised ones, and
-prints steps per second for each and the ratio. With ``--algo sac``: SB3's SAC (rl-zoo's
+prints steps per second for each and the ratio of wall times (and of the process's CPU times,
+which other jobs on the machine disturb less). With ``--algo sac``: SB3's SAC (rl-zoo's
 settings, 1 environment, training from step 1000) on the environment's reward against SAC
 with ``SAILReplayBuffer`` and ``SAILReplayCallback`` as the runner makes them (the reward of
 each sampled batch, absorbing states and a gradient penalty as DAC, a discriminator step every
 ``--disc-every`` environment steps). The reward's cost (support-estimator fit,
-per-step inference, discriminator updates) is all inside the timed ``learn`` calls; the
+inference, discriminator updates) is all inside the timed ``learn`` calls; the
 demonstrations only need the right shapes, so when no demonstrations file is given they are
 4 x 1000 pairs recorded from a random policy (the paper's amount, subsampled every 20).
 ``--rewards batch step`` times TRPO both ways ``SAILCallback`` can reward a rollout: in one
@@ -54,8 +55,8 @@ def timed_run(
     algo: str = "trpo",
     disc_every: int = 1,
     batch_rewards: bool = True,
-) -> tuple[float, float]:
-    """:return: seconds to set the reward up (the support estimator's one-off fit), seconds of ``learn``"""
+) -> tuple[float, float, float]:
+    """:return: seconds to set the reward up (the support estimator's one-off fit), wall and CPU seconds of ``learn``"""
     # off-policy SAIL-b as the runner makes it: DAC's absorbing states and gradient penalty
     absorbing = sail and algo == "sac"
     venv = make_vec_env(env_id, n_envs=n_envs, seed=seed, wrapper_class=AbsorbingIndicatorWrapper if absorbing else None)
@@ -78,11 +79,11 @@ def timed_run(
         model = SAC("MlpPolicy", venv, seed=seed, **kwargs)
     else:
         model = TRPO("MlpPolicy", venv, seed=seed, **paper_trpo_kwargs(n_envs))
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     model.learn(steps, callback=callback)
-    learn = time.perf_counter() - start
+    learn, cpu = time.perf_counter() - start, time.process_time() - cpu
     venv.close()
-    return setup, learn
+    return setup, learn, cpu
 
 
 def main() -> None:
@@ -118,22 +119,25 @@ def main() -> None:
         print("SAIL-b: absorbing states, gradient penalty 10 (the runner's off-policy reward)")
     print(
         f"{'n_envs':>6} {'disc every':>10} {'rewards':>7} {'env reward steps/s':>19} {'SAIL-b steps/s':>15} "
-        f"{'learn ratio':>12} {'RED fit (s, once)':>18} {'ratio incl. fit':>16}"
+        f"{'learn ratio':>12} {'CPU ratio':>10} {'RED fit (s, once)':>18} {'ratio incl. fit':>16}"
     )
     if args.algo == "sac":
         rows = [(1, k, "sampled") for k in args.disc_every]
     else:
         rows = [(n, 1, mode) for n in (1, 8) for mode in args.rewards]
     for n_envs, disc_every, mode in rows:
-        base, sail, setup = float("inf"), float("inf"), float("inf")
+        base = sail = setup = base_cpu = sail_cpu = float("inf")
         for _ in range(args.repeats):  # alternate, so drifts of the machine hit both alike
-            base = min(base, timed_run(env_id, n_envs, args.steps, demos, False, args.seed, args.algo)[1])
-            fit, learn = timed_run(env_id, n_envs, args.steps, demos, True, args.seed, args.algo, disc_every, mode == "batch")
-            sail, setup = min(sail, learn), min(setup, fit)
+            _, learn, cpu = timed_run(env_id, n_envs, args.steps, demos, False, args.seed, args.algo)
+            base, base_cpu = min(base, learn), min(base_cpu, cpu)
+            fit, learn, cpu = timed_run(
+                env_id, n_envs, args.steps, demos, True, args.seed, args.algo, disc_every, mode == "batch"
+            )
+            sail, setup, sail_cpu = min(sail, learn), min(setup, fit), min(sail_cpu, cpu)
         every = str(disc_every) if args.algo == "sac" else "-"
         print(
             f"{n_envs:>6} {every:>10} {mode:>7} {args.steps / base:>19.0f} {args.steps / sail:>15.0f} {sail / base:>11.3f}x"
-            f" {setup:>18.2f} {(sail + setup) / base:>15.3f}x"
+            f" {sail_cpu / base_cpu:>9.3f}x {setup:>18.2f} {(sail + setup) / base:>15.3f}x"
         )
 
 
