@@ -19,7 +19,7 @@ from sb3_sail.absorbing import AbsorbingStateWrapper
 from sb3_sail.callback import SAILCallback
 from sb3_sail.pairs import PairBuffer
 from sb3_sail.reward import SAILReward
-from sb3_sail.wrapper import ENV_REWARD_KEY, DemosLike, build_reward_model, pair_buffer_for
+from sb3_sail.wrapper import ENV_REWARD_KEY, DemosLike, build_reward_model, pair_buffer_for, step_rewards
 
 __all__ = ["VecSAILWrapper"]
 
@@ -105,11 +105,7 @@ class VecSAILWrapper(VecEnvWrapper):
             raise RuntimeError("Call reset() before step().")
         # Auto-reset returns the next episode's first observation in obs, but the pair that
         # earned this reward is the previous observation and this action.
-        if self.deferred is not None:
-            self.deferred.add(self._last_obs, self._actions)
-            rewards = np.zeros(self.num_envs, np.float32)
-        else:
-            rewards = self.reward_model(self._last_obs, self._actions).astype(np.float32)
+        rewards = step_rewards(self.reward_model, self.deferred, self._last_obs, self._actions)
         self.pairs.add(self._last_obs, self._actions)
         for info, env_reward in zip(infos, env_rewards, strict=False):
             info[ENV_REWARD_KEY] = float(env_reward)

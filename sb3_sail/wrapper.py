@@ -71,6 +71,14 @@ def pair_buffer_for(reward_model: SAILReward) -> PairBuffer:
     return pairs
 
 
+def step_rewards(reward_model: SAILReward, deferred: PairBuffer | None, obs: np.ndarray, acts: np.ndarray) -> np.ndarray:
+    """:return: the learned reward of a step's pairs, or 0 where the callback rewards the rollout at its end (``deferred``)"""
+    if deferred is None:
+        return reward_model(obs, acts).astype(np.float32, copy=False)
+    deferred.add(obs, acts)
+    return np.zeros(len(obs), np.float32)
+
+
 def _absorbing_limit(env: gym.Env) -> int:
     while not isinstance(env, AbsorbingStateWrapper):
         env = env.env  # type: ignore[attr-defined]
@@ -147,11 +155,7 @@ class SAILWrapper(gym.Wrapper):
             raise gym.error.ResetNeeded("Call reset() before step().")
         obs, env_reward, terminated, truncated, info = self.env.step(action)
         prev_obs, act = np.asarray(self._last_obs)[None], np.asarray(action)[None]
-        if self.deferred is not None:
-            self.deferred.add(prev_obs, act)
-            reward = 0.0
-        else:
-            reward = float(self.reward_model(prev_obs, act)[0])
+        reward = float(step_rewards(self.reward_model, self.deferred, prev_obs, act)[0])
         self.pairs.add(prev_obs, act)
         info[ENV_REWARD_KEY] = env_reward
         self._last_obs = obs
