@@ -71,7 +71,11 @@ def test_refuses_single_env_wrapper_inside_subprocvecenv(cartpole_demos):
     demos = cartpole_demos.take(1)
     outer = SAILWrapper(gym.make("CartPole-v1"), demos, red_kwargs=FAST_RED)
     venv = make_vec_env(
-        lambda: SAILWrapper(gym.make("CartPole-v1"), demos, red_kwargs=FAST_RED), n_envs=2, vec_env_cls=SubprocVecEnv
+        lambda: SAILWrapper(gym.make("CartPole-v1"), demos, red_kwargs=FAST_RED),
+        n_envs=2,
+        vec_env_cls=SubprocVecEnv,
+        # fork: the workers start from this process, its imports and its one torch thread (forkserver: 20x slower)
+        vec_env_kwargs={"start_method": "fork"},
     )
     try:
         model = PPO("MlpPolicy", venv, n_steps=16, policy_kwargs=TINY)

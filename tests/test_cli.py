@@ -46,6 +46,8 @@ def test_yaml_config_and_benchmark(cartpole_demos, tmp_path, capsys):
     config.write_text(
         "tasks: [CartPole-v1]\nmethods: [red]\nseeds: [0, 1]\ndemos: "
         f"{demos}\ntotal_steps: 1024\nn_envs: 2\nn_trajectories: 2\nfinal_episodes: 1\n"
+        # one evaluation of one episode: the default's 20 of 5 (of up to 500 CartPole steps) are most of the cost
+        "eval_every: 1024\neval_episodes: 1\n"
     )
     assert main(["benchmark", "--config", str(config), "--out", str(tmp_path / "b"), "--workers", "1", "--no-progress"]) == 0
     assert "2 of 2 runs finished" in capsys.readouterr().out

@@ -55,11 +55,12 @@ def test_the_schedule_resumes_where_it_stopped(pendulum_env, pendulum_demos, rew
 
 
 def test_sac_imitates_a_pendulum_swing_up_from_the_learned_reward(pendulum_demos):
-    # measured: -159 after 5000 steps (expert -180, random about -1200)
+    # measured: -132.6 after 5000 steps (expert -180, random about -1200; 4000 steps: -659); small
+    # networks because SAC's update per step is what this test's time goes to
     env = gym.make("Pendulum-v1")
     demos = pendulum_demos.subsample(5, seed=0)
-    reward = SAILReward(env.observation_space, env.action_space, demos, "sail-b", seed=0)
-    model = sac(env, learning_rate=1e-3)
+    reward = SAILReward(env.observation_space, env.action_space, demos, "sail-b", red_kwargs=FAST_RED, seed=0)
+    model = sac(env, learning_rate=1e-3, policy_kwargs={"net_arch": [64, 64]})
     model.learn(5000, callback=SAILReplayCallback(reward))
     mean, _ = evaluate_policy(model, Monitor(gym.make("Pendulum-v1")), n_eval_episodes=10)
     # on the environment's own reward, never shown to the agent: -500 is 0.7 of the way from a
