@@ -17,6 +17,13 @@ learns a reward for that state from expert trajectories that terminated, padded 
 - ``SAILReward(..., absorbing=True)`` does that padding itself and ignores the action in the
   absorbing state (its action features are set to 0, for expert and agent alike), so the
   learned reward of the absorbing state is ``r(s_a)``.
+- What the absorbing state looks like (``absorbing_state``): ``"zeros"`` (default) is
+  Discriminator-Actor-Critic's single state ``[0, ..., 0, 1]``, the same whichever way an
+  episode ended; ``"last"`` (not in DAC) holds the episode's last observation, the one its
+  terminating action was taken in, with the indicator set, so that each way of ending is its own
+  absorbing state and the learned reward can pay a landing and not a crash (LunarLander, where
+  both end the episode). The demonstrations hold no observation after their last action, so
+  both sides use the last one before it.
 - What the reward model learns from (``absorbing_pairs``): ``"time-limit"`` (default) pads the
   expert's trajectories to the time limit and trains on every absorbing pair of the agent's
   rollouts, so both sides weigh the absorbing state by the time spent in it; ``"once"`` keeps one
@@ -41,6 +48,7 @@ from sb3_sail.demos import Demonstrations
 
 __all__ = [
     "ABSORBING_PAIRS",
+    "ABSORBING_STATES",
     "AbsorbingIndicatorWrapper",
     "AbsorbingStateWrapper",
     "absorbing_observation",
@@ -52,6 +60,9 @@ __all__ = [
 
 #: What the reward model learns from in the absorbing state (see the module's docstring)
 ABSORBING_PAIRS = ("time-limit", "once")
+
+#: What the absorbing state looks like (see the module's docstring)
+ABSORBING_STATES = ("zeros", "last")
 
 #: ``info`` key holding the real terminal observation when the absorbing state replaces it
 TERMINAL_OBS_KEY = "terminal_observation_env"
@@ -76,6 +87,17 @@ def absorbing_observation(size: int) -> np.ndarray:
     obs = np.zeros(size, dtype=np.float32)
     obs[-1] = 1.0
     return obs
+
+
+def held_absorbing_observation(last_obs: np.ndarray) -> np.ndarray:
+    """:return: the absorbing state of ``absorbing_state="last"``: ``last_obs`` (without the indicator) and 1"""
+    return np.append(np.asarray(last_obs, dtype=np.float32), np.float32(1.0))
+
+
+def check_absorbing_state(absorbing_state: str) -> None:
+    """:raises ValueError: for a name not in :data:`ABSORBING_STATES`"""
+    if absorbing_state not in ABSORBING_STATES:
+        raise ValueError(f"Unknown absorbing_state {absorbing_state!r}; expected one of {', '.join(ABSORBING_STATES)}.")
 
 
 def is_absorbing(obs: np.ndarray) -> np.ndarray:
@@ -108,9 +130,12 @@ class AbsorbingStateWrapper(gym.Wrapper):
 
     :param env: the environment, with terminal states and a time limit
     :param max_episode_steps: the time limit; default: ``env.spec.max_episode_steps``
+    :param absorbing_state: ``"zeros"`` (``[0, ..., 0, 1]``, DAC's) or ``"last"`` (the last
+        observation before the termination, held, with the indicator 1); see :mod:`sb3_sail.absorbing`
     """
 
-    def __init__(self, env: gym.Env, max_episode_steps: int | None = None) -> None:
+    def __init__(self, env: gym.Env, max_episode_steps: int | None = None, absorbing_state: str = "zeros") -> None:
+        check_absorbing_state(absorbing_state)
         if not _has_terminal_states(env):
             raise ValueError(
                 "Absorbing states apply to environments with terminal states; this one has none "
@@ -125,13 +150,15 @@ class AbsorbingStateWrapper(gym.Wrapper):
         super().__init__(env)
         self.observation_space = absorbing_observation_space(env.observation_space)
         self.max_episode_steps = int(limit)
+        self.absorbing_state = absorbing_state
         self._absorbing_obs = absorbing_observation(self.observation_space.shape[0])
+        self._last_obs: np.ndarray = np.zeros(self.observation_space.shape[0] - 1, dtype=np.float32)
         self._steps = 0
         self._absorbed = False
 
     def reset(self, **kwargs: Any) -> tuple[np.ndarray, dict[str, Any]]:
         obs, info = self.env.reset(**kwargs)
-        self._steps, self._absorbed = 0, False
+        self._steps, self._absorbed, self._last_obs = 0, False, obs
         return ordinary_observation(obs), info
 
     def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
@@ -144,7 +171,10 @@ class AbsorbingStateWrapper(gym.Wrapper):
         if terminated and not truncated:
             self._absorbed = True
             info[TERMINAL_OBS_KEY] = obs
+            if self.absorbing_state == "last":
+                self._absorbing_obs = held_absorbing_observation(self._last_obs)
             return self._absorbing_obs.copy(), reward, False, False, info
+        self._last_obs = obs
         return ordinary_observation(obs), reward, terminated, truncated, info
 
 
@@ -168,19 +198,26 @@ class AbsorbingIndicatorWrapper(gym.ObservationWrapper):
 
 
 def pad_absorbing(
-    demos: Demonstrations, max_episode_steps: int, action_space: spaces.Space, once: bool = False
+    demos: Demonstrations,
+    max_episode_steps: int,
+    action_space: spaces.Space,
+    once: bool = False,
+    absorbing_state: str = "zeros",
 ) -> Demonstrations:
     """
     Add the absorbing indicator (0) to every observation and pad each trajectory that
-    terminated with absorbing pairs (observation ``[0, ..., 0, 1]``, a zero action, which the
+    terminated with absorbing pairs (observation ``[0, ..., 0, 1]``, or with
+    ``absorbing_state="last"`` the trajectory's last observation and 1; a zero action, which the
     reward ignores) up to ``max_episode_steps`` pairs.
 
     :param demos: full (not subsampled) expert demonstrations without the indicator
     :param max_episode_steps: the environment's time limit
     :param action_space: the environment's action space (for the padding actions' shape and dtype)
     :param once: pad each terminated trajectory with one absorbing pair only (``absorbing_pairs="once"``)
+    :param absorbing_state: ``"zeros"`` or ``"last"``, as :class:`AbsorbingStateWrapper`'s
     :return: the padded demonstrations (``terminal`` stays as recorded)
     """
+    check_absorbing_state(absorbing_state)
     if demos.obs.ndim != 2:
         raise ValueError(f"Absorbing states need flat observations, got shape {demos.obs.shape[1:]}.")
     obs_parts, act_parts, lengths = [], [], []
@@ -194,9 +231,10 @@ def pad_absorbing(
         # A trajectory that ends at the time limit was truncated there, as in AbsorbingStateWrapper.
         room = max_episode_steps - int(length) if terminal else 0
         n_pad = min(1, room) if once else room
+        held = held_absorbing_observation(obs[-1])[None] if absorbing_state == "last" else pad_obs
         obs_parts += [
             np.concatenate([obs, np.zeros((len(obs), 1), dtype=np.float32)], axis=1),
-            np.repeat(pad_obs, n_pad, axis=0),
+            np.repeat(held, n_pad, axis=0),
         ]
         act_parts += [acts, np.repeat(pad_act, n_pad, axis=0)]
         lengths.append(int(length) + n_pad)
@@ -206,5 +244,9 @@ def pad_absorbing(
         lengths=np.asarray(lengths),
         terminal=demos.terminal.copy(),
         returns=None if demos.returns is None else demos.returns.copy(),
-        metadata={**demos.metadata, "absorbing_padding": "once" if once else max_episode_steps},
+        metadata={
+            **demos.metadata,
+            "absorbing_padding": "once" if once else max_episode_steps,
+            "absorbing_state": absorbing_state,
+        },
     )

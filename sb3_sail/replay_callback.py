@@ -91,6 +91,11 @@ class SAILReplayCallback(BaseCallback):
                 f"The replay buffer has absorbing={buffer.absorbing}, the reward model "
                 f"absorbing={self.reward_model.absorbing}: both or neither."
             )
+        if self.reward_model.absorbing and self.reward_model.absorbing_state != "zeros":
+            raise ValueError(
+                "The replay buffer's absorbing state is [0, ..., 0, 1] (absorbing_state='zeros', DAC's); "
+                f"the reward model has absorbing_state={self.reward_model.absorbing_state!r} (on-policy only)."
+            )
         buffer.reward_model = self.reward_model
 
     @property

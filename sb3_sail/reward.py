@@ -14,7 +14,7 @@ import numpy as np
 import torch as th
 from gymnasium import spaces
 
-from sb3_sail.absorbing import ABSORBING_PAIRS, is_absorbing, pad_absorbing
+from sb3_sail.absorbing import ABSORBING_PAIRS, check_absorbing_state, is_absorbing, pad_absorbing
 from sb3_sail.demos import Demonstrations
 from sb3_sail.discriminator import Discriminator
 from sb3_sail.inference import NumpyReward
@@ -111,6 +111,9 @@ class SAILReward:
         trajectories to the time limit; the wrappers record every absorbing pair of the agent)
         or ``"once"`` (one absorbing pair per terminated trajectory on both sides, as
         Discriminator-Actor-Critic); see :mod:`sb3_sail.absorbing`
+    :param absorbing_state: with ``absorbing=True``, ``"zeros"`` (DAC's ``[0, ..., 0, 1]``) or
+        ``"last"`` (the last observation before the termination, held; the environment's
+        :class:`~sb3_sail.absorbing.AbsorbingStateWrapper` must use the same); see :mod:`sb3_sail.absorbing`
     """
 
     def __init__(
@@ -126,6 +129,7 @@ class SAILReward:
         max_episode_steps: int | None = None,
         absorbing_pairs: str = "time-limit",
         support_inputs: str = "state-action",
+        absorbing_state: str = "zeros",
         _fit: bool = True,
     ) -> None:
         spec = get_method(method)
@@ -137,12 +141,16 @@ class SAILReward:
             raise ValueError(f"disc_kwargs given, but {method} has no discriminator.")
         if absorbing_pairs not in ABSORBING_PAIRS:
             raise ValueError(f"Unknown absorbing_pairs {absorbing_pairs!r}; expected one of {', '.join(ABSORBING_PAIRS)}.")
+        check_absorbing_state(absorbing_state)
         check_spaces(observation_space, action_space)
         self.absorbing, self.max_episode_steps, self.absorbing_pairs = absorbing, max_episode_steps, absorbing_pairs
+        self.absorbing_state = absorbing_state
         if absorbing and expert_demos.obs.ndim == 2 and expert_demos.obs.shape[1] == obs_dim(observation_space) - 1:
             if not max_episode_steps:
                 raise ValueError("absorbing=True needs max_episode_steps (the time limit) to pad the expert trajectories.")
-            expert_demos = pad_absorbing(expert_demos, max_episode_steps, action_space, once=absorbing_pairs == "once")
+            expert_demos = pad_absorbing(
+                expert_demos, max_episode_steps, action_space, once=absorbing_pairs == "once", absorbing_state=absorbing_state
+            )
         expert_demos.validate(observation_space, action_space)
         self.observation_space, self.action_space = observation_space, action_space
         self.method, self.seed = method, seed
@@ -291,6 +299,7 @@ class SAILReward:
             "absorbing": self.absorbing,
             "max_episode_steps": self.max_episode_steps,
             "absorbing_pairs": self.absorbing_pairs,
+            "absorbing_state": self.absorbing_state,
             "disc_kwargs": {k: list(v) if isinstance(v, tuple) else v for k, v in self.disc_kwargs.items()},
             "red_kwargs": {k: list(v) if isinstance(v, tuple) else v for k, v in self.red_kwargs.items()},
             "support_inputs": self.support_inputs,
@@ -351,6 +360,7 @@ class SAILReward:
             absorbing=payload.get("absorbing", False),
             max_episode_steps=payload.get("max_episode_steps"),
             absorbing_pairs=payload.get("absorbing_pairs", "time-limit"),
+            absorbing_state=payload.get("absorbing_state", "zeros"),
             _fit=False,
         )
         if model.red is not None:

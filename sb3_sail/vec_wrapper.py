@@ -19,7 +19,14 @@ from sb3_sail.absorbing import AbsorbingStateWrapper
 from sb3_sail.callback import SAILCallback
 from sb3_sail.pairs import PairBuffer
 from sb3_sail.reward import SAILReward
-from sb3_sail.wrapper import ENV_REWARD_KEY, DemosLike, build_reward_model, pair_buffer_for, step_rewards
+from sb3_sail.wrapper import (
+    ENV_REWARD_KEY,
+    DemosLike,
+    build_reward_model,
+    check_absorbing_states,
+    pair_buffer_for,
+    step_rewards,
+)
 
 __all__ = ["VecSAILWrapper"]
 
@@ -84,6 +91,8 @@ class VecSAILWrapper(VecEnvWrapper):
         self.reward_model = build_reward_model(
             venv.observation_space, venv.action_space, expert_demos, method, reward_model, **reward_kwargs
         )
+        if absorbing:
+            check_absorbing_states(venv.get_attr("absorbing_state"), self.reward_model)
         self.pairs = pair_buffer_for(self.reward_model)
         # set by the callback during a rollout it rewards in one batch at the rollout's end
         self.deferred: PairBuffer | None = None

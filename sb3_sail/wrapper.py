@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable
 from typing import Any, SupportsFloat, Union
 
 import gymnasium as gym
@@ -79,10 +80,20 @@ def step_rewards(reward_model: SAILReward, deferred: PairBuffer | None, obs: np.
     return np.zeros(len(obs), np.float32)
 
 
-def _absorbing_limit(env: gym.Env) -> int:
+def _absorbing_wrapper(env: gym.Env) -> AbsorbingStateWrapper:
     while not isinstance(env, AbsorbingStateWrapper):
         env = env.env  # type: ignore[attr-defined]
-    return env.max_episode_steps
+    return env
+
+
+def check_absorbing_states(env_states: Iterable[str], reward_model: SAILReward) -> None:
+    """:raises ValueError: where an environment's absorbing state is not the one the reward model was padded with"""
+    other = sorted(set(env_states) - {reward_model.absorbing_state})
+    if reward_model.absorbing and other:
+        raise ValueError(
+            f"The environment's AbsorbingStateWrapper has absorbing_state={other[0]!r}, the reward model "
+            f"absorbing_state={reward_model.absorbing_state!r}: give both the same."
+        )
 
 
 class SAILWrapper(gym.Wrapper):
@@ -116,7 +127,8 @@ class SAILWrapper(gym.Wrapper):
     :param reward_model: an existing reward model to use (e.g. loaded to resume training)
     :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`): the environment is
         wrapped in :class:`~sb3_sail.AbsorbingStateWrapper` (below this wrapper, above the
-        ``Monitor``) and the expert trajectories that terminated are padded to the time limit
+        ``Monitor``; with the reward's ``absorbing_state``) and the expert trajectories that
+        terminated are padded to the time limit
     :param reward_kwargs: passed to :class:`~sb3_sail.SAILReward`: ``disc_kwargs``,
         ``red_kwargs``, ``seed``
     """
@@ -134,12 +146,15 @@ class SAILWrapper(gym.Wrapper):
             env = Monitor(env)
         if absorbing:
             if not is_wrapped(env, AbsorbingStateWrapper):
-                env = AbsorbingStateWrapper(env)
-            reward_kwargs.update(absorbing=True, max_episode_steps=_absorbing_limit(env))
+                state = reward_kwargs.get("absorbing_state", "zeros") if reward_model is None else reward_model.absorbing_state
+                env = AbsorbingStateWrapper(env, absorbing_state=state)
+            reward_kwargs.update(absorbing=True, max_episode_steps=_absorbing_wrapper(env).max_episode_steps)
         super().__init__(env)
         self.reward_model = build_reward_model(
             env.observation_space, env.action_space, expert_demos, method, reward_model, **reward_kwargs
         )
+        if absorbing:
+            check_absorbing_states([_absorbing_wrapper(env).absorbing_state], self.reward_model)
         self.pairs = pair_buffer_for(self.reward_model)
         # set by the callback during a rollout it rewards in one batch at the rollout's end
         self.deferred: PairBuffer | None = None

@@ -188,3 +188,57 @@ def test_indicator_wrapper_adds_the_feature_and_leaves_the_episode_alone():
     assert terminated and steps < 50  # CartPole falls: the termination is the environment's own
     with pytest.raises(ValueError, match="flat Box"):
         AbsorbingIndicatorWrapper(gym.make("FrozenLake-v1"))
+
+
+def test_absorbing_state_last_holds_where_each_episode_ended():
+    env = AbsorbingStateWrapper(gym.make("CartPole-v1"), absorbing_state="last")
+    held = []
+    for push in (0, 1):  # left, then right: the pole falls each way
+        obs, _ = env.reset(seed=0)
+        while True:
+            before = obs
+            obs, _, _, truncated, info = env.step(push)
+            if TERMINAL_OBS_KEY in info:
+                # the observation the terminating action was taken in, with the indicator set
+                np.testing.assert_array_equal(obs, np.append(before[:-1], 1.0))
+                assert env.observation_space.contains(obs)
+                held.append(obs)
+            elif held and len(held) == push + 1:
+                np.testing.assert_array_equal(obs, held[-1])  # held until the time limit
+            if truncated:
+                break
+    assert len(held) == 2 and not np.array_equal(held[0], held[1])  # two ways of ending, two absorbing states
+    with pytest.raises(ValueError, match="Unknown absorbing_state 'first'"):
+        AbsorbingStateWrapper(gym.make("CartPole-v1"), absorbing_state="first")
+
+
+def test_padding_with_absorbing_state_last_repeats_each_trajectorys_last_observation():
+    obs = np.arange(24, dtype=np.float32).reshape(12, 2)
+    demos = Demonstrations.from_arrays(obs, np.ones(12, dtype=np.int64), lengths=[4, 8], terminal=[True, False])
+    padded = pad_absorbing(demos, max_episode_steps=10, action_space=gym.spaces.Discrete(2), absorbing_state="last")
+    assert padded.lengths.tolist() == [10, 8] and padded.metadata["absorbing_state"] == "last"
+    np.testing.assert_array_equal(padded.obs[4:10], np.tile([6, 7, 1], (6, 1)))  # obs[3], the last before the end
+    np.testing.assert_array_equal(padded.obs[10:], np.c_[obs[4:], np.zeros(8)])
+
+
+def test_absorbing_state_last_is_kept_by_the_reward_and_the_wrappers(cartpole_demos, tmp_path):
+    failing = Demonstrations.from_arrays(cartpole_demos.obs[:20], cartpole_demos.acts[:20], lengths=[20], terminal=[True])
+    kwargs = {"absorbing": True, "absorbing_state": "last", "red_kwargs": FAST_RED}
+    wrapped = SAILWrapper(gym.make("CartPole-v1"), failing, "sail-b", **kwargs)
+    model = wrapped.reward_model
+    assert model.absorbing_state == "last" and wrapped.env.absorbing_state == "last"
+    # the expert's padding is its last observation held, not [0, ..., 0, 1]
+    np.testing.assert_array_equal(model.expert_demos.obs[20:], np.tile(np.append(failing.obs[19], 1), (480, 1)))
+    model.save(tmp_path / "r.pt")
+    loaded = SAILReward.load(tmp_path / "r.pt")
+    assert loaded.absorbing_state == "last"
+    # a reward model given to a wrapper sets its absorbing state; one that differs from the environment's is refused
+    assert SAILWrapper(gym.make("CartPole-v1"), reward_model=loaded, absorbing=True).env.absorbing_state == "last"
+    with pytest.raises(ValueError, match="absorbing_state='zeros', the reward model absorbing_state='last'"):
+        SAILWrapper(AbsorbingStateWrapper(gym.make("CartPole-v1")), reward_model=loaded, absorbing=True)
+    venv = make_vec_env("CartPole-v1", n_envs=2, wrapper_class=AbsorbingStateWrapper)
+    with pytest.raises(ValueError, match="give both the same"):
+        VecSAILWrapper(venv, reward_model=loaded, absorbing=True)
+    last = {"absorbing_state": "last"}
+    venv = make_vec_env("CartPole-v1", n_envs=2, wrapper_class=AbsorbingStateWrapper, wrapper_kwargs=last)
+    assert VecSAILWrapper(venv, reward_model=loaded, absorbing=True).reward_model is loaded

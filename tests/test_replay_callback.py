@@ -68,7 +68,7 @@ def test_sac_imitates_a_pendulum_swing_up_from_the_learned_reward(pendulum_demos
     assert mean > -500, mean
 
 
-def test_refuses_what_it_cannot_train(pendulum_env, reward, cartpole_demos):
+def test_refuses_what_it_cannot_train(pendulum_env, pendulum_demos, reward, cartpole_demos):
     with pytest.raises(ValueError, match="on-policy"):
         PPO("MlpPolicy", pendulum_env, n_steps=64).learn(64, callback=SAILReplayCallback(reward))
     with pytest.raises(ValueError, match="replay_buffer_class=SAILReplayBuffer"):
@@ -78,6 +78,18 @@ def test_refuses_what_it_cannot_train(pendulum_env, reward, cartpole_demos):
         sac(absorbing_env).learn(10, callback=SAILReplayCallback(reward))
     with pytest.raises(ValueError, match="absorbing"):
         sac(pendulum_env, replay_buffer_kwargs={"absorbing": True}).learn(10, callback=SAILReplayCallback(reward))
+    last = SAILReward(
+        absorbing_env.observation_space,
+        absorbing_env.action_space,
+        pendulum_demos,
+        "gail",
+        absorbing=True,
+        absorbing_state="last",
+        max_episode_steps=200,
+        seed=0,
+    )
+    with pytest.raises(ValueError, match="absorbing_state='last'"):
+        sac(absorbing_env, replay_buffer_kwargs={"absorbing": True}).learn(10, callback=SAILReplayCallback(last))
     with pytest.raises(ValueError, match="batch_size"):
         SAILReplayCallback(reward, batch_size=0)
     with pytest.raises(TypeError, match="SAILReward"):

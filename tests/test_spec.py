@@ -31,6 +31,9 @@ def test_round_trip_through_json_types():
         (dict(method="gail", gammma=0.9), "Unknown setting\\(s\\) gammma"),
         (dict(method="gail", disc_rollouts=4), "disc_rollouts \\(4\\) cannot exceed n_g \\(3\\)"),
         (dict(method="gail", disc_rollouts=0), "disc_rollouts must be >= 1"),
+        (dict(method="gail", reward_kwargs={"absorbing_state": "last"}), "no absorbing states"),
+        (dict(method="gail", absorbing=True, reward_kwargs={"absorbing_state": "end"}), "Unknown absorbing_state 'end'"),
+        (dict(method="gail", absorbing=True, algo="sac", reward_kwargs={"absorbing_state": "last"}), "'zeros' only"),
     ],
 )
 def test_bad_settings_are_named(kwargs, message):

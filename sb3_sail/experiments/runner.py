@@ -122,7 +122,9 @@ def _wrap_for_training(spec: RunSpec, env: gym.Env) -> gym.Env:
     if not spec.absorbing:
         return env
     # off-policy: the replay buffer stores the absorbing transitions (DAC); on-policy: the episode plays them out
-    return AbsorbingIndicatorWrapper(env) if spec.off_policy else AbsorbingStateWrapper(env)
+    if spec.off_policy:
+        return AbsorbingIndicatorWrapper(env)
+    return AbsorbingStateWrapper(env, absorbing_state=spec.reward_kwargs.get("absorbing_state", "zeros"))
 
 
 def training_env_maker(spec: RunSpec) -> Callable[[], gym.Env]:

@@ -15,6 +15,7 @@ from typing import Any
 
 import yaml
 
+from sb3_sail.absorbing import check_absorbing_state
 from sb3_sail.experiments.hyperparams import OFF_POLICY, task_defaults
 from sb3_sail.methods import METHODS, REWARD_METHODS
 
@@ -178,11 +179,11 @@ class RunSpec:
                 raise ValueError(f"{name} must be a mapping, e.g. {name}={{key: value}}, got {getattr(self, name)!r}.")
         if self.method not in ALL_METHODS:
             raise ValueError(f"Unknown method {self.method!r}; expected one of {', '.join(ALL_METHODS)}.")
-        unknown_reward = set(self.reward_kwargs) - {"red_kwargs", "disc_kwargs", "absorbing_pairs", "support_inputs"}
+        known_reward = ("red_kwargs", "disc_kwargs", "absorbing_pairs", "absorbing_state", "support_inputs")
+        unknown_reward = set(self.reward_kwargs) - set(known_reward)
         if unknown_reward:
             raise ValueError(
-                f"reward_kwargs: unknown key(s) {', '.join(sorted(unknown_reward))}; "
-                "expected red_kwargs, disc_kwargs, absorbing_pairs, support_inputs."
+                f"reward_kwargs: unknown key(s) {', '.join(sorted(unknown_reward))}; expected {', '.join(known_reward)}."
             )
         if not uses_support(self.method) and self.reward_kwargs.get("red_kwargs"):
             raise ValueError(f"reward_kwargs: red_kwargs given, but {self.method} has no support estimator.")
@@ -230,6 +231,12 @@ class RunSpec:
                 "Absorbing states apply to learned rewards on environments with terminal states: "
                 f"not to {'BC' if self.method == 'bc' else 'the no-terminal variant'}."
             )
+        if "absorbing_state" in self.reward_kwargs:
+            check_absorbing_state(self.reward_kwargs["absorbing_state"])
+            if not self.absorbing:
+                raise ValueError("reward_kwargs: absorbing_state given, but the run has no absorbing states (absorbing).")
+            if self.off_policy and self.reward_kwargs["absorbing_state"] != "zeros":
+                raise ValueError(f"{self.algo}'s replay buffer stores DAC's absorbing state: absorbing_state 'zeros' only.")
 
     @classmethod
     def for_task(cls, task: str, method: str, seed: int = 0, **overrides: Any) -> RunSpec:
