@@ -1,11 +1,12 @@
 """
-How each LunarLander run's best policy ends its episodes on gymnasium's LunarLander: it lands
+How each LunarLander run's best (or final) policy ends its episodes on gymnasium's LunarLander: it lands
 (comes to rest uncrashed; on the pad or not), crashes, flies out of view, or is still flying at
 the time limit (hovering: the survival bias). Same episodes as the run's final evaluation of its
 best policy (seed and order), so the mean return is the first ``--episodes`` of ``result.json``'s.
 
     python benchmarks/landing_outcomes.py benchmarks/runs/lunar_lander_study \
         --write benchmarks/results/lunar_lander_outcomes.md
+    python benchmarks/landing_outcomes.py runs/lunar-as-last --which final   # the policy at the end of training
 """
 
 from __future__ import annotations
@@ -23,10 +24,10 @@ from sb3_sail.experiments.checkpoint import atomic_text
 from sb3_sail.experiments.runner import FINAL_SEED, env_maker, load_run_policy
 
 
-def outcomes(run: Path, episodes: int) -> list[dict[str, Any]]:
+def outcomes(run: Path, episodes: int, which: str = "best") -> list[dict[str, Any]]:
     """:return: per episode: outcome, on the pad, length, return, final height (gymnasium's ``obs[1]``)"""
     spec = RunSpec.from_dict(json.loads((run / "spec.json").read_text()))
-    policy, env = load_run_policy(run, "best"), env_maker(spec)()
+    policy, env = load_run_policy(run, which), env_maker(spec)()
     out = []
     for episode in range(episodes):
         obs, _ = env.reset(seed=FINAL_SEED + spec.seed if episode == 0 else None)
@@ -72,13 +73,14 @@ def main() -> None:
     parser.add_argument("root", type=Path, help="a benchmark folder with LunarLander runs")
     parser.add_argument("--episodes", type=int, default=10, help="episodes per run (the first of its final evaluation)")
     parser.add_argument("--write", type=Path, default=None, help="also write the tables to this file")
+    parser.add_argument("--which", choices=("best", "final"), default="best", help="which policy (default: %(default)s)")
     args = parser.parse_args()
 
     per_run, per_config = [], defaultdict(list)
     for result_file in sorted(args.root.glob("LunarLander*/*/seed_*/result.json")):
         run = result_file.parent
-        episodes = outcomes(run, args.episodes)
-        expected = json.loads(result_file.read_text())["best"]["returns"][: args.episodes]
+        episodes = outcomes(run, args.episodes, args.which)
+        expected = json.loads(result_file.read_text())[args.which]["returns"][: args.episodes]
         if not np.allclose([e["return"] for e in episodes], expected):
             raise RuntimeError(f"{run}: the episodes differ from the run's own evaluation; not the same policy or seeds.")
         name = run.relative_to(args.root)
@@ -92,10 +94,11 @@ def main() -> None:
     text = (
         "\n".join(
             [
-                "How the best policies end their episodes on gymnasium's "
-                f"LunarLander (`python benchmarks/landing_outcomes.py {args.root}`): "
+                f"How the {args.which} policies end their episodes on gymnasium's "
+                f"LunarLander (`python benchmarks/landing_outcomes.py {args.root}"
+                f"{' --which final' if args.which == 'final' else ''}`): "
                 f"the first {args.episodes} episodes of each run's final "
-                "evaluation of its best policy. Landed: came to rest uncrashed, "
+                f"evaluation of its {args.which} policy. Landed: came to rest uncrashed, "
                 "which ends gymnasium's episode; time limit: still flying after 1000 "
                 "steps (height 0 is the pad's level, with the legs just touching).",
                 "",
