@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Copy a benchmark folder into the repository, without what git does not keep:
 #   bash benchmarks/archive.sh runs/bench-lunar benchmarks/runs/lunar_lander
-# Finished runs keep spec.json, result.json and log.txt: everything `sb3-sail report` reads.
+# Finished runs keep spec.json, result.json and log.txt: everything `sb3-sail report` reads
+# (result.json without its indentation, which is 40% of its size).
 # Their policies, reward models and checkpoints stay behind (docs/reproduce.md says how to
 # regenerate them), and so do TensorBoard logs (tb/). An unfinished run keeps its checkpoint/
 # and best/, so that `sb3-sail benchmark --out DST` resumes it in the next session; commit it
@@ -16,7 +17,8 @@ for spec in $(cd "$src" && find . -name spec.json); do
   cp "$src/$run/spec.json" "$dst/$run/"
   [ -f "$src/$run/log.txt" ] && cp "$src/$run/log.txt" "$dst/$run/"
   if [ -f "$src/$run/result.json" ]; then
-    cp "$src/$run/result.json" "$dst/$run/"
+    python3 -c 'import json, sys; json.dump(json.load(open(sys.argv[1])), open(sys.argv[2], "w"), separators=(",", ":"))' \
+      "$src/$run/result.json" "$dst/$run/result.json"
     rm -rf "${dst:?}/$run/checkpoint" "${dst:?}/$run/best"
   else
     for part in checkpoint best; do
