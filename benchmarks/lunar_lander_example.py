@@ -30,7 +30,7 @@ def run(seed: int, extra: list[str]) -> dict[str, float]:
         text=True,
         check=True,
     ).stdout
-    method = re.search(r"^\s*(sail-b|sail|gail-b|gail|red)\s+(-?[\d.]+) ± ([\d.]+)$", out, re.M)
+    method = re.search(r"^\s*([a-z]+(?:-[a-z]+)?)\s+(-?[\d.]+) ± ([\d.]+)$", out, re.M)
     landed = re.search(r"landed \(return >= 200\): (\d+)%", out)
     if method is None or landed is None:
         raise RuntimeError(f"unexpected output of {EXAMPLE.name}:\n{out}")

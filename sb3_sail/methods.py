@@ -13,7 +13,16 @@ method      reward                 computed as
 ``red``     ``r_red``              ``exp(-sigma * err(s, a))``
 ``sail``    ``r_red * (-log D)``   ``r_red * softplus(l)``
 ``sail-b``  ``r_red * (1 - D)``    ``r_red * sigmoid(l)``
+``gail-s``  ``1 - 2D``             ``tanh(l / 2)``
+``sail-s``  ``r_red * (1 - 2D)``   ``r_red * tanh(l / 2)``
 =========== ====================== ===========================
+
+The first five are the paper's (:data:`PAPER_METHODS`). ``gail-s`` and ``sail-s`` are not: their
+adversarial term is signed, ``(1 - D) - D``, negative where the discriminator takes a pair for
+the agent's. Every reward of the paper is positive on every step, which pays an agent for
+making its episodes long; where the task's success ends the episode (LunarLander: the lander
+comes to rest), that pays for hovering instead of landing. The signed term makes a step the
+discriminator attributes to the agent cost something.
 
 Adding a method is one entry of :data:`REWARD_METHODS`; the torch and numpy rewards, the
 wrappers, the runner, the CLI's choices and the reports' labels follow from it.
@@ -29,7 +38,7 @@ import numpy as np
 import torch as th
 import torch.nn.functional as F
 
-__all__ = ["ADVERSARIAL_TERMS", "METHODS", "REWARD_METHODS", "AdversarialTerm", "RewardMethod", "get_method"]
+__all__ = ["ADVERSARIAL_TERMS", "METHODS", "PAPER_METHODS", "REWARD_METHODS", "AdversarialTerm", "RewardMethod", "get_method"]
 
 
 @dataclass(frozen=True)
@@ -52,6 +61,8 @@ ADVERSARIAL_TERMS: dict[str, AdversarialTerm] = {
     "-log D": AdversarialTerm("-log D", F.softplus, lambda logits: np.logaddexp(0.0, logits)),
     # 1 - D = sigmoid(l); tanh's form has no exp to overflow
     "1 - D": AdversarialTerm("1 - D", th.sigmoid, lambda logits: 0.5 * (1.0 + np.tanh(0.5 * logits))),
+    # 1 - 2D = sigmoid(l) - sigmoid(-l) = tanh(l / 2): in (-1, 1), zero where D cannot tell
+    "1 - 2D": AdversarialTerm("1 - 2D", lambda logits: th.tanh(0.5 * logits), lambda logits: np.tanh(0.5 * logits)),
 }
 
 
@@ -65,12 +76,14 @@ class RewardMethod:
     :param uses_support: the reward is multiplied by the support estimate ``r_red`` (RED)
     :param adversarial: the key of its term in :data:`ADVERSARIAL_TERMS`, ``None`` without a
         discriminator
+    :param paper: one of the paper's methods (a benchmark without ``methods`` runs these)
     """
 
     name: str
     label: str
     uses_support: bool
     adversarial: str | None
+    paper: bool = True
 
     def __post_init__(self) -> None:
         if self.adversarial is not None and self.adversarial not in ADVERSARIAL_TERMS:
@@ -122,10 +135,14 @@ REWARD_METHODS: dict[str, RewardMethod] = {
         RewardMethod("gail-b", "GAIL-b", uses_support=False, adversarial="1 - D"),
         RewardMethod("sail", "SAIL", uses_support=True, adversarial="-log D"),
         RewardMethod("sail-b", "SAIL-b", uses_support=True, adversarial="1 - D"),
+        RewardMethod("gail-s", "GAIL-s", uses_support=False, adversarial="1 - 2D", paper=False),
+        RewardMethod("sail-s", "SAIL-s", uses_support=True, adversarial="1 - 2D", paper=False),
     )
 }
-#: the names of the reward methods, in the paper's order
+#: the names of the reward methods, the paper's first in its order
 METHODS: tuple[str, ...] = tuple(REWARD_METHODS)
+#: the paper's reward methods, in its order
+PAPER_METHODS: tuple[str, ...] = tuple(name for name, method in REWARD_METHODS.items() if method.paper)
 
 
 def get_method(name: str) -> RewardMethod:
