@@ -21,8 +21,8 @@ from pathlib import Path
 EXAMPLE = Path(__file__).parent.parent / "examples" / "lunar_lander.py"
 
 
-def run(seed: int, extra: list[str]) -> dict[str, float]:
-    """:return: the example's figures for one seed: return mean and std, landed share, wall seconds"""
+def run(seed: int, extra: list[str]) -> dict[str, float | str]:
+    """:return: the example's figures for one seed: method, return mean and std, landed share, wall seconds"""
     start = time.monotonic()
     out = subprocess.run(
         [sys.executable, str(EXAMPLE), "--seed", str(seed), "--no-progress", *extra],
@@ -35,6 +35,7 @@ def run(seed: int, extra: list[str]) -> dict[str, float]:
     if method is None or landed is None:
         raise RuntimeError(f"unexpected output of {EXAMPLE.name}:\n{out}")
     return {
+        "method": method[1],
         "mean": float(method[2]),
         "std": float(method[3]),
         "landed": int(landed[1]) / 100,
@@ -60,15 +61,18 @@ def main() -> None:
         tmp = state_file.with_suffix(".tmp")
         tmp.write_text(json.dumps(done, indent=1))
         os.replace(tmp, state_file)
-    command = "python benchmarks/lunar_lander_example.py --seeds " + " ".join(map(str, args.seeds))
+    extra = " ".join(args.extra)
+    command = f"python benchmarks/lunar_lander_example.py --seeds {' '.join(map(str, args.seeds))} --write {args.write}"
+    example = f"python examples/lunar_lander.py --seed S {extra}".strip()
     lines = [
-        f"Made by `{command}`: `python examples/lunar_lander.py --seed S`, its defaults, 50 deterministic episodes.",
+        f"Made by `{command}{' -- ' + extra if extra else ''}`: `{example}`, "
+        f"{'its defaults otherwise' if extra else 'its defaults'}, 50 deterministic episodes.",
         "",
-        "| seed | SAIL-b return | episodes landed (return >= 200) | wall time |",
-        "|---|---|---|---|",
+        "| seed | method | return | episodes landed (return >= 200) | wall time |",
+        "|---|---|---|---|---|",
     ]
     lines += [
-        f"| {s} | {r['mean']:.1f} ± {r['std']:.1f} | {r['landed']:.0%} | {r['wall_s']:.0f} s |"
+        f"| {s} | {r.get('method', 'sail-b')} | {r['mean']:.1f} ± {r['std']:.1f} | {r['landed']:.0%} | {r['wall_s']:.0f} s |"
         for s, r in sorted(done.items())
     ]
     tmp = args.write.with_suffix(".tmp")

@@ -11,7 +11,7 @@ from sb3_sail.callback import SAILCallback
 from sb3_sail.compat import lunar_lander_id, resolve_env_id
 from sb3_sail.demos import Demonstrations, load_demos
 from sb3_sail.discriminator import Discriminator
-from sb3_sail.methods import METHODS, REWARD_METHODS, RewardMethod
+from sb3_sail.methods import METHODS, PAPER_METHODS, REWARD_METHODS, RewardMethod
 from sb3_sail.pretrain import pretrain_policy
 from sb3_sail.replay_buffer import SAILReplayBuffer
 from sb3_sail.replay_callback import SAILReplayCallback
@@ -24,6 +24,7 @@ from sb3_sail.wrapper import ENV_REWARD_KEY, SAILWrapper
 __all__ = [
     "ENV_REWARD_KEY",
     "METHODS",
+    "PAPER_METHODS",
     "REWARD_METHODS",
     "AbsorbingIndicatorWrapper",
     "AbsorbingStateWrapper",

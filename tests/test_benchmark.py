@@ -99,6 +99,9 @@ def test_config_grids_make_a_union_that_the_command_line_overrides():
         grid_from_config({"tasks": ["LunarLander"], "grids": [{"methods": ["red"]}, {"methods": ["red"], "gamma": 0.9}]})
     with pytest.raises(ValueError, match="list of mappings"):
         grid_from_config({"tasks": ["LunarLander"], "grids": {"methods": ["red"]}})
+    # without methods, the paper's: the methods it does not compare (gail-s, sail-s) are asked for by name
+    unnamed = grid_from_config({"tasks": ["LunarLander"], "seeds": [0]})
+    assert [s.method for s in unnamed] == ["bc", "red", "gail", "gail-b", "sail", "sail-b"]
 
 
 def test_the_papers_benchmark_configs_expand_to_valid_grids():

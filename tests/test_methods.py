@@ -2,14 +2,14 @@ import numpy as np
 import pytest
 import torch as th
 
-from sb3_sail.methods import ADVERSARIAL_TERMS, METHODS, REWARD_METHODS, RewardMethod, get_method
+from sb3_sail.methods import ADVERSARIAL_TERMS, METHODS, PAPER_METHODS, REWARD_METHODS, RewardMethod, get_method
 
 
 def paper_reward(method: RewardMethod, logits: np.ndarray, r_red: np.ndarray) -> np.ndarray:
     """The method's formula written out in the paper's D (probability of the agent)."""
     d = 1.0 / (1.0 + np.exp(logits))
     terms = {None: 1.0, "-log D": -np.log(d), "1 - D": 1.0 - d}
-    return (r_red if method.uses_support else 1.0) * terms[method.adversarial]
+    return (r_red if method.uses_support else 1.0) * terms[method.adversarial] - (d if method.signed else 0.0)
 
 
 @pytest.mark.parametrize("name", METHODS)
@@ -32,15 +32,19 @@ def test_finite_for_extreme_logits(name):
 
 
 def test_registry_names_the_papers_methods_with_their_parts():
-    assert METHODS == ("red", "gail", "gail-b", "sail", "sail-b")
+    assert PAPER_METHODS == ("red", "gail", "gail-b", "sail", "sail-b")
+    assert METHODS == (*PAPER_METHODS, "gail-s", "sail-s")
     assert {n: (m.uses_support, m.uses_discriminator) for n, m in REWARD_METHODS.items()} == {
         "red": (True, False),
         "gail": (False, True),
         "gail-b": (False, True),
         "sail": (True, True),
         "sail-b": (True, True),
+        "gail-s": (False, True),
+        "sail-s": (True, True),
     }
     assert get_method("sail-b").formula == "r_red * (1 - D)" and get_method("gail").formula == "-log D"
+    assert get_method("sail-s").formula == "r_red * (1 - D) - D" and get_method("gail-s").formula == "(1 - D) - D"
 
 
 def test_a_new_entry_is_a_complete_method():
@@ -52,10 +56,12 @@ def test_a_new_entry_is_a_complete_method():
     with pytest.raises(ValueError, match="needs the support estimate, a discriminator, or both"):
         RewardMethod("x", "X", uses_support=False, adversarial=None)
     assert set(ADVERSARIAL_TERMS) == {"-log D", "1 - D"}
+    with pytest.raises(ValueError, match="signed=True subtracts D"):
+        RewardMethod("x", "X", uses_support=True, adversarial="-log D", signed=True)
 
 
 def test_unknown_method_lists_the_known_ones():
-    with pytest.raises(ValueError, match="expected one of red, gail, gail-b, sail, sail-b"):
+    with pytest.raises(ValueError, match="expected one of red, gail, gail-b, sail, sail-b, gail-s, sail-s"):
         get_method("bc")
 
 

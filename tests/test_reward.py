@@ -30,24 +30,39 @@ def test_each_method_equals_its_formula():
         "red": r_red.numpy(),
         "sail": r_red.numpy() * -np.log(d_agent),
         "sail-b": r_red.numpy() * (1.0 - d_agent),
+        "gail-s": 1.0 - 2.0 * d_agent,
+        "sail-s": r_red.numpy() * (1.0 - d_agent) - d_agent,
     }
     for name in METHODS:
         np.testing.assert_allclose(combine(name, logits, r_red).numpy(), expected[name], rtol=1e-6, atol=1e-9)
 
 
-def test_bounded_methods_stay_in_unit_interval_and_all_are_finite():
+def test_bounded_methods_stay_in_their_intervals_and_all_are_finite():
     logits = th.tensor([-1e4, -100.0, -1.0, 0.0, 1.0, 100.0, 1e4, -3e38, 3e38])
     r_red = th.linspace(0, 1, len(logits))
     for name in METHODS:
         out = combine(name, logits, r_red)
         assert th.isfinite(out).all(), name
-        assert (out >= 0).all(), name
-        if name in ("gail-b", "red", "sail-b"):
+        signed = name in ("gail-s", "sail-s")
+        assert (out >= (-1 if signed else 0)).all(), name
+        if get_method(name).adversarial != "-log D":  # every term but GAIL's is bounded
             assert (out <= 1).all(), name
 
 
+def test_signed_methods_charge_agent_like_pairs_and_pay_expert_like_ones():
+    # what makes them differ from the paper's: a pair the discriminator attributes to the agent costs
+    logits = th.tensor([-4.0, 0.0, 4.0])
+    gail_s = combine("gail-s", logits, None)
+    assert gail_s[0] < -0.9 and gail_s[1] == 0 and gail_s[2] > 0.9 and th.allclose(gail_s[0], -gail_s[2])
+    # on the expert's support SAIL-s is GAIL-s; off it, it pays nothing and still charges what looks like the agent
+    assert th.allclose(combine("sail-s", logits, th.ones(3)), gail_s)
+    off = combine("sail-s", logits, th.zeros(3))
+    assert off[0] < -0.9 and off[2] > -0.1 and (off <= 0).all()
+    assert (combine("sail-s", logits, th.full((3,), 0.5)) < gail_s).all()
+
+
 def test_unknown_method():
-    with pytest.raises(ValueError, match="expected one of red, gail, gail-b, sail, sail-b"):
+    with pytest.raises(ValueError, match="expected one of red, gail, gail-b, sail, sail-b, gail-s, sail-s"):
         combine("bc", None, None)
 
 

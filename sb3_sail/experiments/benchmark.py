@@ -27,7 +27,7 @@ from sb3_sail.experiments.checkpoint import atomic_json, read_json, read_state
 from sb3_sail.experiments.progress import GridProgress, ProgressFileCallback, read_progress
 from sb3_sail.experiments.ray_backend import DRIVER, import_ray, run_on_ray
 from sb3_sail.experiments.runner import changed_settings, read_result
-from sb3_sail.experiments.spec import ALL_METHODS, RunSpec, uses_discriminator, uses_support
+from sb3_sail.experiments.spec import PAPER_RUN_METHODS, RunSpec, uses_discriminator, uses_support
 
 __all__ = ["RunOutcome", "grid", "grid_from_config", "grid_status", "run_benchmark"]
 
@@ -133,7 +133,7 @@ def grid_from_config(config: dict[str, Any], overrides: dict[str, Any] | None = 
         axes = {
             key: _grid_values(key, merged[key]) if key in merged and merged[key] is not None else default
             for key, default in (
-                ("methods", list(ALL_METHODS)),
+                ("methods", list(PAPER_RUN_METHODS)),
                 ("seeds", [0, 1, 2]),
                 ("variants", ["default"]),
                 ("absorbing", [False]),

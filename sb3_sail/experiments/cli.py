@@ -228,7 +228,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     bench = commands.add_parser("benchmark", help="a grid of tasks x methods x seeds in worker processes (resumable)")
     bench.add_argument("--tasks", nargs="+")
-    bench.add_argument("--methods", nargs="+", choices=ALL_METHODS)
+    bench.add_argument("--methods", nargs="+", choices=ALL_METHODS, help="(default: the paper's, BC included)")
     bench.add_argument("--seeds", nargs="+", type=int)
     bench.add_argument("--variants", nargs="+", choices=VARIANTS, help="LunarLander variants (default: default)")
     bench.add_argument("--absorbing", choices=("no", "yes", "both"), help="absorbing states, where they apply (default: no)")

@@ -17,12 +17,23 @@ import yaml
 
 from sb3_sail.absorbing import check_absorbing_state
 from sb3_sail.experiments.hyperparams import OFF_POLICY, task_defaults
-from sb3_sail.methods import METHODS, REWARD_METHODS
+from sb3_sail.methods import METHODS, PAPER_METHODS, REWARD_METHODS
 
-__all__ = ["ALL_METHODS", "METHOD_LABELS", "RunSpec", "load_yaml", "parse_overrides", "uses_discriminator", "uses_support"]
+__all__ = [
+    "ALL_METHODS",
+    "METHOD_LABELS",
+    "PAPER_RUN_METHODS",
+    "RunSpec",
+    "load_yaml",
+    "parse_overrides",
+    "uses_discriminator",
+    "uses_support",
+]
 
-#: BC (imitation's, no reward) and the reward methods, in the paper's order
+#: BC (imitation's, no reward) and the reward methods, the paper's first in its order
 ALL_METHODS = ("bc", *METHODS)
+#: the methods the paper compares: what a benchmark without ``methods`` runs
+PAPER_RUN_METHODS = ("bc", *PAPER_METHODS)
 METHOD_LABELS = {"bc": "BC", **{name: method.label for name, method in REWARD_METHODS.items()}}
 
 
