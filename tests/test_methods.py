@@ -1,6 +1,8 @@
+import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
+from conftest import FAST_RED
 
 from sb3_sail.methods import ADVERSARIAL_TERMS, METHODS, PAPER_METHODS, REWARD_METHODS, RewardMethod, get_method
 
@@ -68,3 +70,33 @@ def test_unknown_method_lists_the_known_ones():
 def test_missing_inputs_are_named():
     with pytest.raises(ValueError, match="needs r_red"):
         get_method("sail-b").numpy(np.zeros(2), None)
+
+
+@pytest.mark.parametrize(("method", "reaches_goal"), [("sail-b", False), ("sail-s", True)])
+def test_signed_reward_ends_the_episode_at_the_goal_where_the_papers_pays_to_walk_on(method, reaches_goal):
+    # The survival bias in miniature: the paper's SAIL-b pays every step, so walking back and
+    # forth to the time limit earns more than reaching the goal; SAIL-s charges the steps that
+    # look like the agent's, and neither walks on nor crashes.
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from sb3_sail import VecSAILWrapper
+    from sb3_sail.experiments.corridor import CORRIDOR_ID, corridor_expert
+    from sb3_sail.rollouts import collect_demos
+
+    def make():
+        return gym.make(CORRIDOR_ID)
+
+    demos = collect_demos(make(), corridor_expert, n_episodes=10, seed=0)
+    venv = VecSAILWrapper(DummyVecEnv([make] * 4), demos, method=method, red_kwargs=FAST_RED, seed=0)
+    model = PPO("MlpPolicy", venv, n_steps=128, seed=0)
+    # a discriminator that keeps up with this small task: several steps on every rollout
+    model.learn(8000, callback=venv.callback(train_freq=1, epochs=5, batch_size=64))
+    env = make()
+    obs, _ = env.reset(seed=0)
+    steps, terminated, truncated = 0, False, False
+    while not (terminated or truncated):
+        obs, reward, terminated, truncated, _ = env.step(int(model.predict(obs, deterministic=True)[0]))
+        steps += 1
+    assert (terminated and reward == 1.0 and steps == 6) == reaches_goal
+    assert truncated != reaches_goal  # the paper's reward: still walking at the time limit
