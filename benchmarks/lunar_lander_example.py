@@ -71,6 +71,7 @@ def main() -> None:
         "| seed | method | return | episodes landed (return >= 200) | wall time |",
         "|---|---|---|---|---|",
     ]
+    # tables made before 0.8 did not record the method: the example's default, SAIL-b
     lines += [
         f"| {s} | {r.get('method', 'sail-b')} | {r['mean']:.1f} ± {r['std']:.1f} | {r['landed']:.0%} | {r['wall_s']:.0f} s |"
         for s, r in sorted(done.items())

@@ -24,6 +24,9 @@ episodes long; where the task's success ends the episode (LunarLander: the lande
 rest), that pays for hovering instead of landing. ``sail-s`` weights only what expert-likeness
 pays by the support estimate, not what agent-likeness costs: ``r_red * (1 - 2D)`` would make a
 pair off the expert's support cost nothing, a refuge from the cost of looking like the agent.
+They are options, not defaults: on a toy task whose goal ends the episode they reached it
+where the paper's rewards walked on to the time limit, but on LunarLander they did not land
+more often than SAIL-b (its agents crashed instead; the guide's "Survival bias").
 
 Adding a method is one entry of :data:`REWARD_METHODS`; the torch and numpy rewards, the
 wrappers, the runner, the CLI's choices and the reports' labels follow from it.

@@ -92,8 +92,8 @@ class SAILReward:
     :param observation_space: the environment's observation space (``Box``)
     :param action_space: the environment's action space (``Box`` or ``Discrete``)
     :param expert_demos: expert demonstrations (validated against the spaces)
-    :param method: a name of :data:`~sb3_sail.methods.METHODS`: ``"sail-b"``, ``"sail"``, ``"gail"``,
-        ``"gail-b"`` or ``"red"``
+    :param method: a name of :data:`~sb3_sail.methods.METHODS`: the paper's ``"sail-b"``, ``"sail"``,
+        ``"gail"``, ``"gail-b"`` or ``"red"``, or the signed ``"sail-s"`` or ``"gail-s"``
     :param disc_kwargs: keyword arguments of :class:`~sb3_sail.discriminator.Discriminator`
         (``net_arch``, ``learning_rate`` i.e. the paper's ``l_D``, ``ent_coef``)
     :param red_kwargs: keyword arguments of :class:`~sb3_sail.support.SupportEstimator`

@@ -52,8 +52,8 @@ class VecSAILWrapper(VecEnvWrapper):
     :param venv: the vectorised environment (must not be wrapped in ``VecNormalize``)
     :param expert_demos: a demonstrations file, :class:`~sb3_sail.Demonstrations` or
         ``imitation`` trajectories; not needed if ``reward_model`` is given
-    :param method: ``"sail-b"`` (the default), ``"sail"``, ``"gail"``, ``"gail-b"`` or ``"red"``;
-        not with ``reward_model``, which has its own
+    :param method: ``"sail-b"`` (the default), ``"sail"``, ``"gail"``, ``"gail-b"``, ``"red"``, or the
+        signed ``"sail-s"``, ``"gail-s"`` (:mod:`sb3_sail.methods`); not with ``reward_model``, which has its own
     :param reward_model: an existing reward model to use
     :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`); the environments must
         be wrapped in :class:`~sb3_sail.AbsorbingStateWrapper`

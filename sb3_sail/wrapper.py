@@ -122,8 +122,8 @@ class SAILWrapper(gym.Wrapper):
     :param env: the environment
     :param expert_demos: a demonstrations file, :class:`~sb3_sail.Demonstrations` or
         ``imitation`` trajectories; not needed if ``reward_model`` is given
-    :param method: ``"sail-b"`` (the default), ``"sail"``, ``"gail"``, ``"gail-b"`` or ``"red"``;
-        not with ``reward_model``, which has its own
+    :param method: ``"sail-b"`` (the default), ``"sail"``, ``"gail"``, ``"gail-b"``, ``"red"``, or the
+        signed ``"sail-s"``, ``"gail-s"`` (:mod:`sb3_sail.methods`); not with ``reward_model``, which has its own
     :param reward_model: an existing reward model to use (e.g. loaded to resume training)
     :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`): the environment is
         wrapped in :class:`~sb3_sail.AbsorbingStateWrapper` (below this wrapper, above the
