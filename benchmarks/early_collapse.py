@@ -15,7 +15,7 @@ where it was.
 from __future__ import annotations
 
 import argparse
-import json
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -30,7 +30,7 @@ from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import SubprocVecEnv
 
 from sb3_sail import VecSAILWrapper, lunar_lander_id, pretrain_policy
-from sb3_sail.experiments.checkpoint import atomic_text
+from sb3_sail.experiments.checkpoint import atomic_text, run_missing
 from sb3_sail.experiments.hyperparams import paper_trpo_kwargs
 from sb3_sail.rollouts import collect_demos, lunar_lander_heuristic
 
@@ -96,15 +96,14 @@ def main() -> None:
     parser.add_argument("--write", type=Path, required=True, help="the Markdown table (a JSON beside it keeps finished runs)")
     args = parser.parse_args()
     th.set_num_threads(1)
-    state_file = args.write.with_suffix(".json")
-    done: dict[str, Any] = json.loads(state_file.read_text()) if state_file.exists() else {}
-    for warmup in args.critic_warmup:
-        for seed in args.seeds:
-            key = f"{warmup}/{seed}"
-            if key not in done:
-                done[key] = run(seed, warmup, args.steps, args.eval_every, args.eval_episodes)
-                print(key, {s: round(float(np.mean(r)), 1) for s, r in done[key].items()}, flush=True)
-                atomic_text(state_file, json.dumps(done))
+    jobs = {
+        f"{warmup}/{seed}": partial(run, seed, warmup, args.steps, args.eval_every, args.eval_episodes)
+        for warmup in args.critic_warmup
+        for seed in args.seeds
+    }
+    done = run_missing(
+        args.write.with_suffix(".json"), jobs, show=lambda runs: {s: round(float(np.mean(r)), 1) for s, r in runs.items()}
+    )
     steps = sorted({int(s) for runs in done.values() for s in runs})
     lines = [
         f"Made by `python benchmarks/early_collapse.py --seeds {' '.join(map(str, args.seeds))} --critic-warmup "

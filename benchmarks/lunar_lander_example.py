@@ -10,13 +10,14 @@ job started again goes on where it was.
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import re
 import subprocess
 import sys
 import time
+from functools import partial
 from pathlib import Path
+
+from sb3_sail.experiments.checkpoint import atomic_text, run_missing
 
 EXAMPLE = Path(__file__).parent.parent / "examples" / "lunar_lander.py"
 
@@ -51,16 +52,7 @@ def main() -> None:
     )
     parser.add_argument("extra", nargs="*", help="more options of examples/lunar_lander.py, after --")
     args = parser.parse_args()
-    state_file = args.write.with_suffix(".json")
-    done = json.loads(state_file.read_text()) if state_file.exists() else {}
-    for seed in args.seeds:
-        if str(seed) in done:
-            continue
-        done[str(seed)] = run(seed, args.extra)
-        print(f"seed {seed}: {done[str(seed)]}", flush=True)
-        tmp = state_file.with_suffix(".tmp")
-        tmp.write_text(json.dumps(done, indent=1))
-        os.replace(tmp, state_file)
+    done = run_missing(args.write.with_suffix(".json"), {str(seed): partial(run, seed, args.extra) for seed in args.seeds})
     extra = " ".join(args.extra)
     command = f"python benchmarks/lunar_lander_example.py --seeds {' '.join(map(str, args.seeds))} --write {args.write}"
     example = f"python examples/lunar_lander.py --seed S {extra}".strip()
@@ -76,9 +68,7 @@ def main() -> None:
         f"| {s} | {r.get('method', 'sail-b')} | {r['mean']:.1f} ± {r['std']:.1f} | {r['landed']:.0%} | {r['wall_s']:.0f} s |"
         for s, r in sorted(done.items())
     ]
-    tmp = args.write.with_suffix(".tmp")
-    tmp.write_text("\n".join(lines) + "\n")
-    os.replace(tmp, args.write)
+    atomic_text(args.write, "\n".join(lines) + "\n")
     print("\n".join(lines))
 
 

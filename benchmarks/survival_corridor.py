@@ -16,7 +16,7 @@ stopped job goes on where it was.
 from __future__ import annotations
 
 import argparse
-import json
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -27,7 +27,7 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from sb3_sail import VecSAILWrapper
-from sb3_sail.experiments.checkpoint import atomic_text
+from sb3_sail.experiments.checkpoint import atomic_text, run_missing
 from sb3_sail.experiments.corridor import CORRIDOR_ID, corridor_expert
 from sb3_sail.methods import REWARD_METHODS, RewardMethod
 from sb3_sail.rollouts import collect_demos
@@ -39,8 +39,7 @@ class ProductSigned(RewardMethod):
     """``r_red * (1 - 2D)``: the support estimate weights the cost of looking like the agent too."""
 
     def _combine(self, logits: Any, r_red: Any, backend: str) -> Any:
-        plain = RewardMethod("gail-s", "GAIL-s", uses_support=False, adversarial="1 - D", signed=True)
-        return r_red * plain._combine(logits, None, backend)
+        return r_red * REWARD_METHODS["gail-s"]._combine(logits, None, backend)
 
 
 REWARD_METHODS.setdefault(
@@ -82,15 +81,12 @@ def main() -> None:
     parser.add_argument("--write", type=Path, required=True, help="the Markdown table (a JSON beside it keeps finished runs)")
     args = parser.parse_args()
     th.set_num_threads(1)
-    state_file = args.write.with_suffix(".json")
-    done: dict[str, Any] = json.loads(state_file.read_text()) if state_file.exists() else {}
-    for method in args.methods:
-        for seed in args.seeds:
-            key = f"{method}/{seed}/{args.steps}"
-            if key not in done:
-                done[key] = run(method, seed, args.steps)
-                print(key, done[key], flush=True)
-                atomic_text(state_file, json.dumps(done, indent=1))
+    jobs = {
+        f"{method}/{seed}/{args.steps}": partial(run, method, seed, args.steps)
+        for method in args.methods
+        for seed in args.seeds
+    }
+    done = run_missing(args.write.with_suffix(".json"), jobs)
     command = f"python benchmarks/survival_corridor.py --seeds {' '.join(map(str, args.seeds))}"
     if tuple(args.methods) != METHODS:
         command += " --methods " + " ".join(args.methods)

@@ -48,3 +48,26 @@ def test_callback_saves_every_n_steps_and_at_the_end(tmp_path):
     model.learn(192, callback=callback)
     assert callback.n_saved == 3  # between rollouts at 64 and 128, and at the end (192)
     assert json.loads((tmp_path / "state.json").read_text()) == {"num_timesteps": 192, "k": 1}
+
+
+def test_run_missing_runs_only_what_the_file_lacks_and_keeps_each_result_at_once(tmp_path, capsys):
+    from sb3_sail.experiments.checkpoint import read_json, run_missing
+
+    path = tmp_path / "results.json"
+    calls = []
+
+    def job(key, fail=False):
+        def run():
+            calls.append(key)
+            if fail:
+                raise RuntimeError("stopped")
+            return {"value": key}
+
+        return run
+
+    with pytest.raises(RuntimeError, match="stopped"):
+        run_missing(path, {"a": job("a"), "b": job("b", fail=True)})
+    assert read_json(path) == {"a": {"value": "a"}}  # saved before the next job started
+    done = run_missing(path, {"a": job("a"), "b": job("b")}, show=lambda result: result["value"].upper())
+    assert done == {"a": {"value": "a"}, "b": {"value": "b"}} and calls == ["a", "b", "b"]
+    assert capsys.readouterr().out.splitlines()[-1] == "b: B"

@@ -15,7 +15,7 @@ import json
 import os
 import shutil
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -37,6 +37,7 @@ __all__ = [
     "recover",
     "restore_normalizer",
     "resume_or_create",
+    "run_missing",
     "save_checkpoint",
 ]
 
@@ -63,6 +64,27 @@ def read_json(path: str | os.PathLike[str]) -> Any:
 def atomic_json(path: Path, data: Any) -> None:
     """Write ``data`` as JSON to ``path`` through a temporary file and a rename."""
     atomic_text(path, json.dumps(data, indent=2))
+
+
+def run_missing(
+    path: Path, jobs: Mapping[str, Callable[[], Any]], show: Callable[[Any], Any] = lambda result: result
+) -> dict[str, Any]:
+    """
+    Results kept as JSON in one file, for a script's jobs: each job whose key the file lacks is run,
+    printed and saved at once, so a stopped script started again goes on where it was.
+
+    :param path: the JSON file (an object of key -> result)
+    :param jobs: key -> job, in the order to run them
+    :param show: what to print of a new result
+    :return: every result of the file, the new ones included
+    """
+    done: dict[str, Any] = read_json(path) if path.exists() else {}
+    for key, job in jobs.items():
+        if key not in done:
+            done[key] = job()
+            print(f"{key}: {show(done[key])}", flush=True)
+            atomic_json(path, done)
+    return done
 
 
 def _sibling(folder: Path, suffix: str) -> Path:
