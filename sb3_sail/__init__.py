@@ -7,6 +7,7 @@ the experiment layer (:mod:`sb3_sail.experiments`) builds on them and is never i
 
 from sb3_sail.absorbing import AbsorbingIndicatorWrapper, AbsorbingStateWrapper, pad_absorbing
 from sb3_sail.actions import UnclippedActions
+from sb3_sail.bc_regularizer import BCRegularizer
 from sb3_sail.callback import SAILCallback
 from sb3_sail.compat import lunar_lander_id, resolve_env_id
 from sb3_sail.demos import Demonstrations, load_demos
@@ -28,6 +29,7 @@ __all__ = [
     "REWARD_METHODS",
     "AbsorbingIndicatorWrapper",
     "AbsorbingStateWrapper",
+    "BCRegularizer",
     "Demonstrations",
     "Discriminator",
     "RewardMethod",

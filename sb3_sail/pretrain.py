@@ -17,7 +17,7 @@ from stable_baselines3.common.vec_env import VecNormalize, unwrap_vec_normalize
 
 from sb3_sail.demos import Demonstrations
 
-__all__ = ["pretrain_policy"]
+__all__ = ["PolicyCloner", "pretrain_policy"]
 
 
 def _policy_observations(model: BaseAlgorithm, demos: Demonstrations) -> np.ndarray:
@@ -39,6 +39,85 @@ def _policy_observations(model: BaseAlgorithm, demos: Demonstrations) -> np.ndar
             rms.mean, rms.var, rms.count = obs.mean(axis=0).astype(np.float64), obs.var(axis=0) + 1e-8, float(len(obs))
         obs = normalize.normalize_obs(obs)
     return obs
+
+
+class PolicyCloner:
+    """
+    Behavioural-cloning steps on an actor-critic policy, shared by :func:`pretrain_policy` and
+    :class:`~sb3_sail.bc_regularizer.BCRegularizer`: one Adam optimiser over the policy's
+    action network (never its log-std or value network), its minibatches drawn from the
+    demonstrations. The observations are normalised again at each call, so a ``VecNormalize``
+    whose statistics move in training is followed.
+
+    :param model: an SB3 on-policy algorithm with a ``Box`` or ``Discrete`` action space
+    :param demos: the demonstrations, raw observations as the environment returns them
+    :param batch_size: pairs per step
+    :param learning_rate: Adam's learning rate
+    :param seed: seed of the minibatches
+    :param caller: named in the errors
+    """
+
+    def __init__(
+        self,
+        model: BaseAlgorithm,
+        demos: Demonstrations,
+        batch_size: int = 64,
+        learning_rate: float = 1e-3,
+        seed: int | None = 0,
+        caller: str = "PolicyCloner",
+    ) -> None:
+        if batch_size < 1 or learning_rate <= 0:
+            raise ValueError(f"Need batch_size >= 1 and learning_rate > 0, got {batch_size} and {learning_rate}.")
+        policy = model.policy
+        if not isinstance(policy, ActorCriticPolicy):
+            raise ValueError(f"{caller} needs an actor-critic policy (TRPO, PPO, A2C), got {type(policy).__name__}.")
+        action_space = model.action_space
+        if isinstance(action_space, spaces.Box):
+            target = th.as_tensor(np.clip(demos.acts, action_space.low, action_space.high), dtype=th.float32)
+        elif isinstance(action_space, spaces.Discrete):
+            target = th.as_tensor(demos.acts.reshape(-1), dtype=th.long)
+        else:
+            raise ValueError(f"{caller} supports Box and Discrete actions, got {action_space}.")
+        self.model, self.demos, self.policy, self.batch_size = model, demos, policy, batch_size
+        self.continuous = isinstance(action_space, spaces.Box)
+        self.target = target.to(policy.device)
+        _policy_observations(model, demos)  # refuses a shape mismatch now, not at the first step
+        parameters = [p for name, p in policy.named_parameters() if name != "log_std" and p.requires_grad]
+        self.optimizer = th.optim.Adam(parameters, lr=learning_rate)
+        self.rng = np.random.default_rng(seed)
+
+    def _loss_of(self, obs: th.Tensor, index: th.Tensor) -> th.Tensor:
+        distribution: Any = self.policy.get_distribution(obs[index]).distribution
+        if self.continuous:
+            return (distribution.mean - self.target[index].reshape(distribution.mean.shape)).pow(2).mean()
+        return th.nn.functional.cross_entropy(distribution.logits, self.target[index])
+
+    def _observations(self) -> th.Tensor:
+        return th.as_tensor(_policy_observations(self.model, self.demos), device=self.policy.device)
+
+    def fit(self, gradient_steps: int, learning_rate: float | None = None) -> None:
+        """
+        :param gradient_steps: Adam steps
+        :param learning_rate: this call's learning rate (default: the one given at creation)
+        """
+        if learning_rate is not None:
+            for group in self.optimizer.param_groups:
+                group["lr"] = learning_rate
+        obs = self._observations()
+        training = self.policy.training
+        self.policy.set_training_mode(True)
+        for _ in range(gradient_steps):
+            loss = self._loss_of(obs, th.as_tensor(self.rng.integers(0, len(obs), self.batch_size), device=obs.device))
+            self.optimizer.zero_grad()
+            loss.backward()
+            self.optimizer.step()
+        self.policy.set_training_mode(training)
+
+    def loss(self) -> float:
+        """:return: the cloning loss over all pairs"""
+        obs = self._observations()
+        with th.no_grad():
+            return float(self._loss_of(obs, th.arange(len(obs), device=obs.device)))
 
 
 def pretrain_policy(
@@ -68,36 +147,8 @@ def pretrain_policy(
     :param seed: seed of the minibatches
     :return: the loss over all pairs after fitting
     """
-    if gradient_steps < 0 or batch_size < 1:
-        raise ValueError(f"Need gradient_steps >= 0 and batch_size >= 1, got {gradient_steps} and {batch_size}.")
-    policy = model.policy
-    if not isinstance(policy, ActorCriticPolicy):
-        raise ValueError(f"pretrain_policy needs an actor-critic policy (TRPO, PPO, A2C), got {type(policy).__name__}.")
-    action_space = model.action_space
-    obs = th.as_tensor(_policy_observations(model, demos), device=policy.device)
-    if isinstance(action_space, spaces.Box):
-        target = th.as_tensor(np.clip(demos.acts, action_space.low, action_space.high), dtype=th.float32)
-    elif isinstance(action_space, spaces.Discrete):
-        target = th.as_tensor(demos.acts.reshape(-1), dtype=th.long)
-    else:
-        raise ValueError(f"pretrain_policy supports Box and Discrete actions, got {action_space}.")
-    target = target.to(policy.device)
-
-    def loss_of(index: th.Tensor) -> th.Tensor:
-        distribution: Any = policy.get_distribution(obs[index]).distribution
-        if isinstance(action_space, spaces.Box):
-            return (distribution.mean - target[index].reshape(distribution.mean.shape)).pow(2).mean()
-        return th.nn.functional.cross_entropy(distribution.logits, target[index])
-
-    parameters = [p for name, p in policy.named_parameters() if name != "log_std" and p.requires_grad]
-    optimizer = th.optim.Adam(parameters, lr=learning_rate)
-    rng = np.random.default_rng(seed)
-    policy.set_training_mode(True)
-    for _ in range(gradient_steps):
-        loss = loss_of(th.as_tensor(rng.integers(0, len(obs), batch_size), device=policy.device))
-        optimizer.zero_grad()
-        loss.backward()
-        optimizer.step()
-    policy.set_training_mode(False)
-    with th.no_grad():
-        return float(loss_of(th.arange(len(obs), device=policy.device)))
+    if gradient_steps < 0:
+        raise ValueError(f"Need gradient_steps >= 0, got {gradient_steps}.")
+    cloner = PolicyCloner(model, demos, batch_size, learning_rate, seed, "pretrain_policy")
+    cloner.fit(gradient_steps)
+    return cloner.loss()

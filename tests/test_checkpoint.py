@@ -53,7 +53,7 @@ def test_callback_saves_every_n_steps_and_at_the_end(tmp_path):
 def test_run_missing_runs_only_what_the_file_lacks_and_keeps_each_result_at_once(tmp_path, capsys):
     from sb3_sail.experiments.checkpoint import read_json, run_missing
 
-    path = tmp_path / "results.json"
+    path = tmp_path / "not yet" / "results.json"  # the folder is made, the first result is not lost
     calls = []
 
     def job(key, fail=False):

@@ -73,11 +73,12 @@ def run_missing(
     Results kept as JSON in one file, for a script's jobs: each job whose key the file lacks is run,
     printed and saved at once, so a stopped script started again goes on where it was.
 
-    :param path: the JSON file (an object of key -> result)
+    :param path: the JSON file (an object of key -> result); its folder is made if missing
     :param jobs: key -> job, in the order to run them
     :param show: what to print of a new result
     :return: every result of the file, the new ones included
     """
+    path.parent.mkdir(parents=True, exist_ok=True)  # now, not after the first job's minutes
     done: dict[str, Any] = read_json(path) if path.exists() else {}
     for key, job in jobs.items():
         if key not in done:
