@@ -4,7 +4,7 @@ Imitate gymnasium's LunarLander heuristic controller with SAIL-b and TRPO.
 1. Record 10 demonstration episodes of the built-in heuristic (the paper used 10 human landings).
 2. Clone the demonstrations into the policy (``pretrain_policy``), then train sb3-contrib's
    TRPO, unchanged, on the learned SAIL-b reward (the environment's reward is never shown to
-   the agent).
+   the agent), with a few cloning steps after each update (``BCRegularizer``).
 3. Evaluate the policy for 50 deterministic episodes on the environment's own reward, next to
    the expert's return.
 
@@ -29,7 +29,7 @@ from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-from sb3_sail import METHODS, VecSAILWrapper, load_demos, lunar_lander_id, pretrain_policy
+from sb3_sail import METHODS, BCRegularizer, VecSAILWrapper, load_demos, lunar_lander_id, pretrain_policy
 from sb3_sail.experiments.hyperparams import paper_trpo_kwargs
 from sb3_sail.rollouts import collect_demos, lunar_lander_heuristic
 
@@ -45,6 +45,9 @@ def parse_args() -> argparse.Namespace:
     parser.add_argument("--demos", type=Path, default=None, help="use this .npz instead of recording the heuristic")
     parser.add_argument("--eval-episodes", type=int, default=50)
     parser.add_argument("--bc-init", type=int, default=1000, help="behavioural-cloning steps first, 0: none")
+    parser.add_argument(
+        "--bc-reg", type=int, default=10, help="behavioural-cloning steps after each TRPO update (BCRegularizer), 0: none"
+    )
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--save", type=Path, default=None, help="folder for the policy, reward model and demos")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
@@ -78,7 +81,10 @@ def main() -> None:
         pretrain_policy(model, demos, gradient_steps=args.bc_init, seed=args.seed)
     start = time.time()
     # every 3 rollouts, the discriminator trains on each of them (one Adam step per rollout)
-    model.learn(args.steps, callback=venv.callback(train_freq=3), progress_bar=not args.no_progress)
+    callbacks = [venv.callback(train_freq=3)]
+    if args.bc_reg:  # not in the paper: keeps the clone's landing while the reward is still uninformed
+        callbacks.append(BCRegularizer(demos, gradient_steps=args.bc_reg, seed=args.seed))
+    model.learn(args.steps, callback=callbacks, progress_bar=not args.no_progress)
     elapsed = time.time() - start
     print(f"trained {args.steps} steps in {elapsed:.0f} s ({args.steps / elapsed:.0f} steps/s)")
     venv.close()

@@ -4,6 +4,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
@@ -71,3 +72,11 @@ def test_sac_hopper_script_trains_off_policy_with_absorbing_states(tmp_path):
     )
     assert "200 expert pairs from 4 trajectories; sail-b" in out and "SAC + sail-b:" in out
     assert {p.name for p in tmp_path.iterdir()} == {"policy.zip", "reward.pt"}
+
+
+def test_lunar_lander_script_trains_with_its_cloning_pull_and_evaluates(tmp_path):
+    pytest.importorskip("Box2D")
+    args = ["--steps", "2048", "--n-envs", "2", "--dummy", "--episodes", "2", "--eval-episodes", "2", "--bc-reg", "5"]
+    out = run_example("lunar_lander.py", *args, "--no-progress", "--save", str(tmp_path))
+    assert "2 expert episodes" in out and "landed (return >= 200)" in out
+    assert len(np.load(tmp_path / "eval_returns.npy")) == 2

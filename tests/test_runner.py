@@ -240,6 +240,20 @@ def test_cloned_start_balances_before_any_adversarial_update(demos_file, tmp_pat
         tiny_spec(demos_file, "bc", bc_init=10)
 
 
+def test_bc_reg_clones_after_each_policy_update_but_the_first_rollout(demos_file, tmp_path, monkeypatch):
+    from sb3_sail.pretrain import PolicyCloner
+
+    fits = []
+    fit = PolicyCloner.fit
+    monkeypatch.setattr(PolicyCloner, "fit", lambda self, steps, *args: fits.append(steps) or fit(self, steps, *args))
+    train(tiny_spec(demos_file, "gail", total_steps=2048, eval_episodes=1, bc_reg=7), tmp_path / "pulled")
+    assert fits == [1000, 7]  # the cloned start, then one pull between the two rollouts
+    with pytest.raises(ValueError, match="not BC or off-policy"):
+        tiny_spec(demos_file, "bc", bc_reg=10)
+    with pytest.raises(ValueError, match="bc_reg must be >= 0"):
+        tiny_spec(demos_file, "gail", bc_reg=-1)
+
+
 def tiny_sac_spec(demos_file, method: str, **overrides) -> RunSpec:
     settings = dict(
         demos=str(demos_file),

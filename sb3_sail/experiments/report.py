@@ -703,9 +703,9 @@ def _schedule(spec: dict[str, Any]) -> str:
         return f"; discriminator: {steps}, no cloned start"
     rollouts = spec.get("disc_rollouts", 1)
     steps = "one gradient step (the paper's)" if rollouts == 1 else f"{rollouts} gradient steps"
-    return f"; discriminator: {steps} every {spec['n_g']} iterations" + (
-        f"; policy cloned first ({spec['bc_init']} steps)" if spec.get("bc_init") else "; no cloned start"
-    )
+    cloned = f"; policy cloned first ({spec['bc_init']} steps)" if spec.get("bc_init") else "; no cloned start"
+    pulled = f", {spec['bc_reg']} cloning steps after each policy update" if spec.get("bc_reg") else ""
+    return f"; discriminator: {steps} every {spec['n_g']} iterations" + cloned + pulled
 
 
 def _variant_section(summaries: dict[str, dict[str, MethodSummary]]) -> list[str]:

@@ -37,6 +37,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
 from sb3_sail.absorbing import AbsorbingIndicatorWrapper, AbsorbingStateWrapper, ordinary_observation
 from sb3_sail.actions import UnclippedActions
+from sb3_sail.bc_regularizer import BCRegularizer
 from sb3_sail.compat import resolve_env_id
 from sb3_sail.data import SHIPPED_PREFIX
 from sb3_sail.demos import Demonstrations, load_demos
@@ -438,6 +439,8 @@ def _train_rl(
         episodes,
         checkpoints,
     ]
+    if spec.bc_reg:  # its Adam state starts afresh on resuming: a few steps' difference, not saved
+        callbacks.append(BCRegularizer(used, gradient_steps=spec.bc_reg, seed=spec.seed))
     callbacks += [callback] if callback is not None else []
     finished = learn_remaining(model, spec.total_steps, callbacks, progress_bar, tb_log_name=spec.method)
     env.close()

@@ -63,9 +63,10 @@ _INT_FIELDS = (
     "final_episodes",
     "bc_batches",
     "bc_init",
+    "bc_reg",
 )
 # the integer fields that count something: at least 1 (a seed may be 0, eval_every 0 means "20 per run")
-_COUNT_FIELDS = tuple(name for name in _INT_FIELDS if name not in ("seed", "eval_every", "bc_init"))
+_COUNT_FIELDS = tuple(name for name in _INT_FIELDS if name not in ("seed", "eval_every", "bc_init", "bc_reg"))
 
 
 def task_label(task: str, variant: str) -> str:
@@ -117,6 +118,8 @@ class RunSpec:
         adversarial training (:func:`~sb3_sail.pretrain.pretrain_policy`); 0: none, as the paper.
         :meth:`for_task` gives adversarial methods 1000 (version 0.3); the field's own default is
         0, what a spec written before the field existed ran with
+    :param bc_reg: gradient steps of behavioural cloning after each policy update
+        (:class:`~sb3_sail.BCRegularizer`, its defaults otherwise); 0: none, the default
     :param variant: LunarLander's terminal variant to train on: ``"default"``, ``"no-terminal"``
         or ``"goal-terminal"`` (:mod:`sb3_sail.experiments.lunar_lander`); evaluation always uses the default
     :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`); not with BC or no-terminal
@@ -154,6 +157,7 @@ class RunSpec:
     final_episodes: int = 50
     bc_batches: int = 10_000
     bc_init: int = 0
+    bc_reg: int = 0
     variant: str = "default"
     absorbing: bool = False
     crash_flag: bool = False
@@ -220,6 +224,10 @@ class RunSpec:
             raise ValueError(
                 f"{self.algo} runs train a learned reward from scratch: no bc_init, and BC is its own method (algo trpo)."
             )
+        if self.bc_reg < 0:
+            raise ValueError(f"bc_reg must be >= 0 (0: no cloning steps after the policy updates), got {self.bc_reg}.")
+        if self.bc_reg and (self.off_policy or self.method == "bc"):
+            raise ValueError("bc_reg pulls an on-policy adversarial run's policy to the demonstrations: not BC or off-policy.")
         if self.bc_init and self.method == "bc":
             raise ValueError("bc_init initialises an adversarial run's policy; BC itself has bc_batches.")
         if self.eval_every < 0:
