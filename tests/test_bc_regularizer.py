@@ -1,9 +1,12 @@
 import gymnasium as gym
+import numpy as np
 import pytest
 import torch as th
 from conftest import cartpole_expert
 from stable_baselines3 import PPO, SAC
+from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.logger import configure
+from stable_baselines3.common.vec_env import VecNormalize
 
 from sb3_sail import BCRegularizer, pretrain_policy
 
@@ -79,3 +82,13 @@ def test_bad_input_is_refused(cartpole_demos, pendulum_env, random_box_demos):
         SAC("MlpPolicy", pendulum_env).learn(10, callback=BCRegularizer(random_box_demos))
     with pytest.raises(ValueError, match="shape \\(4,\\), the policy's \\(3,\\)"):
         PPO("MlpPolicy", pendulum_env).learn(10, callback=BCRegularizer(cartpole_demos))
+
+
+def test_observations_follow_vec_normalize_statistics_as_they_move(cartpole_demos):
+    env = VecNormalize(make_vec_env("CartPole-v1", n_envs=1, seed=0), norm_reward=False)
+    regularizer = BCRegularizer(cartpole_demos)
+    regularizer.init_callback(PPO("MlpPolicy", env, seed=0))
+    first = regularizer.cloner._observations().clone()
+    env.obs_rms.mean = env.obs_rms.mean + 1.0  # training moved the statistics
+    np.testing.assert_allclose(regularizer.cloner._observations().numpy(), env.normalize_obs(cartpole_demos.obs), atol=1e-5)
+    assert not th.allclose(first, regularizer.cloner._observations())
