@@ -41,8 +41,8 @@ from sb3_sail import (
     load_demos,
     resolve_env_id,
 )
+from sb3_sail.demos.rollouts import collect_demos
 from sb3_sail.experiments.hyperparams import off_policy_kwargs, off_policy_reward_kwargs, paper_trpo_kwargs
-from sb3_sail.rollouts import collect_demos
 
 
 def timed_run(

@@ -2,7 +2,8 @@
 Record expert demonstrations in sb3-sail's ``.npz`` format, with metadata.
 
     python examples/collect_demos.py --env LunarLander --out sb3_sail/data/demos/LunarLander.npz
-    python examples/collect_demos.py --env Hopper-v4 --expert experts/Hopper-v4 --out sb3_sail/data/demos/Hopper-v4.npz
+    python examples/collect_demos.py --env Hopper-v4 --expert examples/experts/Hopper-v4 \
+        --out sb3_sail/data/demos/Hopper-v4.npz
 
 LunarLander uses gymnasium's built-in heuristic controller; MuJoCo tasks use an expert trained
 by ``examples/train_expert.py``. The expert is first evaluated over ``--eval-episodes``
@@ -21,7 +22,7 @@ import gymnasium as gym
 import numpy as np
 
 from sb3_sail import resolve_env_id
-from sb3_sail.rollouts import collect_demos, lunar_lander_heuristic
+from sb3_sail.demos.rollouts import collect_demos, lunar_lander_heuristic
 
 
 def main() -> None:

@@ -8,8 +8,8 @@ Imitate gymnasium's LunarLander heuristic controller with SAIL-b and TRPO.
 3. Evaluate the policy for 50 deterministic episodes on the environment's own reward, next to
    the expert's return.
 
-    python examples/lunar_lander.py                # about 25 minutes on a 2-core CPU
-    python examples/lunar_lander.py --steps 400000 --save runs/lunar
+    python examples/lunar_lander.py                # under 10 minutes on a 2-core CPU
+    python examples/lunar_lander.py --steps 1000000 --save runs/lunar
 
 Needs the box2d extra: ``pip install "sb3-sail[box2d]"``.
 """
@@ -30,14 +30,13 @@ from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
 from sb3_sail import METHODS, BCRegularizer, VecSAILWrapper, load_demos, lunar_lander_id, pretrain_policy
+from sb3_sail.demos.rollouts import collect_demos, lunar_lander_heuristic
 from sb3_sail.experiments.hyperparams import paper_trpo_kwargs
-from sb3_sail.rollouts import collect_demos, lunar_lander_heuristic
 
 
 def parse_args() -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    # 1M: at 400k the policy lands in most episodes on 2 seeds of 3 (benchmarks/results/lunar_lander_example*.md)
-    parser.add_argument("--steps", type=int, default=1_000_000, help="environment steps of TRPO (default: %(default)s)")
+    parser.add_argument("--steps", type=int, default=300_000, help="environment steps of TRPO (default: %(default)s)")
     parser.add_argument("--method", default="sail-b", choices=METHODS)
     parser.add_argument("--n-envs", type=int, default=8)
     parser.add_argument("--dummy", action="store_true", help="step the environments in this process (default: SubprocVecEnv)")

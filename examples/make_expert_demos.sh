@@ -5,6 +5,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 for env in "$@"; do
-  python examples/train_expert.py --env "$env" --out "experts/$env" --no-progress
-  python examples/collect_demos.py --env "$env" --expert "experts/$env" --out "sb3_sail/data/demos/$env.npz" --episodes 8
+  python examples/train_expert.py --env "$env" --out "examples/experts/$env" --no-progress
+  python examples/collect_demos.py --env "$env" --expert "examples/experts/$env" --out "sb3_sail/data/demos/$env.npz" --episodes 8
 done

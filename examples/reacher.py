@@ -1,17 +1,54 @@
 """
-SAIL-b on Reacher-v4 with the paper's settings: 80 expert trajectories subsampled every 20,
-1,000,000 environment steps, l_D = 0.0003, n_G = 3, gamma = 0.99, TRPO as in OpenAI baselines.
-The paper (gym's -v2 task, its own expert -3.7 ± 1.4) reports SAIL-b at -7.4 ± 2.5.
+SAIL-b on Reacher-v4 with the paper's settings: 1M steps, 80 expert trajectories, l_D = 0.0003, n_G = 3.
+The plug-in's API top to bottom: demonstrations, reward wrapper, algorithm, callback, and
+evaluation on the environment's own reward.
 
-Reacher's episodes are 50 steps long: the paper's 4 trajectories of 1000 pairs are 80 episodes.
+    python examples/reacher.py                   # the paper's budget: 1M steps
+    python examples/reacher.py --steps 200000    # a shorter try
 
-    python examples/reacher.py                  # the paper's budget
-    python examples/reacher.py --steps 200000   # a shorter try
-
-Needs the mujoco extra: ``pip install "sb3-sail[mujoco]"``. The wiring is in paper_settings.py.
+Needs the mujoco extra: ``pip install "sb3-sail[mujoco]"``. ``sb3-sail train --task Reacher-v4`` does the
+same with checkpoints, resuming and training curves.
 """
 
-from paper_settings import run
+import argparse
 
-if __name__ == "__main__":
-    run("Reacher-v4", total_steps=1_000_000, n_trajectories=80, disc_lr=0.0003, n_g=3)
+import torch as th
+from sb3_contrib import TRPO
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.evaluation import evaluate_policy
+from stable_baselines3.common.vec_env import VecNormalize
+
+from sb3_sail import UnclippedActions, VecSAILWrapper, load_demos, pretrain_policy
+
+parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+parser.add_argument("--steps", type=int, default=1_000_000, help="TRPO's environment steps")
+parser.add_argument("--seed", type=int, default=0)
+parser.add_argument("--eval-episodes", type=int, default=50)
+args = parser.parse_args()
+th.set_num_threads(1)  # small networks: more threads cost more than they give
+
+# 80 expert trajectories, every 20th pair from a random offset (the paper's protocol)
+demos = load_demos("shipped:Reacher-v4").take(80).subsample(every=20, seed=args.seed)
+print(f"{len(demos)} expert pairs, expert return {demos.metadata['expert_return_mean']:.1f}")
+
+# UnclippedActions: the reward sees the action the policy sampled, the environment gets it clipped.
+# VecSAILWrapper replaces the reward (info["env_reward"] keeps the environment's); VecNormalize
+# above it normalises the policy's observations only, so the reward sees raw ones.
+venv = make_vec_env("Reacher-v4", n_envs=8, seed=args.seed, wrapper_class=UnclippedActions)
+venv = VecSAILWrapper(venv, demos, method="sail-b", disc_kwargs={"learning_rate": 0.0003}, seed=args.seed)
+venv = VecNormalize(venv, norm_reward=False)
+
+# OpenAI baselines' TRPO, the paper's: 1024 steps per batch, max KL 0.01, 2 x 100 tanh networks
+net = dict(net_arch=dict(pi=[100, 100], vf=[100, 100]), activation_fn=th.nn.Tanh)
+model = TRPO("MlpPolicy", venv, n_steps=128, target_kl=0.01, cg_max_steps=10, cg_damping=0.1, gae_lambda=0.97,
+             n_critic_updates=5, learning_rate=1e-3, gamma=0.99, policy_kwargs=net, seed=args.seed)  # fmt: skip
+pretrain_policy(model, demos)  # start from a cloned policy (not in the paper; see the guide)
+# the callback trains the discriminator every 3 rollouts (the paper's n_G), on each of them
+model.learn(args.steps, callback=venv.callback(train_freq=3), progress_bar=True)
+
+# the environment's own reward: Monitor sits below every wrapper; the normaliser is frozen
+eval_env = VecNormalize(make_vec_env("Reacher-v4", n_envs=1, seed=args.seed + 1000, wrapper_class=UnclippedActions),
+                        training=False, norm_reward=False)  # fmt: skip
+eval_env.obs_rms = venv.obs_rms
+mean, std = evaluate_policy(model, eval_env, n_eval_episodes=args.eval_episodes, deterministic=True)
+print(f"SAIL-b: {mean:.1f} ± {std:.1f} over {args.eval_episodes} episodes (the paper's SAIL-b: -7.4 ± 2.5)")

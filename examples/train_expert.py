@@ -1,14 +1,14 @@
 """
 Train an expert policy for a MuJoCo task with rl-baselines3-zoo's TRPO hyperparameters.
 
-    python examples/train_expert.py --env Hopper-v4 --out experts/Hopper-v4
+    python examples/train_expert.py --env Hopper-v4 --out examples/experts/Hopper-v4
 
 Checkpoints every 10 minutes (``--checkpoint-every``) into ``OUT/checkpoint`` and resumes from
 there when started again with the same arguments, so it can run across sessions. Every 50k
 steps (``--eval-every``) the policy is evaluated over 5 deterministic episodes and the best one
 is kept in ``OUT/best``, which ``collect_demos.py`` uses:
 
-    nohup python examples/train_expert.py --env Hopper-v4 --out experts/Hopper-v4 --steps 3000000 &
+    nohup python examples/train_expert.py --env Hopper-v4 --out examples/experts/Hopper-v4 --steps 3000000 &
 """
 
 from __future__ import annotations

@@ -44,7 +44,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from sb3_sail.demos import Demonstrations
+from sb3_sail.demos.demonstrations import Demonstrations
 
 __all__ = [
     "ABSORBING_PAIRS",

@@ -15,7 +15,7 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.policies import ActorCriticPolicy
 from stable_baselines3.common.vec_env import VecNormalize, unwrap_vec_normalize
 
-from sb3_sail.demos import Demonstrations
+from sb3_sail.demos.demonstrations import Demonstrations
 
 __all__ = ["PolicyCloner", "pretrain_policy"]
 
@@ -44,7 +44,7 @@ def _policy_observations(model: BaseAlgorithm, demos: Demonstrations) -> np.ndar
 class PolicyCloner:
     """
     Behavioural-cloning steps on an actor-critic policy, shared by :func:`pretrain_policy` and
-    :class:`~sb3_sail.bc_regularizer.BCRegularizer`: one Adam optimiser over the policy's
+    :class:`~sb3_sail.callbacks.BCRegularizer`: one Adam optimiser over the policy's
     action network (never its log-std or value network), its minibatches drawn from the
     demonstrations. The observations are normalised again at each call, so a ``VecNormalize``
     whose statistics move in training is followed.

@@ -7,7 +7,7 @@ import torch as th
 from stable_baselines3.common.callbacks import BaseCallback
 
 from sb3_sail import Demonstrations, lunar_lander_id
-from sb3_sail.rollouts import collect_demos, lunar_lander_heuristic
+from sb3_sail.demos.rollouts import collect_demos, lunar_lander_heuristic
 
 # One thread: the networks are small, and two test processes (CI's stages, xdist) would oversubscribe.
 th.set_num_threads(1)

@@ -159,7 +159,7 @@ def test_absorbing_pairs_once_on_both_sides(cartpole_demos, tmp_path):
     wrapped = SAILWrapper(
         gym.make("CartPole-v1", max_episode_steps=30), failing, method="gail", absorbing=True, absorbing_pairs="once", seed=0
     )
-    wrapped.pairs.enabled = True
+    wrapped.start_recording()
     obs, _ = wrapped.reset(seed=0)
     steps, ordinary = 0, 0
     for _ in range(60):  # two episodes of 30 steps; CartPole pushed one way falls well before that

@@ -21,11 +21,18 @@ def test_every_mujoco_task_has_a_script():
     assert all((EXAMPLES / f"{name}.py").exists() for name in TASK_SCRIPTS)
 
 
-def test_hopper_script_trains_and_evaluates(tmp_path):
+@pytest.mark.parametrize("script", TASK_SCRIPTS)
+def test_each_task_script_trains_and_evaluates_on_the_environments_reward(script):
     pytest.importorskip("mujoco")
-    out = run_example("hopper.py", "--steps", "1024", "--eval-episodes", "1", "--save", str(tmp_path))
-    assert "200 expert pairs from 4 trajectories" in out and "SAIL-b:" in out
-    assert {p.name for p in tmp_path.iterdir()} == {"policy.zip", "vecnormalize.pkl", "reward.pt"}
+    out = run_example(f"{script}.py", "--steps", "1024", "--eval-episodes", "1")
+    assert "expert pairs, expert return" in out and "SAIL-b:" in out and "over 1 episodes" in out
+
+
+def test_task_scripts_show_the_plug_in_in_under_60_lines():
+    for name in TASK_SCRIPTS:
+        text = (EXAMPLES / f"{name}.py").read_text()
+        assert len(text.splitlines()) <= 60 and "VecSAILWrapper(" in text and "venv.callback(" in text, name
+        assert "sb3_sail.experiments" not in text, name  # the plug-in alone
 
 
 def test_collect_demos_records_metadata_and_stores_subsampled(tmp_path):

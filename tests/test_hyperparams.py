@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from sb3_sail.experiments.hyperparams import PAPER_TRPO, TASKS, task_defaults
+from sb3_sail.experiments.hyperparams import PAPER_TRPO, TASKS, is_mujoco, task_defaults
+from sb3_sail.experiments.spec import RunSpec
 
 # The paper's appendix tables: (env steps, trajectories, gamma, l_D, n_G).
 APPENDIX = {
@@ -17,11 +18,11 @@ APPENDIX = {
 @pytest.mark.parametrize("task", sorted(APPENDIX))
 def test_defaults_equal_the_papers_appendix(task):
     steps, trajectories, gamma, disc_lr, n_g = APPENDIX[task]
-    defaults = TASKS[task]
+    defaults = RunSpec.for_task(task, "sail-b")
     assert (defaults.total_steps, defaults.gamma, defaults.disc_lr, defaults.n_g) == (steps, gamma, disc_lr, n_g)
     # Reacher's 4 trajectories of 1000 pairs are 80 episodes of 50 steps
     assert defaults.n_trajectories == (80 if task == "Reacher-v4" else trajectories)
-    assert defaults.subsample == 20 and defaults.normalize
+    assert defaults.subsample == 20 and defaults.normalize and defaults.disc_rollouts == n_g
 
 
 def test_trpo_is_openai_baselines():
@@ -31,16 +32,14 @@ def test_trpo_is_openai_baselines():
 
 
 def test_lunar_lander_any_version_and_unknown_tasks():
-    assert task_defaults("LunarLander-v3") is TASKS["LunarLander"] is task_defaults("LunarLander-v2")
-    assert TASKS["LunarLander"].n_trajectories == 10
-    assert task_defaults("Swimmer-v4").demos == ""
+    assert task_defaults("LunarLander-v3") == TASKS["LunarLander"] == task_defaults("LunarLander-v2")
+    assert TASKS["LunarLander"]["n_trajectories"] == 10 and not is_mujoco("LunarLander")
+    assert "demos" not in task_defaults("Swimmer-v4") and not is_mujoco("Swimmer-v4")
 
 
 def test_v5_tasks_take_the_v4_settings_and_demonstrations():
-    from sb3_sail.experiments.hyperparams import TASKS, task_defaults
-
-    assert task_defaults("Hopper-v5") == TASKS["Hopper-v4"]
-    assert task_defaults("Ant-v5").demos == "shipped:Ant-v4"
+    assert task_defaults("Hopper-v5") == TASKS["Hopper-v4"] and is_mujoco("Hopper-v5")
+    assert RunSpec.for_task("Ant-v5", "sail-b").demos == "shipped:Ant-v4"
 
 
 def test_demonstrations_of_other_spaces_are_refused_before_training(tmp_path):

@@ -7,8 +7,8 @@ pytest.importorskip("Box2D")
 
 import numpy as np
 
+from sb3_sail.demos.rollouts import lunar_lander_heuristic
 from sb3_sail.experiments.lunar_lander import VARIANTS, CrashFlag, GoalTerminal, NoTerminal, add_crash_flag, variant_id
-from sb3_sail.rollouts import lunar_lander_heuristic
 
 
 def play(variant: str, policy, seed: int) -> dict:

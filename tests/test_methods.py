@@ -4,7 +4,7 @@ import pytest
 import torch as th
 from conftest import FAST_RED
 
-from sb3_sail.methods import ADVERSARIAL_TERMS, METHODS, PAPER_METHODS, REWARD_METHODS, RewardMethod, get_method
+from sb3_sail.rewards.methods import ADVERSARIAL_TERMS, METHODS, PAPER_METHODS, REWARD_METHODS, RewardMethod, get_method
 
 
 def paper_reward(method: RewardMethod, logits: np.ndarray, r_red: np.ndarray) -> np.ndarray:
@@ -81,8 +81,8 @@ def test_signed_reward_ends_the_episode_at_the_goal_where_the_papers_pays_to_wal
     from stable_baselines3.common.vec_env import DummyVecEnv
 
     from sb3_sail import VecSAILWrapper
+    from sb3_sail.demos.rollouts import collect_demos
     from sb3_sail.experiments.corridor import CORRIDOR_ID, corridor_expert
-    from sb3_sail.rollouts import collect_demos
 
     def make():
         return gym.make(CORRIDOR_ID)

@@ -1,7 +1,7 @@
 import numpy as np
 import torch as th
 
-from sb3_sail.networks import RunningNorm, mlp, moments, pooled
+from sb3_sail.rewards.networks import RunningNorm, mlp, moments, pooled
 
 
 def test_running_norm_matches_full_batch_statistics():

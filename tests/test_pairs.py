@@ -1,6 +1,6 @@
 import numpy as np
 
-from sb3_sail.pairs import PairBuffer
+from sb3_sail.envs.pairs import PairBuffer
 
 
 def test_mark_take_and_copies():

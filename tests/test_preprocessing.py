@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 from gymnasium import spaces
 
-from sb3_sail.preprocessing import (
+from sb3_sail.rewards.preprocessing import (
     action_dim,
     check_spaces,
     pair_features,

@@ -13,7 +13,7 @@ import yaml
 from test_runner import tiny_spec
 
 from sb3_sail.experiments.benchmark import grid_status, run_benchmark
-from sb3_sail.experiments.report import load_results, write_results_csv
+from sb3_sail.experiments.study import load_results, results_rows
 
 ray = pytest.importorskip("ray")
 
@@ -66,10 +66,8 @@ def test_the_same_grid_on_ray_and_on_the_local_pool_gives_the_same_runs(local_ra
     for spec in specs:
         results = [json.loads((tmp_path / root / spec.name / "result.json").read_text()) for root in ("ray", "local")]
         assert _without_timings(results[0]) == _without_timings(results[1])
-    csvs = [
-        write_results_csv(load_results(tmp_path / root), tmp_path / f"{root}.csv").read_text() for root in ("ray", "local")
-    ]
-    assert csvs[0] == csvs[1] and len(csvs[0].splitlines()) == 5
+    rows = [results_rows(load_results(tmp_path / root)) for root in ("ray", "local")]
+    assert rows[0] == rows[1] and len(rows[0]) == 4
 
 
 def test_a_failing_run_is_recorded_and_the_grid_goes_on(local_ray, demos_file, tmp_path):

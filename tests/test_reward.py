@@ -5,8 +5,8 @@ import torch as th
 from conftest import FAST_RED
 
 from sb3_sail import METHODS, SAILReward
-from sb3_sail.methods import get_method
-from sb3_sail.reward import combine
+from sb3_sail.rewards.methods import get_method
+from sb3_sail.rewards.model import combine
 
 
 @pytest.fixture(params=METHODS)

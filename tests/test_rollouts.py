@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from conftest import cartpole_expert
 
-from sb3_sail.rollouts import collect_demos
+from sb3_sail.demos.rollouts import collect_demos
 
 
 def test_records_every_pair_return_and_metadata():

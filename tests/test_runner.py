@@ -7,8 +7,9 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import unwrap_vec_wrapper
 
 from sb3_sail import VecSAILWrapper
+from sb3_sail.experiments.environments import env_maker
 from sb3_sail.experiments.evaluation import evaluate
-from sb3_sail.experiments.runner import env_maker, load_run_policy, read_result, train
+from sb3_sail.experiments.runner import load_run_policy, read_result, train
 from sb3_sail.experiments.spec import ALL_METHODS, RunSpec
 
 
@@ -132,7 +133,8 @@ def test_lunar_lander_variants_train_there_and_evaluate_on_the_default(variant, 
 
 
 def test_crash_flag_in_training_evaluation_and_demonstrations(lunar_demos, tmp_path):
-    from sb3_sail.experiments.runner import training_demos, training_env_maker
+    from sb3_sail.experiments.environments import training_env_maker
+    from sb3_sail.experiments.run_demos import training_demos
 
     demos = tmp_path / "lunar.npz"
     lunar_demos.save(demos)
@@ -162,7 +164,7 @@ def test_absorbing_is_refused_where_it_does_not_apply(demos_file):
 
 
 def test_demonstrations_stored_subsampled_are_not_subsampled_twice(cartpole_demos, tmp_path):
-    from sb3_sail.experiments.runner import training_demos
+    from sb3_sail.experiments.run_demos import training_demos
 
     stored = tmp_path / "stored.npz"
     cartpole_demos.subsample(5, seed=0).save(stored)  # metadata: subsample_every = 5
@@ -218,7 +220,7 @@ def test_absorbing_from_the_command_line_reaches_the_run(lunar_demos, tmp_path):
 
 
 def test_demo_seed_holds_the_demonstrations_fixed_while_the_seed_varies(demos_file):
-    from sb3_sail.experiments.runner import training_demos
+    from sb3_sail.experiments.run_demos import training_demos
 
     def pairs(**kwargs):
         return training_demos(tiny_spec(demos_file, "gail", subsample=10, **kwargs))[1].obs

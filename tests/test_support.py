@@ -5,8 +5,8 @@ import torch as th
 from conftest import FAST_RED
 
 from sb3_sail import SupportEstimator, lunar_lander_id
-from sb3_sail.preprocessing import pair_features
-from sb3_sail.rollouts import collect_demos
+from sb3_sail.demos.rollouts import collect_demos
+from sb3_sail.rewards.preprocessing import pair_features
 
 
 def auc(positive: np.ndarray, negative: np.ndarray) -> float:

@@ -48,7 +48,7 @@ def test_same_rewards_as_single_env_wrapper(reward_model):
 def test_works_under_subprocvecenv(reward_model):
     dummy = VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=2), reward_model=reward_model)
     sub = VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=2, vec_env_cls=SubprocVecEnv), reward_model=reward_model)
-    sub.pairs.enabled = True
+    sub.start_recording()
     try:
         r_dummy, _ = run(dummy, 20)
         r_sub, _infos = run(sub, 20)
@@ -74,7 +74,7 @@ def test_env_reward_kept_and_true_episode_return_logged(reward_model):
 
 def test_raw_observations_reach_the_reward_under_vecnormalize(reward_model):
     vec = VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=2), reward_model=reward_model)
-    vec.pairs.enabled = True
+    vec.start_recording()
     norm = VecNormalize(vec, norm_obs=True, norm_reward=False)
     norm.seed(0)
     policy_obs = [norm.reset()]
@@ -94,7 +94,7 @@ def test_refuses_to_sit_above_vecnormalize(reward_model):
 
 def test_pairs_are_the_previous_obs_and_the_actions(reward_model):
     vec = VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=2), reward_model=reward_model)
-    vec.pairs.enabled = True
+    vec.start_recording()
     obs = vec.reset()
     actions = np.array([[0.5], [-1.0]], dtype=np.float32)
     vec.step(actions)

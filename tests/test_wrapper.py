@@ -62,7 +62,7 @@ def test_sb3_does_not_add_a_monitor_above(env):
 
 
 def test_pairs_are_recorded_as_the_env_saw_them(env):
-    env.pairs.enabled = True  # as the callback does when training starts
+    env.start_recording()  # as the callback does when training starts
     obs, _ = env.reset(seed=1)
     seen = []
     for _ in range(4):

@@ -1,6 +1,6 @@
 """
 The demonstrations shipped with the package (``sb3_sail/data/demos/<name>.npz``): the paper's
-tasks, recorded from the experts of ``experts/`` (see ``docs/experts.md``). Load one with
+tasks, recorded from the experts of ``examples/experts/`` (see ``docs/experts.md``). Load one with
 ``load_demos("shipped:Hopper-v4")``, from any directory.
 """
 

@@ -4,7 +4,7 @@ Aggregate statistics of expert-normalised final returns, as ``rliable`` computes
 the interquartile mean (IQM), median, mean and optimality gap, with 95% stratified bootstrap
 confidence intervals over runs (seeds), strata being the tasks.
 
-Computed from the rows of a report's ``results.csv`` (:data:`~sb3_sail.experiments.report.RESULTS_COLUMNS`):
+Computed from the rows of a report's ``results.csv`` (:data:`~sb3_sail.experiments.study.RESULTS_COLUMNS`):
 the score of a run is ``(final_mean - random_mean) / (expert_mean - random_mean)``, a task is a
 ``(task, variant)`` pair. Where every task of a method has as many runs, rliable gets its runs x
 tasks matrix and computes everything itself; where tasks have different numbers of seeds (5 on

@@ -12,7 +12,7 @@ import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.policies import ActorCriticPolicy
 
-from sb3_sail.demos import Demonstrations
+from sb3_sail.demos.demonstrations import Demonstrations
 from sb3_sail.experiments.hyperparams import PAPER_NET_ARCH
 
 __all__ = ["make_bc_policy", "make_bc_trainer"]

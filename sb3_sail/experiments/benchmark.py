@@ -130,7 +130,7 @@ def grid_from_config(config: dict[str, Any], overrides: dict[str, Any] | None = 
             merged.update({_SINGULAR.get(k, k): v for k, v in layer.items()})
         if not merged.get("tasks"):
             raise ValueError("A benchmark needs tasks (--tasks, or tasks: in the config file).")
-        axes = {
+        axes: dict[str, Any] = {
             key: _grid_values(key, merged[key]) if key in merged and merged[key] is not None else default
             for key, default in (
                 ("methods", list(PAPER_RUN_METHODS)),

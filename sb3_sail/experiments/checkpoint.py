@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
+from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.vec_env import VecNormalize, unwrap_vec_wrapper
 
 from sb3_sail.experiments.evaluation import model_policy
@@ -117,6 +118,7 @@ def read_state(folder: Path) -> dict[str, Any] | None:
 
 def normalizer_stats(venv: VecNormalize) -> dict[str, np.ndarray]:
     """:return: ``VecNormalize``'s statistics as plain arrays (saved without pickle)"""
+    assert isinstance(venv.obs_rms, RunningMeanStd)  # a Box observation space: one statistic, not a dict
     return {
         "obs_mean": venv.obs_rms.mean,
         "obs_var": venv.obs_rms.var,
@@ -138,6 +140,7 @@ def restore_normalizer(venv: VecNormalize, folder: Path) -> bool:
     path = Path(folder) / NORMALIZER
     if not path.exists():
         return False
+    assert isinstance(venv.obs_rms, RunningMeanStd)
     with np.load(path, allow_pickle=False) as stats:
         venv.obs_rms.mean, venv.obs_rms.var, venv.obs_rms.count = (
             stats["obs_mean"],
@@ -171,7 +174,7 @@ def save_checkpoint(model: BaseAlgorithm, folder: Path, extra: Callable[[Path], 
     venv = model.get_env()
     normalizer = unwrap_vec_wrapper(venv, VecNormalize) if venv is not None else None
     if normalizer is not None:
-        np.savez(new / NORMALIZER, **normalizer_stats(normalizer))
+        np.savez(new / NORMALIZER, **normalizer_stats(normalizer))  # type: ignore[arg-type]  # numpy's stub types **kwds as bool
     if extra is not None:
         extra(new)
     atomic_json(new / STATE, {"num_timesteps": int(model.num_timesteps), **state})

@@ -111,8 +111,9 @@ def _result_line(result: dict[str, Any]) -> str:
 
 
 def _evaluate(args: argparse.Namespace) -> int:
+    from sb3_sail.experiments.environments import env_maker
     from sb3_sail.experiments.evaluation import evaluate
-    from sb3_sail.experiments.runner import env_maker, load_run_policy
+    from sb3_sail.experiments.runner import load_run_policy
 
     spec = RunSpec.from_dict(read_json(_run_file(args.run, "spec.json")))
     returns = evaluate(env_maker(spec), load_run_policy(args.run, args.which), args.episodes, args.seed)
@@ -170,17 +171,19 @@ def _status(args: argparse.Namespace) -> int:
 
 
 def _report(args: argparse.Namespace) -> int:
-    from sb3_sail.experiments.report import load_results, write_report, write_results_csv
+    from sb3_sail.experiments.report import study_from_runs, write_report
+    from sb3_sail.experiments.study import load_results, write_study
 
-    out = args.out or args.root / "report"
+    study_folder = (args.root / "results.csv").is_file() and not any(args.root.glob("**/result.json"))
+    out = args.out or (args.root if study_folder else args.root / "report")
     if args.csv_only:
         results = load_results(args.root)
         if not results:
             raise FileNotFoundError(f"No finished runs (result.json) under {args.root}.")
-        out.mkdir(parents=True, exist_ok=True)
-        print(f"{len(results)} runs written to {write_results_csv(results, out / 'results.csv')}")
+        write_study(study_from_runs(results, args.title or "Benchmark"), out)
+        print(f"{len(results)} runs written to {out / 'results.csv'}, {out / 'curves.csv'} and {out / 'study.yaml'}")
         return 0
-    path = write_report(args.root, out, title=args.title, reps=args.reps)
+    path = write_report(args.root, out, title=args.title, reps=args.reps, add=args.add)
     print(f"report written to {path}")
     return 0
 
@@ -256,15 +259,18 @@ def build_parser() -> argparse.ArgumentParser:
     status.add_argument("root", type=Path, help="benchmark folder")
     status.set_defaults(func=_status)
 
-    report = commands.add_parser("report", help="tables and figures from a benchmark's results")
-    report.add_argument("root", type=Path, help="benchmark folder")
-    report.add_argument("--out", type=Path, help="output folder (default: ROOT/report)")
-    report.add_argument("--title", default="Benchmark")
+    report = commands.add_parser("report", help="tables and figures from a benchmark's runs or a study's data")
+    report.add_argument("root", type=Path, help="benchmark folder, or a study folder (results.csv, curves.csv)")
+    report.add_argument("--out", type=Path, help="output folder (default: ROOT/report; a study folder: ROOT)")
+    report.add_argument("--title", default=None, help="the report's heading (default: the study's, else Benchmark)")
     report.add_argument(
         "--reps", type=_positive_int, default=10_000, help="bootstrap replications of the intervals (default: %(default)s)"
     )
     report.add_argument(
-        "--csv-only", action="store_true", help="write only OUT/results.csv (e.g. for an archive whose reward models are gone)"
+        "--csv-only", action="store_true", help="write only the study's data: OUT/results.csv, curves.csv, study.yaml"
+    )
+    report.add_argument(
+        "--add", action="store_true", help="add ROOT's runs to the study already in OUT (a run in both: ROOT's)"
     )
     report.set_defaults(func=_report)
     return parser

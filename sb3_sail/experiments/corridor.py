@@ -37,7 +37,7 @@ class Corridor(gym.Env[np.ndarray, int]):
             raise ValueError(f"Corridor needs length >= 1, got {length}.")
         self.length = length
         self.observation_space = spaces.Box(0.0, 1.0, (length + 1,), np.float32)
-        self.action_space = spaces.Discrete(3)
+        self.action_space = spaces.Discrete(3)  # type: ignore[assignment]  # gymnasium types it Space[int], Discrete's is int64
         self.x = 0
 
     def _obs(self) -> np.ndarray:
@@ -62,4 +62,4 @@ def corridor_expert(obs: np.ndarray) -> int:
 
 
 if CORRIDOR_ID.split(":")[1] not in gym.envs.registry:
-    gym.register(CORRIDOR_ID.split(":")[1], entry_point=Corridor, max_episode_steps=60)
+    gym.register(CORRIDOR_ID.split(":")[1], entry_point=f"{__name__}:Corridor", max_episode_steps=60)

@@ -54,9 +54,7 @@ def model_policy(model: Any, normalizer: VecNormalize | None = None) -> Policy:
     """:return: ``model``'s deterministic policy on raw observations (normalised first when ``normalizer`` is given)"""
 
     def policy(obs: np.ndarray) -> Any:
-        if normalizer is not None:
-            obs = normalizer.normalize_obs(obs)
-        action, _ = model.predict(obs, deterministic=True)
+        action, _ = model.predict(obs if normalizer is None else normalizer.normalize_obs(obs), deterministic=True)
         return action
 
     return policy

@@ -136,7 +136,9 @@ def train_expert(
     def create() -> TRPO:
         return TRPO("MlpPolicy", venv, n_steps=spec["batch"] // n_envs, seed=seed, device="cpu", **spec["kwargs"])
 
-    model, state = resume_or_create(folder / CHECKPOINT, TRPO, venv, create)
+    loaded, state = resume_or_create(folder / CHECKPOINT, TRPO, venv, create)
+    assert isinstance(loaded, TRPO)
+    model = loaded
     if state is not None:
         print(f"resuming {env_id} from {model.num_timesteps} steps")
     if model.num_timesteps < total_steps:

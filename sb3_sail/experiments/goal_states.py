@@ -11,9 +11,10 @@ prefers no-op there teaches the agent to land and stop rather than hover.
 from __future__ import annotations
 
 import numpy as np
+from gymnasium import spaces
 
-from sb3_sail.demos import Demonstrations
-from sb3_sail.reward import SAILReward
+from sb3_sail.demos.demonstrations import Demonstrations
+from sb3_sail.rewards.model import SAILReward
 
 __all__ = ["LUNAR_LANDER_ACTIONS", "goal_state_rewards", "select_goal_states"]
 
@@ -45,12 +46,13 @@ def goal_state_rewards(reward_model: SAILReward, demos: Demonstrations) -> np.nd
     obs = demos.obs[index].astype(np.float32)
     # Features the model's observations add to gymnasium's (the crash flag, the absorbing
     # indicator) are 0 at the expert's states, which precede any crash or termination.
-    extra = int(np.prod(reward_model.observation_space.shape)) - obs.shape[1]
+    extra = int(np.prod(reward_model.observation_space.shape or ())) - obs.shape[1]
     if extra < 0:
         raise ValueError(
             f"The reward model's observations have {obs.shape[1] + extra} "
             f"features, fewer than the demonstrations' {obs.shape[1]}."
         )
     obs = np.concatenate([obs, np.zeros((len(obs), extra), np.float32)], axis=1)
+    assert isinstance(reward_model.action_space, spaces.Discrete)  # select_goal_states checked LunarLander's
     n_actions = int(reward_model.action_space.n)
     return np.array([reward_model(obs, np.full(len(obs), action)).mean() for action in range(n_actions)])

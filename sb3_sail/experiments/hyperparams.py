@@ -7,18 +7,17 @@ The paper ran gym's ``-v2`` MuJoCo tasks; these are the ``-v4`` ones gymnasium s
 
 from __future__ import annotations
 
-import dataclasses
-from dataclasses import dataclass
 from typing import Any
 
 import torch as th
 
 __all__ = [
+    "GENERIC_TASK",
     "OFF_POLICY",
     "OFF_POLICY_GRAD_PENALTY",
     "PAPER_TRPO",
     "TASKS",
-    "TaskDefaults",
+    "is_mujoco",
     "off_policy_kwargs",
     "off_policy_reward_kwargs",
     "paper_trpo_kwargs",
@@ -53,9 +52,8 @@ def paper_trpo_kwargs(n_envs: int, gamma: float = 0.99) -> dict[str, Any]:
 
 #: Off-policy algorithms the runner trains through :class:`~sb3_sail.SAILReplayBuffer`.
 OFF_POLICY = ("sac", "td3")
-#: The discriminator's gradient penalty in off-policy runs (Discriminator-Actor-Critic's 10): one
-#: discriminator step per environment step without it separated Hopper's agent and expert pairs
-#: perfectly within 3k steps, and the learned reward was ~0 everywhere (docs/results/offpolicy)
+#: The discriminator's gradient penalty in off-policy runs (Discriminator-Actor-Critic's 10; the
+#: guide's "Off-policy" says why)
 OFF_POLICY_GRAD_PENALTY = 10.0
 
 
@@ -95,74 +93,43 @@ def off_policy_kwargs(algo: str, total_steps: int) -> dict[str, Any]:
     return kwargs
 
 
-@dataclass(frozen=True)
-class TaskDefaults:
-    """
-    The paper's settings for one task.
-
-    :param total_steps: environment steps of the learner (appendix table "Env Steps")
-    :param n_trajectories: expert trajectories used (1000 pairs each; Reacher's episodes are 50
-        steps long, so its 4 x 1000 pairs are 80 episodes)
-    :param subsample: keep every ``subsample``-th pair of each trajectory (1: all)
-    :param gamma: discount factor
-    :param disc_lr: the discriminator's learning rate ``l_D``
-    :param n_g: policy iterations per discriminator update ``n_G``
-    :param disc_rollouts: the rollouts each discriminator update trains on, one Adam step each:
-        all ``n_g`` since the previous update (the paper took one step on the latest)
-    :param bc_init: Adam steps of behavioural cloning of the policy's mean action before
-        adversarial training (not in the paper; see ``docs/results/mujoco/screening.md``)
-    :param normalize: normalise the policy's observations (baselines' MlpPolicy does)
-    :param raw_actions: an on-policy learned reward with a support term sees the policy's
-        sampled Box actions before SB3 clips them (:class:`~sb3_sail.UnclippedActions`), as in
-        the paper's OpenAI baselines code; version 0.5 for the MuJoCo tasks
-        (``docs/results/mujoco/README.md``)
-    :param demos: the demonstrations (``"shipped:<task>"``: those :mod:`sb3_sail.data` ships)
-    """
-
-    total_steps: int
-    n_trajectories: int
-    subsample: int = 20
-    gamma: float = 0.99
-    disc_lr: float = 3e-4
-    n_g: int = 3
-    disc_rollouts: int = 3
-    bc_init: int = 1000
-    normalize: bool = True
-    raw_actions: bool = False
-    demos: str = ""
-
-    def as_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
-
-
-TASKS: dict[str, TaskDefaults] = {
-    "Hopper-v4": TaskDefaults(3_000_000, 4, raw_actions=True, demos="shipped:Hopper-v4"),
-    "Reacher-v4": TaskDefaults(1_000_000, 80, raw_actions=True, demos="shipped:Reacher-v4"),
-    "HalfCheetah-v4": TaskDefaults(3_000_000, 4, raw_actions=True, demos="shipped:HalfCheetah-v4"),
-    "Walker2d-v4": TaskDefaults(3_000_000, 4, raw_actions=True, demos="shipped:Walker2d-v4"),
-    "Ant-v4": TaskDefaults(5_000_000, 4, disc_lr=1e-4, raw_actions=True, demos="shipped:Ant-v4"),
-    "Humanoid-v4": TaskDefaults(
-        30_000_000, 80, disc_lr=1e-4, n_g=5, disc_rollouts=5, raw_actions=True, demos="shipped:Humanoid-v4"
-    ),
-    # The paper gives no LunarLander budget or subsampling; 10 full episodes and 400k steps
-    # (what examples/lunar_lander.py measured to land) are ours.
-    "LunarLander": TaskDefaults(400_000, 10, subsample=1, normalize=False, demos="shipped:LunarLander"),
+#: The paper's settings per task (its appendix tables), where they depart from
+#: :class:`~sb3_sail.experiments.spec.RunSpec`'s field defaults (4 trajectories subsampled every 20,
+#: gamma 0.99, ``l_D`` 3e-4, ``n_G`` 3); the method-dependent defaults are :meth:`RunSpec.for_task`'s.
+TASKS: dict[str, dict[str, Any]] = {
+    "Hopper-v4": dict(total_steps=3_000_000, demos="shipped:Hopper-v4"),
+    # Reacher's 4 x 1000 pairs are 80 episodes of 50 steps
+    "Reacher-v4": dict(total_steps=1_000_000, n_trajectories=80, demos="shipped:Reacher-v4"),
+    "HalfCheetah-v4": dict(total_steps=3_000_000, demos="shipped:HalfCheetah-v4"),
+    "Walker2d-v4": dict(total_steps=3_000_000, demos="shipped:Walker2d-v4"),
+    "Ant-v4": dict(total_steps=5_000_000, disc_lr=1e-4, demos="shipped:Ant-v4"),
+    "Humanoid-v4": dict(total_steps=30_000_000, n_trajectories=80, disc_lr=1e-4, n_g=5, demos="shipped:Humanoid-v4"),
+    # The paper gives no LunarLander budget or subsampling; 10 full episodes and 400k steps are ours.
+    "LunarLander": dict(total_steps=400_000, n_trajectories=10, subsample=1, normalize=False, demos="shipped:LunarLander"),
 }
+#: a task the table does not know: the MuJoCo budget, no shipped demonstrations
+GENERIC_TASK: dict[str, Any] = dict(total_steps=3_000_000)
 
 
-def task_defaults(task: str) -> TaskDefaults:
-    """
-    :param task: a key of :data:`TASKS` (``"LunarLander"`` for any of its versions)
-    :return: the paper's settings (a ``-v5`` task gets its ``-v4`` task's), or the generic MuJoCo ones
-        (3M steps, 4 trajectories) for another task
-    """
+def _known(task: str) -> str | None:
+    """:return: the key of :data:`TASKS` for a task (any LunarLander version; a ``-v5`` task's ``-v4``), or None"""
     if task.startswith("LunarLander"):
-        return TASKS["LunarLander"]
+        return "LunarLander"
     if task in TASKS:
-        return TASKS[task]
+        return task
     # gymnasium 1.x's -v5 MuJoCo tasks: the paper's settings and the -v4 demonstrations, which
     # the runner validates against the -v5 spaces (they differ for Ant and Humanoid)
     base = task.removesuffix("-v5") + "-v4"
-    if task.endswith("-v5") and base in TASKS:
-        return TASKS[base]
-    return TaskDefaults(3_000_000, 4)
+    return base if task.endswith("-v5") and base in TASKS else None
+
+
+def task_defaults(task: str) -> dict[str, Any]:
+    """:return: the paper's settings for ``task`` (a copy of its :data:`TASKS` entry, or :data:`GENERIC_TASK`)"""
+    known = _known(task)
+    return dict(TASKS[known] if known is not None else GENERIC_TASK)
+
+
+def is_mujoco(task: str) -> bool:
+    """:return: whether ``task`` is one of the paper's MuJoCo tasks (or its ``-v5``)"""
+    known = _known(task)
+    return known is not None and known != "LunarLander"

@@ -42,7 +42,7 @@ import numpy as np
 from gymnasium import spaces
 
 from sb3_sail.compat import lunar_lander_id
-from sb3_sail.demos import Demonstrations
+from sb3_sail.demos.demonstrations import Demonstrations
 from sb3_sail.experiments.spec import VARIANTS
 
 __all__ = ["VARIANTS", "CrashFlag", "GoalTerminal", "NoTerminal", "add_crash_flag", "is_goal_landing", "variant_id"]
@@ -54,7 +54,7 @@ ENV_TERMINATED_KEY = "env_terminated"
 
 def is_goal_landing(env: gym.Env) -> bool:
     """:return: whether the (unwrapped) LunarLander is at rest, uncrashed and between the flags"""
-    lander = env.unwrapped
+    lander: Any = env.unwrapped  # gymnasium's LunarLander: its Box2D bodies and flags
     return (
         not lander.lander.awake and not lander.game_over and lander.helipad_x1 <= lander.lander.position.x <= lander.helipad_x2
     )
@@ -111,13 +111,15 @@ class CrashFlag(gym.ObservationWrapper):
         if not isinstance(env.unwrapped, LunarLander):
             raise ValueError(f"CrashFlag is for LunarLander, got {env.unwrapped!r}.")
         super().__init__(env)
+        self._lander: Any = env.unwrapped  # gymnasium's LunarLander, whose game_over is the crash
         box = env.observation_space
+        assert isinstance(box, spaces.Box)
         self.observation_space = spaces.Box(
             np.append(box.low, 0.0).astype(np.float32), np.append(box.high, 1.0).astype(np.float32), dtype=np.float32
         )
 
     def observation(self, observation: np.ndarray) -> np.ndarray:
-        return np.append(np.asarray(observation, dtype=np.float32), np.float32(self.env.unwrapped.game_over))
+        return np.append(np.asarray(observation, dtype=np.float32), np.float32(self._lander.game_over))
 
 
 def add_crash_flag(demos: Demonstrations) -> Demonstrations:

@@ -19,28 +19,23 @@ from __future__ import annotations
 import os
 import time
 import warnings
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 import torch as th
-from sb3_contrib import TRPO
-from stable_baselines3 import PPO, SAC, TD3
-from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.env_util import make_vec_env
-from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-from sb3_sail.absorbing import AbsorbingIndicatorWrapper, AbsorbingStateWrapper, ordinary_observation
-from sb3_sail.actions import UnclippedActions
-from sb3_sail.bc_regularizer import BCRegularizer
+from sb3_sail.absorbing import ordinary_observation
+from sb3_sail.callbacks import BCRegularizer, SAILReplayCallback
 from sb3_sail.compat import resolve_env_id
-from sb3_sail.data import SHIPPED_PREFIX
-from sb3_sail.demos import Demonstrations, load_demos
+from sb3_sail.demos.demonstrations import Demonstrations
+from sb3_sail.demos.rollouts import package_versions
+from sb3_sail.envs.vec_wrapper import VecSAILWrapper
+from sb3_sail.experiments.algorithms import ALGO_CLASSES, make_algo
 from sb3_sail.experiments.checkpoint import (
     RunCheckpointCallback,
     atomic_json,
@@ -51,6 +46,13 @@ from sb3_sail.experiments.checkpoint import (
     resume_or_create,
     save_checkpoint,
 )
+from sb3_sail.experiments.environments import (
+    env_maker,
+    on_evaluation_env,
+    training_env_id,
+    training_env_maker,
+    wrap_for_training,
+)
 from sb3_sail.experiments.evaluation import (
     EvalCurveCallback,
     Policy,
@@ -59,20 +61,16 @@ from sb3_sail.experiments.evaluation import (
     model_policy,
     random_policy,
 )
-from sb3_sail.experiments.hyperparams import PAPER_NET_ARCH, off_policy_kwargs, off_policy_reward_kwargs, paper_trpo_kwargs
+from sb3_sail.experiments.hyperparams import off_policy_reward_kwargs
+from sb3_sail.experiments.run_demos import check_demos_fit, expert_return, training_demos
 from sb3_sail.experiments.spec import RunSpec, uses_discriminator
 from sb3_sail.experiments.threads import DEFAULT_THREADS, torch_threads
 from sb3_sail.pretrain import pretrain_policy
-from sb3_sail.replay_buffer import SAILReplayBuffer
-from sb3_sail.replay_callback import SAILReplayCallback
-from sb3_sail.reward import SAILReward
-from sb3_sail.rollouts import package_versions
-from sb3_sail.vec_wrapper import VecSAILWrapper
+from sb3_sail.rewards.model import SAILReward
 
 __all__ = ["load_run_policy", "read_result", "train"]
 
 RESULT, SPEC, CHECKPOINT, BEST, REWARD = "result.json", "spec.json", "checkpoint", "best", "reward.pt"
-ALGO_CLASSES: dict[str, type[BaseAlgorithm]] = {"trpo": TRPO, "ppo": PPO, "sac": SAC, "td3": TD3}
 #: an off-policy run's replay buffer in its checkpoint (rewards are relabelled, so it is all raw transitions)
 REPLAY_BUFFER = "replay_buffer.pkl"
 # Evaluation seeds far from the training seeds, the same for every method.
@@ -82,158 +80,8 @@ CURVE_SEED, _RANDOM_SEED = 50_000, 200_000
 FINAL_SEED = 100_000
 
 
-def env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
-    """
-    :return: builds the evaluation environment: the task as gymnasium ships it (its own reward
-        and termination), whatever variant the run trained on, so scores compare; with the crash
-        flag in the observation if the run has it (the policy needs it; it changes nothing else)
-    """
-    env_id = resolve_env_id(spec.task)
-    return lambda: _with_crash_flag(spec, _with_raw_actions(spec, gym.make(env_id)))
-
-
-def _with_raw_actions(spec: RunSpec, env: gym.Env) -> gym.Env:
-    # evaluations too: the policy's action is clipped to the bounds before the task sees it, as SB3 does
-    return UnclippedActions(env) if spec.raw_actions else env
-
-
-def _with_crash_flag(spec: RunSpec, env: gym.Env) -> gym.Env:
-    if not spec.crash_flag:
-        return env
-    from sb3_sail.experiments.lunar_lander import CrashFlag
-
-    return CrashFlag(env)
-
-
-def training_env_id(spec: RunSpec) -> str:
-    """:return: the id of the environment the run trains on (its LunarLander variant)"""
-    if spec.variant == "default":
-        return resolve_env_id(spec.task)
-    from sb3_sail.experiments.lunar_lander import variant_id
-
-    return variant_id(spec.variant)
-
-
-def _wrap_for_training(spec: RunSpec, env: gym.Env) -> gym.Env:
-    """
-    :return: ``env`` with the run's unclipped actions, its crash flag, then its absorbing states (their indicator
-        comes last)
-    """
-    env = _with_crash_flag(spec, _with_raw_actions(spec, env))
-    if not spec.absorbing:
-        return env
-    # off-policy: the replay buffer stores the absorbing transitions (DAC); on-policy: the episode plays them out
-    if spec.off_policy:
-        return AbsorbingIndicatorWrapper(env)
-    return AbsorbingStateWrapper(env, absorbing_state=spec.reward_kwargs.get("absorbing_state", "zeros"))
-
-
-def training_env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
-    """
-    :return: a maker of the environment a run trains on (its variant, with the crash flag and absorbing states if it
-        uses them)
-    """
-    env_id = training_env_id(spec)
-    return lambda: _wrap_for_training(spec, gym.make(env_id))
-
-
-def _on_evaluation_env(spec: RunSpec, policy: Policy) -> Policy:
-    return (lambda obs: policy(ordinary_observation(obs))) if spec.absorbing else policy
-
-
-def demos_source(demos: str) -> str:
-    """
-    :return: where a spec's ``demos`` are: the path itself, or ``"shipped:<name>"`` for the
-        ``examples/demos/<name>.npz`` of specs written before version 0.2 moved the shipped files
-        into the package
-    """
-    legacy = Path(demos)
-    if not legacy.exists() and legacy.parent.as_posix().endswith("examples/demos") and legacy.suffix == ".npz":
-        return SHIPPED_PREFIX + legacy.stem
-    return demos
-
-
-def _check_demos_fit(spec: RunSpec, used: Demonstrations) -> None:
-    """Refuse, before any training, demonstrations whose shapes are not the task's (naming both)."""
-    with env_maker(spec)() as env:
-        try:
-            used.validate(env.observation_space, env.action_space)
-        except ValueError as error:
-            hint = ""
-            if spec.task.endswith("-v5") and spec.demos.startswith(SHIPPED_PREFIX):
-                hint = (
-                    f" The shipped demonstrations were recorded on {spec.demos.removeprefix(SHIPPED_PREFIX)}, whose spaces "
-                    f"differ from {spec.task}'s: record demonstrations for {spec.task} (examples/collect_demos.py) "
-                    "and pass them with --demos."
-                )
-            raise ValueError(f"{spec.demos} does not fit {resolve_env_id(spec.task)}: {error}{hint}") from error
-
-
-def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
-    """:return: all demonstrations of the file, and those the run learns from (first ``n_trajectories``, subsampled)"""
-    demos = load_demos(demos_source(spec.demos))
-    if spec.n_trajectories > demos.n_trajectories:
-        raise ValueError(
-            f"{spec.demos} has {demos.n_trajectories} trajectories; the run asks for n_trajectories={spec.n_trajectories}."
-        )
-    used = demos.take(spec.n_trajectories)
-    # Files too large in full (Humanoid) are stored subsampled already: subsample what is left.
-    stored = int(demos.metadata.get("subsample_every", 1))
-    if spec.subsample % stored:
-        raise ValueError(
-            f"{spec.demos} is stored subsampled every {stored}; subsample={spec.subsample} is not a multiple of it."
-        )
-    factor = spec.subsample // stored
-    used = used.subsample(factor, seed=spec.subsample_seed) if factor > 1 else used
-    if spec.crash_flag:
-        from sb3_sail.experiments.lunar_lander import add_crash_flag
-
-        demos, used = add_crash_flag(demos), add_crash_flag(used)
-    return demos, used
-
-
-def expert_return(demos: Demonstrations) -> dict[str, Any]:
-    """
-    :return: the expert's return: ``mean``, ``std``, ``episodes`` from the file's metadata (an
-        evaluation of the expert) or its ``returns``; all ``None`` when the file has neither
-        (the format makes ``returns`` optional), so scores are not normalised
-    """
-    meta = demos.metadata
-    if "expert_return_mean" in meta:
-        return {
-            "mean": meta["expert_return_mean"],
-            "std": meta["expert_return_std"],
-            "episodes": meta.get("expert_eval_episodes"),
-        }
-    if demos.returns is None:
-        return {"mean": None, "std": None, "episodes": None}
-    return {"mean": float(np.mean(demos.returns)), "std": float(np.std(demos.returns)), "episodes": demos.n_trajectories}
-
-
 def _summary(returns: np.ndarray) -> dict[str, Any]:
     return {"mean": float(np.mean(returns)), "std": float(np.std(returns)), "returns": [float(r) for r in returns]}
-
-
-def _make_algo(spec: RunSpec, env: Any, tensorboard_log: str) -> BaseAlgorithm:
-    if spec.algo == "trpo":
-        kwargs = paper_trpo_kwargs(spec.n_envs, spec.gamma)
-    elif spec.off_policy:
-        kwargs = off_policy_kwargs(spec.algo, spec.total_steps)
-        kwargs.update(
-            gamma=spec.gamma,
-            replay_buffer_class=SAILReplayBuffer,
-            replay_buffer_kwargs=dict(absorbing=spec.absorbing),
-        )
-        if spec.algo == "td3":
-            n_actions = int(np.prod(env.action_space.shape))
-            kwargs["action_noise"] = NormalActionNoise(np.zeros(n_actions), 0.1 * np.ones(n_actions))
-    else:
-        policy_kwargs = dict(net_arch=dict(pi=PAPER_NET_ARCH, vf=PAPER_NET_ARCH), activation_fn=th.nn.Tanh)
-        kwargs = dict(n_steps=max(2048 // spec.n_envs, 1), gamma=spec.gamma, policy_kwargs=policy_kwargs)
-    kwargs.update(spec.algo_kwargs)
-    return ALGO_CLASSES[spec.algo](
-        "MlpPolicy", env, seed=spec.seed, device="cpu", tensorboard_log=tensorboard_log, verbose=0, **kwargs
-    )
 
 
 def changed_settings(folder: str | Path, spec: RunSpec) -> list[str]:
@@ -308,12 +156,13 @@ def _train(
     if finished is not None:
         return finished
     demos, used = training_demos(spec)
-    _check_demos_fit(spec, used)
+    check_demos_fit(spec, used)
     # Known before training, so a file without returns cannot fail the run at its end.
     expert = expert_return(demos)
     if expert["mean"] is None:
         print(f"{spec.demos} has no returns: the expert's score is unknown, results are not normalised")
     start = time.monotonic()
+    outcome: dict[str, Any] | None
     if spec.method == "bc":
         outcome = _train_bc(spec, folder, used)
     else:
@@ -356,7 +205,7 @@ def _train_rl(
         n_envs=spec.n_envs,
         seed=spec.seed,
         vec_env_cls=DummyVecEnv,
-        wrapper_class=lambda env: _wrap_for_training(spec, env),
+        wrapper_class=lambda env: wrap_for_training(spec, env),
     )
     checkpoint = folder / CHECKPOINT
     state = read_state(checkpoint)
@@ -378,7 +227,7 @@ def _train_rl(
     inner: Any = venv if sail is None else sail
     env: Any = VecNormalize(inner, norm_obs=True, norm_reward=False, gamma=spec.gamma) if spec.normalize else inner
     tb = str(folder / "tb")
-    model, state = resume_or_create(checkpoint, ALGO_CLASSES[spec.algo], env, lambda: _make_algo(spec, env, tb), tb)
+    model, state = resume_or_create(checkpoint, ALGO_CLASSES[spec.algo], env, lambda: make_algo(spec, env, tb), tb)
     if state is not None:
         print(f"resuming {spec.name} from {model.num_timesteps} steps")
         if spec.off_policy:
@@ -525,7 +374,7 @@ def load_run_policy(folder: str | Path, which: str = "best") -> Policy:
     sub = folder / (BEST if which == "best" else CHECKPOINT)
     make_env = env_maker(spec)
     if spec.method != "bc":
-        return _on_evaluation_env(spec, load_policy(sub, ALGO_CLASSES[spec.algo], training_env_maker(spec)))
+        return on_evaluation_env(spec, load_policy(sub, ALGO_CLASSES[spec.algo], training_env_maker(spec)))
     from sb3_sail.experiments.bc import make_bc_policy
 
     with make_env() as probe:

@@ -16,8 +16,8 @@ from typing import Any
 import yaml
 
 from sb3_sail.absorbing import check_absorbing_state
-from sb3_sail.experiments.hyperparams import OFF_POLICY, task_defaults
-from sb3_sail.methods import METHODS, PAPER_METHODS, REWARD_METHODS
+from sb3_sail.experiments.hyperparams import OFF_POLICY, is_mujoco, task_defaults
+from sb3_sail.rewards.methods import METHODS, PAPER_METHODS, REWARD_METHODS
 
 __all__ = [
     "ALL_METHODS",
@@ -93,10 +93,8 @@ class RunSpec:
     :param disc_lr: the discriminator's learning rate (the paper's ``l_D``)
     :param n_g: policy iterations per discriminator update (the paper's ``n_G``)
     :param disc_rollouts: the latest rollouts each discriminator update trains on, one gradient
-        step per rollout: ``n_g``, all of them, the default since version 0.3 (and of this
-        package's first versions, which made the first LunarLander and Hopper benchmarks);
-        1 as the paper (OpenAI baselines' GAIL), a discriminator ``n_g`` times slower, which let
-        SAIL-b stand still on Hopper (``docs/results/mujoco/screening.md``)
+        step per rollout: ``n_g``, all of them (:meth:`for_task`'s default); 1 as the paper
+        (OpenAI baselines' GAIL), a discriminator ``n_g`` times slower
     :param disc_every: off-policy only: environment steps between discriminator steps
         (:class:`~sb3_sail.SAILReplayCallback`'s ``train_freq``); 1: DAC's schedule, one per
         environment step. On-policy, ``n_g`` and ``disc_rollouts`` set the schedule
@@ -116,8 +114,8 @@ class RunSpec:
     :param bc_batches: gradient steps of BC (batches of 32)
     :param bc_init: gradient steps of behavioural cloning of the policy's mean action before
         adversarial training (:func:`~sb3_sail.pretrain.pretrain_policy`); 0: none, as the paper.
-        :meth:`for_task` gives adversarial methods 1000 (version 0.3); the field's own default is
-        0, what a spec written before the field existed ran with
+        :meth:`for_task` gives adversarial methods 1000; the field's own default, 0, is what a
+        spec written without the field ran with
     :param bc_reg: gradient steps of behavioural cloning after each policy update
         (:class:`~sb3_sail.BCRegularizer`, its defaults otherwise); 0: none, the default
     :param variant: LunarLander's terminal variant to train on: ``"default"``, ``"no-terminal"``
@@ -127,8 +125,8 @@ class RunSpec:
         clipped to the action space (:class:`~sb3_sail.UnclippedActions`), as
         the paper's OpenAI baselines code did; the environment still gets them clipped, and
         evaluations are unchanged. :meth:`for_task` turns it on for on-policy runs of the methods
-        with a support term (RED, SAIL, SAIL-b) on the MuJoCo tasks (version 0.5); the field's
-        own default is off, what a spec written before version 0.5 ran with
+        with a support term (RED, SAIL, SAIL-b) on the MuJoCo tasks; the field's own default, off,
+        is what a spec written without the field ran with
     :param crash_flag: append LunarLander's crash indicator to the observations
         (:class:`~sb3_sail.experiments.lunar_lander.CrashFlag`), in training and evaluation alike; the
         demonstrations get 0 (they precede any crash)
@@ -170,11 +168,12 @@ class RunSpec:
                 object.__setattr__(self, name, int(value))
             elif not isinstance(value, int) or isinstance(value, bool):
                 raise ValueError(f"{name} must be an integer, got {value!r}.")
-        if self.demo_seed is not None and (not isinstance(self.demo_seed, int) or isinstance(self.demo_seed, bool)):
-            if isinstance(self.demo_seed, float) and self.demo_seed.is_integer():
-                object.__setattr__(self, "demo_seed", int(self.demo_seed))
+        demo_seed: Any = self.demo_seed  # whatever a YAML file or the command line gave
+        if demo_seed is not None and (not isinstance(demo_seed, int) or isinstance(demo_seed, bool)):
+            if isinstance(demo_seed, float) and demo_seed.is_integer():
+                object.__setattr__(self, "demo_seed", int(demo_seed))
             else:
-                raise ValueError(f"demo_seed must be an integer or null, got {self.demo_seed!r}.")
+                raise ValueError(f"demo_seed must be an integer or null, got {demo_seed!r}.")
         for name in ("gamma", "disc_lr"):
             value = getattr(self, name)
             if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
@@ -263,21 +262,25 @@ class RunSpec:
         :return: a spec with the paper's defaults for ``task`` (:mod:`sb3_sail.experiments.hyperparams`), then
             ``overrides``
         """
-        defaults = task_defaults(task).as_dict()
         unknown = set(overrides) - {f.name for f in dataclasses.fields(cls)}
         if unknown:
             raise ValueError(
                 f"Unknown setting(s) {', '.join(sorted(unknown))}; known: "
                 f"{', '.join(f.name for f in dataclasses.fields(cls))}."
             )
-        if method == "bc":  # cloning is the method itself, not an initialisation
-            defaults["bc_init"] = 0
-        if not uses_support(method):  # GAIL's discriminator alone did worse on sampled actions (version 0.5)
-            defaults["raw_actions"] = False
-        if overrides.get("algo") in OFF_POLICY:  # DAC's setting: one environment, raw observations, no cloning
-            defaults.update(n_envs=1, normalize=False, bc_init=0, raw_actions=False)
-        if "n_g" in overrides and "disc_rollouts" not in overrides:  # every rollout since the last update
-            defaults["disc_rollouts"] = overrides["n_g"]
+        # Every default that depends on the task, the method or the algorithm is decided here.
+        defaults = task_defaults(task)
+        off_policy = overrides.get("algo") in OFF_POLICY
+        adversarial = method != "bc"
+        # a cloned start for on-policy adversarial runs (BC is cloning; DAC's setting has none)
+        defaults["bc_init"] = 1000 if adversarial and not off_policy else 0
+        # the reward sees the sampled actions on the MuJoCo tasks, where it has a support term
+        # (GAIL's discriminator alone did worse with them: CHANGELOG, 0.5.0), on-policy only
+        defaults["raw_actions"] = is_mujoco(task) and uses_support(method) and not off_policy
+        # the discriminator trains on every rollout since its last update
+        defaults["disc_rollouts"] = overrides.get("n_g", defaults.get("n_g", 3))
+        if off_policy:  # DAC's setting: one environment, raw observations
+            defaults.update(n_envs=1, normalize=False)
         return cls(task=task, method=method, seed=seed, **{**defaults, **overrides})
 
     @property

@@ -1,0 +1,4 @@
+title: 'Ant-v4, 2M steps: SAIL-b with the reward seeing the sampled actions, the 1M runs resumed'
+intro: Archived from `benchmarks/runs/ant_raw_2m`, reported in `docs/results/mujoco/ant_raw_2m/README.md` at commit 71a7b6d.
+setup:
+  Ant-v4: 'TRPO, 4 expert trajectories subsampled every 20 (200 pairs); the reward sees the sampled actions, unclipped (raw_actions); discriminator: 3 gradient steps every 3 iterations; policy cloned first (1000 steps); environment return, deterministic policies'

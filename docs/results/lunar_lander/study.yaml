@@ -1,0 +1,6 @@
+title: LunarLander's variants with BCRegularizer, 400k steps
+intro: 'SAIL-b and SAIL on the paper''s LunarLander variants (default; no-terminal: no terminal state; goal-terminal: only a landing at the goal ends an episode), 10 demonstrations of gymnasium''s heuristic controller, the policy cloned first and 10 cloning steps after each TRPO update (`BCRegularizer`, `bc_reg=10`; not in the paper), 400k steps, 3 seeds; always evaluated on the default environment. The runs: `sb3-sail benchmark --config benchmarks/studies/lunar_lander.yaml --out runs/lunar_lander --workers 2` (14-18 minutes a run on 2 cores).'
+setup:
+  LunarLander: 'TRPO, 10 expert trajectories (full) (2855 pairs); discriminator: 3 gradient steps every 3 iterations; policy cloned first (1000 steps), 10 cloning steps after each policy update; environment return, deterministic policies'
+  LunarLander-goal-terminal: 'TRPO, 10 expert trajectories (full) (2855 pairs); discriminator: 3 gradient steps every 3 iterations; policy cloned first (1000 steps), 10 cloning steps after each policy update; environment return, deterministic policies'
+  LunarLander-no-terminal: 'TRPO, 10 expert trajectories (full) (2855 pairs); discriminator: 3 gradient steps every 3 iterations; policy cloned first (1000 steps), 10 cloning steps after each policy update; environment return, deterministic policies'

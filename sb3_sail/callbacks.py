@@ -1,0 +1,446 @@
+"""
+The callbacks of sb3-sail, as SB3's ``common/callbacks.py``: :class:`SAILCallback` trains the
+discriminator of a reward wrapper from an on-policy algorithm's rollouts,
+:class:`SAILReplayCallback` trains it from an off-policy algorithm's replay buffer, and
+:class:`BCRegularizer` takes behavioural-cloning steps after each policy update.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+import gymnasium as gym
+import numpy as np
+import torch as th
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
+from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
+from stable_baselines3.common.utils import obs_as_tensor
+from stable_baselines3.common.vec_env import (
+    DummyVecEnv,
+    SubprocVecEnv,
+    VecCheckNan,
+    VecEnv,
+    VecEnvWrapper,
+    VecExtractDictObs,
+    VecFrameStack,
+    VecNormalize,
+    VecTransposeImage,
+)
+
+from sb3_sail.buffers import SAILReplayBuffer
+from sb3_sail.demos import Demonstrations
+from sb3_sail.pretrain import PolicyCloner
+from sb3_sail.rewards import SAILReward
+
+__all__ = ["BCRegularizer", "RewardRecorder", "SAILCallback", "SAILReplayCallback"]
+
+
+class RolloutPairs(Protocol):
+    """The pairs a reward wrapper rewarded, by rollout (:class:`~sb3_sail.envs.pairs.PairBuffer`)."""
+
+    def __len__(self) -> int: ...
+    def mark(self) -> None: ...
+    def since_mark(self, segments: int = 1) -> tuple[np.ndarray, np.ndarray]: ...
+    def keep_last(self, segments: int) -> None: ...
+    def take(self) -> tuple[np.ndarray, np.ndarray]: ...
+    def clear(self) -> None: ...
+
+
+class RewardRecorder(Protocol):
+    """
+    What :class:`SAILCallback` needs of a reward wrapper (:class:`~sb3_sail.SAILWrapper`,
+    :class:`~sb3_sail.VecSAILWrapper`): its reward model, the pairs it rewarded, and the switches
+    of its recording. The wrapper owns that state; the callback only calls these.
+    """
+
+    reward_model: SAILReward
+
+    @property
+    def pairs(self) -> RolloutPairs: ...
+    def start_recording(self) -> None: ...
+    def stop_recording(self) -> None: ...
+    def defer_rewards(self) -> None: ...
+    def take_deferred(self) -> tuple[np.ndarray, np.ndarray] | None: ...
+
+
+def _contains(venv: VecEnv, wrapper: RewardRecorder) -> bool:
+    while isinstance(venv, VecEnvWrapper):
+        if venv is wrapper:
+            return True
+        venv = venv.venv
+    if isinstance(venv, DummyVecEnv):
+        for env in venv.envs:
+            while isinstance(env, gym.Wrapper):
+                if env is wrapper:
+                    return True
+                env = env.env
+    return False
+
+
+# VecEnv wrappers that pass each step's rewards through unchanged
+_REWARD_TRANSPARENT = (VecCheckNan, VecExtractDictObs, VecFrameStack, VecTransposeImage)
+
+
+def _rewards_pass_through(venv: VecEnv, wrapper: RewardRecorder) -> bool:
+    """:return: whether every reward ``wrapper`` returns reaches the algorithm unchanged, one per environment step"""
+    while isinstance(venv, VecEnvWrapper):
+        if venv is wrapper:
+            return True
+        if not (isinstance(venv, _REWARD_TRANSPARENT) or (isinstance(venv, VecNormalize) and not venv.norm_reward)):
+            return False
+        venv = venv.venv
+    return isinstance(venv, DummyVecEnv) and len(venv.envs) == 1 and venv.envs[0] is wrapper
+
+
+class SAILCallback(BaseCallback):
+    """
+    Every ``train_freq`` rollouts (the paper's ``n_G``), train the discriminator on the agent
+    pairs the wrapper rewarded in the latest ``rollouts`` rollouts, against as many expert
+    pairs. By default an update takes one gradient step per rollout since the previous update
+    (``train_freq`` steps every ``train_freq`` policy iterations); the paper (its Algorithm 1, and
+    OpenAI baselines' GAIL it ran) took one step on the latest rollout only (``rollouts=1``).
+
+    SB3 computes returns and advantages before ``on_rollout_end``, so the updated
+    discriminator rewards the *next* rollout; OpenAI baselines' GAIL, which the paper used, has
+    the same one-rollout lag.
+
+    With ``batch_rewards`` (the default), where the algorithm collects its rollouts as SB3's
+    ``OnPolicyAlgorithm`` does (PPO, A2C, TRPO) and nothing between the wrapper and the
+    algorithm changes rewards (``VecNormalize`` with ``norm_reward=False`` or SB3's observation
+    wrappers may sit there), the wrapper's steps return 0 during a rollout and this callback
+    rewards the whole rollout at its end, in one batch: it adds the learned rewards to the
+    rollout buffer (which keeps SB3's bootstrap of truncated episodes) and computes the returns
+    and advantages again. The rewards are those a step-by-step reward would give, with the same
+    discriminator, at a fraction of the cost; other callbacks see 0 in ``locals["rewards"]``.
+    Elsewhere each step is rewarded as it happens; :attr:`batches_rewards` says which applies.
+
+    Logged under ``sail/`` (written when the algorithm dumps its logs):
+    ``reward_mean`` and ``r_red_mean`` (learned reward and support estimate on the last
+    rollout's pairs), and after each update ``disc_loss``, ``disc_acc_agent``,
+    ``disc_acc_expert``, ``disc_entropy`` and ``disc_updates``.
+
+    :param wrapper: the :class:`~sb3_sail.SAILWrapper` or :class:`~sb3_sail.VecSAILWrapper`
+        whose reward is trained; it must be part of the model's environment
+    :param train_freq: rollouts between discriminator updates (paper: 3; 5 for Humanoid)
+    :param batch_size: agent pairs per gradient step; ``None``: one step per rollout's worth
+    :param epochs: passes over the agent pairs per update
+    :param rollouts: the latest rollouts an update trains on; ``None`` (default): every rollout
+        since the previous update (``train_freq`` of them, so ``train_freq`` gradient steps with
+        the default ``batch_size``); 1: the paper's schedule
+    :param batch_rewards: reward each rollout in one batch at its end where that is exact (see above)
+    :param verbose: 1 prints each update's statistics
+    """
+
+    def __init__(
+        self,
+        wrapper: RewardRecorder,
+        train_freq: int = 3,
+        batch_size: int | None = None,
+        epochs: int = 1,
+        rollouts: int | None = None,
+        batch_rewards: bool = True,
+        verbose: int = 0,
+    ) -> None:
+        super().__init__(verbose)
+        if (
+            train_freq < 1
+            or epochs < 1
+            or (batch_size is not None and batch_size < 1)
+            or (rollouts is not None and rollouts < 1)
+        ):
+            raise ValueError(
+                f"Need train_freq >= 1, epochs >= 1, batch_size >= 1 or None, rollouts >= 1 or None; "
+                f"got {train_freq}, {epochs}, {batch_size}, {rollouts}."
+            )
+        self.rollouts = rollouts
+        self.wrapper = wrapper
+        self.reward_model = wrapper.reward_model
+        self.train_freq, self.batch_size, self.epochs = train_freq, batch_size, epochs
+        self._rollout_size = 0
+        self.batch_rewards = batch_rewards
+        #: whether this training run rewards each rollout in one batch (known once training starts)
+        self.batches_rewards = False
+
+    def _init_callback(self) -> None:
+        if isinstance(self.model, OffPolicyAlgorithm):
+            raise ValueError(
+                f"SAILCallback trains the discriminator on each rollout of an on-policy algorithm; "
+                f"{type(self.model).__name__} is off-policy: its replay buffer would keep rewards of "
+                "discriminators long gone, and each of its steps would count as a rollout. Use PPO, A2C "
+                "or sb3-contrib's TRPO."
+            )
+        if _contains(self.training_env, self.wrapper):
+            self.wrapper.start_recording()
+            self.batches_rewards = (
+                self.batch_rewards
+                and isinstance(self.model, OnPolicyAlgorithm)
+                # an algorithm with its own rollout loop may not keep the locals this relies on
+                and type(self.model).collect_rollouts is OnPolicyAlgorithm.collect_rollouts
+                and _rewards_pass_through(self.training_env, self.wrapper)
+            )
+            return
+        base = self.training_env
+        while isinstance(base, VecEnvWrapper):
+            base = base.venv
+        if isinstance(base, SubprocVecEnv):
+            raise ValueError(
+                "This SAILWrapper runs inside SubprocVecEnv's worker processes, where its discriminator "
+                "cannot be trained. Wrap the vectorised env instead: VecSAILWrapper(SubprocVecEnv(...), demos)."
+            )
+        raise ValueError(
+            "The callback's wrapper is not part of the model's environment: pass the callback of the "
+            "wrapper the model trains on (model = PPO('MlpPolicy', env); model.learn(..., callback=env.callback()))."
+        )
+
+    @property
+    def n_rollouts(self) -> int:
+        """:return: the rollouts the reward model has been trained from or scored, resumed runs included (the ``n_G`` phase)"""
+        return self.reward_model.n_rollouts
+
+    def _on_rollout_start(self) -> None:
+        self.wrapper.pairs.mark()
+        if self.batches_rewards:
+            self.wrapper.defer_rewards()
+
+    def _on_step(self) -> bool:
+        return True
+
+    def _on_training_end(self) -> None:
+        self.wrapper.stop_recording()
+
+    def _reward_rollout(self) -> dict[str, np.ndarray] | None:
+        """Add the rollout's learned rewards to the rollout buffer and compute its returns and advantages again."""
+        deferred = self.wrapper.take_deferred()
+        if deferred is None:
+            return None
+        obs, acts = deferred
+        model = self.model
+        assert isinstance(model, OnPolicyAlgorithm)
+        buffer = model.rollout_buffer
+        if len(obs) != buffer.rewards.size:
+            raise RuntimeError(
+                f"The reward wrapper served {len(obs)} pairs in a rollout of {buffer.rewards.size} steps; "
+                "something steps it outside the rollout. Pass batch_rewards=False to the callback."
+            )
+        parts = self.reward_model.components(obs, acts)
+        # Pairs come one step of every environment at a time, as the buffer's rows.
+        buffer.rewards += parts["reward"].reshape(buffer.rewards.shape)
+        with th.no_grad():
+            last_values = model.policy.predict_values(obs_as_tensor(model._last_obs, model.device))  # type: ignore[arg-type]
+        buffer.compute_returns_and_advantage(last_values=last_values, dones=model._last_episode_starts)  # type: ignore[arg-type]
+        return parts
+
+    def _on_rollout_end(self) -> None:
+        batch = self._reward_rollout() if self.batches_rewards else None
+        obs, acts = self.wrapper.pairs.since_mark()
+        if len(obs) == 0:
+            return
+        self.reward_model.n_rollouts += 1
+        self._rollout_size = len(obs)
+        parts = self.reward_model.components(obs, acts) if batch is None else batch
+        self.logger.record("sail/reward_mean", float(np.mean(parts["reward"])))
+        if "r_red" in parts:
+            self.logger.record("sail/r_red_mean", float(np.mean(parts["r_red"])))
+        if not self.reward_model.uses_discriminator:  # red: nothing to train
+            self.wrapper.pairs.clear()
+            return
+        if self.reward_model.n_rollouts % self.train_freq != 0:
+            if self.rollouts is not None:
+                self.wrapper.pairs.keep_last(self.rollouts)  # older pairs will not be used
+            return
+        pairs = self.wrapper.pairs
+        obs, acts = pairs.take() if self.rollouts is None else pairs.since_mark(self.rollouts)
+        pairs.clear()
+        batch_size = self.batch_size or self._rollout_size
+        stats = self.reward_model.train_discriminator(obs, acts, batch_size=batch_size, epochs=self.epochs)
+        for key, value in stats.items():
+            self.logger.record(f"sail/{key}", value)
+        self.logger.record("sail/disc_updates", self.reward_model.n_disc_updates)
+        if self.verbose >= 1:
+            print(
+                f"sail: discriminator update {self.reward_model.n_disc_updates}: "
+                + ", ".join(f"{k}={v:.3f}" for k, v in stats.items())
+            )
+
+
+class SAILReplayCallback(BaseCallback):
+    """
+    Attach a reward model to the algorithm's :class:`~sb3_sail.SAILReplayBuffer` and, every
+    ``train_freq`` environment steps, take ``gradient_steps`` discriminator steps, each on
+    ``batch_size`` pairs sampled from the replay buffer against as many expert pairs.
+
+    The defaults are Discriminator-Actor-Critic's schedule (Kostrikov et al., 2019, and the
+    ValueDICE code that re-implements it): one discriminator step per environment step, as many
+    as the actor-critic's with SAC's default ``train_freq=1, gradient_steps=1``, on uniform
+    samples of the whole buffer, starting with the algorithm's ``learning_starts``. DAC also
+    regularised its discriminator with a gradient penalty: make the reward model with
+    ``disc_kwargs={"grad_penalty": 10.0}`` (the guide's "Off-policy" says why).
+
+    Logged under ``sail/``: ``reward_mean`` and ``r_red_mean`` (learned reward and its support
+    term on the latest sampled batch), and
+    after each update ``disc_loss``, ``disc_acc_agent``, ``disc_acc_expert``, ``disc_entropy``,
+    ``disc_updates``. The schedule follows ``model.num_timesteps``, so a resumed run keeps it.
+
+    :param reward_model: the learned reward; a method without a discriminator (``"red"``) is
+        only relabelled, never trained
+    :param train_freq: environment steps (per environment) between discriminator updates
+    :param gradient_steps: discriminator steps per update
+    :param batch_size: agent pairs per discriminator step, sampled from the replay buffer
+    :param recent: sample the agent's pairs from the latest ``recent`` steps only; ``None``:
+        the whole buffer, as DAC
+    :param learning_starts: steps before the first update; ``None``: the algorithm's ``learning_starts``
+    :param verbose: 1 prints each update's statistics
+    """
+
+    model: OffPolicyAlgorithm
+
+    def __init__(
+        self,
+        reward_model: SAILReward,
+        train_freq: int = 1,
+        gradient_steps: int = 1,
+        batch_size: int = 256,
+        recent: int | None = None,
+        learning_starts: int | None = None,
+        verbose: int = 0,
+    ) -> None:
+        super().__init__(verbose)
+        if not isinstance(reward_model, SAILReward):
+            raise TypeError(f"reward_model must be a SAILReward, got {type(reward_model).__name__}.")
+        for name, value in (("train_freq", train_freq), ("gradient_steps", gradient_steps), ("batch_size", batch_size)):
+            if not isinstance(value, int) or value < 1:
+                raise ValueError(f"{name} must be a positive integer, got {value!r}.")
+        if recent is not None and recent < 1:
+            raise ValueError(f"recent must be a positive integer or None, got {recent!r}.")
+        if learning_starts is not None and learning_starts < 0:
+            raise ValueError(f"learning_starts must be >= 0 or None, got {learning_starts!r}.")
+        self.reward_model = reward_model
+        self.train_freq, self.gradient_steps, self.batch_size = train_freq, gradient_steps, batch_size
+        self.recent, self.learning_starts = recent, learning_starts
+
+    def _init_callback(self) -> None:
+        if not isinstance(self.model, OffPolicyAlgorithm):
+            raise ValueError(
+                f"SAILReplayCallback relabels an off-policy algorithm's replay buffer; {type(self.model).__name__} "
+                "is on-policy: wrap its environment in SAILWrapper / VecSAILWrapper and use their callback."
+            )
+        buffer = self.model.replay_buffer
+        if not isinstance(buffer, SAILReplayBuffer):
+            raise ValueError(
+                f"{type(self.model).__name__}'s replay buffer is a {type(buffer).__name__}: make the model with "
+                "replay_buffer_class=SAILReplayBuffer, so its rewards are the learned reward of each batch."
+            )
+        expected = self.reward_model.observation_space.shape
+        if buffer.obs_shape != expected:
+            hint = " (absorbing states add one feature: wrap the env in AbsorbingIndicatorWrapper)" if buffer.absorbing else ""
+            raise ValueError(
+                f"The reward model was made for observations of shape {expected}, the buffer stores {buffer.obs_shape}{hint}."
+            )
+        if buffer.absorbing != self.reward_model.absorbing:
+            raise ValueError(
+                f"The replay buffer has absorbing={buffer.absorbing}, the reward model "
+                f"absorbing={self.reward_model.absorbing}: both or neither."
+            )
+        if self.reward_model.absorbing and self.reward_model.absorbing_state != "zeros":
+            raise ValueError(
+                "The replay buffer's absorbing state is [0, ..., 0, 1] (absorbing_state='zeros', DAC's); "
+                f"the reward model has absorbing_state={self.reward_model.absorbing_state!r} (on-policy only)."
+            )
+        buffer.reward_model = self.reward_model
+
+    @property
+    def _starts(self) -> int:
+        return self.model.learning_starts if self.learning_starts is None else self.learning_starts
+
+    def _on_step(self) -> bool:
+        if not self.reward_model.uses_discriminator:
+            return True
+        steps = self.model.num_timesteps // self.model.n_envs
+        buffer = self.model.replay_buffer
+        assert isinstance(buffer, SAILReplayBuffer)
+        # after learning_starts, as SB3 trains the actor-critic
+        if steps % self.train_freq != 0 or self.model.num_timesteps <= self._starts or buffer.size() == 0:
+            return True
+        totals: dict[str, float] = {}
+        for _ in range(self.gradient_steps):
+            obs, acts = buffer.sample_pairs(self.batch_size, self.recent)
+            for key, value in self.reward_model.train_discriminator(obs, acts).items():
+                totals[key] = totals.get(key, 0.0) + value / self.gradient_steps
+        for key, value in totals.items():
+            self.logger.record(f"sail/{key}", value)
+        self.logger.record("sail/disc_updates", self.reward_model.n_disc_updates)
+        if np.isfinite(buffer.last_reward_mean):
+            self.logger.record("sail/reward_mean", buffer.last_reward_mean)
+        if np.isfinite(buffer.last_r_red_mean):
+            self.logger.record("sail/r_red_mean", buffer.last_r_red_mean)
+        if self.verbose >= 1:
+            print(
+                f"sail: discriminator update {self.reward_model.n_disc_updates}: "
+                + ", ".join(f"{k}={v:.3f}" for k, v in totals.items())
+            )
+        return True
+
+
+class BCRegularizer(BaseCallback):
+    """
+    Callback for SB3's on-policy algorithms (TRPO, PPO, A2C): before each rollout but the first,
+    ``gradient_steps`` Adam steps of behavioural cloning on the policy's action network (mean
+    squared error for ``Box`` actions, cross-entropy for ``Discrete``), as :func:`~sb3_sail.pretrain_policy`
+    does. The steps come after the algorithm's update and before the next rollout is collected,
+    so every rollout comes from the policy that the next update starts from. The learning rate
+    decays linearly to 0 at ``decay_steps`` environment steps (``None``: constant), which
+    leaves the later updates to the learned reward alone.
+
+    Logs ``sail/bc_loss`` (the cloning loss over all demonstrations, before the steps) and
+    ``sail/bc_learning_rate``.
+
+    :param demos: the demonstrations, raw observations as the environment returns them
+    :param gradient_steps: Adam steps after each policy update
+    :param batch_size: pairs per step
+    :param learning_rate: Adam's learning rate at the start
+    :param decay_steps: environment steps over which the learning rate falls to 0; ``None`` keeps it
+    :param seed: seed of the minibatches
+    :param verbose: SB3's verbosity
+    """
+
+    def __init__(
+        self,
+        demos: Demonstrations,
+        gradient_steps: int = 10,
+        batch_size: int = 64,
+        learning_rate: float = 1e-3,
+        decay_steps: int | None = None,
+        seed: int | None = 0,
+        verbose: int = 0,
+    ) -> None:
+        super().__init__(verbose)
+        if gradient_steps < 1:
+            raise ValueError(f"Need gradient_steps >= 1, got {gradient_steps}.")
+        if decay_steps is not None and decay_steps < 1:
+            raise ValueError(f"Need decay_steps >= 1 or None, got {decay_steps}.")
+        self.demos, self.gradient_steps, self.batch_size = demos, gradient_steps, batch_size
+        self.learning_rate, self.decay_steps, self.seed = learning_rate, decay_steps, seed
+        self.cloner: PolicyCloner | None = None
+        self._rollouts = 0
+
+    def _init_callback(self) -> None:
+        self.cloner = PolicyCloner(self.model, self.demos, self.batch_size, self.learning_rate, self.seed, "BCRegularizer")
+
+    def current_learning_rate(self) -> float:
+        """:return: the learning rate of the next cloning steps, after ``num_timesteps`` steps"""
+        if self.decay_steps is None:
+            return self.learning_rate
+        return self.learning_rate * max(0.0, 1.0 - self.num_timesteps / self.decay_steps)
+
+    def _on_rollout_start(self) -> None:
+        self._rollouts += 1
+        learning_rate = self.current_learning_rate()
+        if self._rollouts == 1 or learning_rate == 0.0 or self.cloner is None:
+            return  # the first rollout comes before any policy update
+        self.logger.record("sail/bc_loss", self.cloner.loss())
+        self.logger.record("sail/bc_learning_rate", learning_rate)
+        self.cloner.fit(self.gradient_steps, learning_rate)
+
+    def _on_step(self) -> bool:
+        return True

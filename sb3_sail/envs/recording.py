@@ -1,0 +1,127 @@
+"""What both reward wrappers share: building the reward model, and recording the pairs they reward."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable
+from typing import Any, Union
+
+import numpy as np
+from gymnasium import spaces
+
+from sb3_sail.callbacks import SAILCallback
+from sb3_sail.demos import Demonstrations, load_demos
+from sb3_sail.envs.pairs import PairBuffer
+from sb3_sail.rewards import SAILReward
+
+__all__ = ["ENV_REWARD_KEY", "PairRecorder", "build_reward_model", "check_absorbing_states"]
+
+#: ``info`` key under which the wrappers keep the environment's own reward.
+ENV_REWARD_KEY = "env_reward"
+
+DemosLike = Union[Demonstrations, str, "os.PathLike[str]", Any]
+
+
+def build_reward_model(
+    observation_space: spaces.Space,
+    action_space: spaces.Space,
+    expert_demos: DemosLike | None,
+    method: str | None,
+    reward_model: SAILReward | None,
+    **reward_kwargs: Any,
+) -> SAILReward:
+    """
+    Use ``reward_model`` if given (it must match the spaces; ``method`` and the reward's
+    settings are its own, so they may not be given with it), else build one from the demos
+    (``method`` ``None``: ``"sail-b"``).
+    """
+    if reward_model is not None:
+        if reward_model.observation_space.shape != observation_space.shape or reward_model.action_space != action_space:
+            raise ValueError(
+                f"reward_model was made for {reward_model.observation_space} x {reward_model.action_space}, "
+                f"but the environment has {observation_space} x {action_space}."
+            )
+        if method is not None and method != reward_model.method:
+            raise ValueError(
+                f"method={method!r} was given with a reward_model of method {reward_model.method!r}; give one or the other."
+            )
+        ignored = sorted(set(reward_kwargs) - {"absorbing", "max_episode_steps"})
+        if expert_demos is not None or ignored:
+            given = ", ".join((["expert_demos"] if expert_demos is not None else []) + ignored)
+            raise ValueError(f"{given} given with a reward_model, which has its own: give one or the other.")
+        if reward_kwargs.get("absorbing", False) != reward_model.absorbing:
+            raise ValueError(
+                f"absorbing={reward_kwargs.get('absorbing', False)} does "
+                f"not match the reward_model's ({reward_model.absorbing})."
+            )
+        return reward_model
+    if expert_demos is None:
+        raise ValueError("Pass expert_demos (a path, Demonstrations or imitation trajectories) or a reward_model.")
+    # SAILReward validates the demonstrations against the spaces.
+    return SAILReward(observation_space, action_space, load_demos(expert_demos), method=method or "sail-b", **reward_kwargs)
+
+
+def check_absorbing_states(env_states: Iterable[str], reward_model: SAILReward) -> None:
+    """:raises ValueError: where an environment's absorbing state is not the one the reward model was padded with"""
+    other = sorted(set(env_states) - {reward_model.absorbing_state})
+    if reward_model.absorbing and other:
+        raise ValueError(
+            f"The environment's AbsorbingStateWrapper has absorbing_state={other[0]!r}, the reward model "
+            f"absorbing_state={reward_model.absorbing_state!r}: give both the same."
+        )
+
+
+class PairRecorder:
+    """
+    The reward and the pair recording of a reward wrapper. The wrapper owns this state;
+    :class:`~sb3_sail.SAILCallback` switches it through :meth:`start_recording`,
+    :meth:`stop_recording`, :meth:`defer_rewards` and :meth:`take_deferred`, and reads :attr:`pairs`.
+    """
+
+    reward_model: SAILReward
+
+    def _init_recording(self, reward_model: SAILReward) -> None:
+        self.reward_model = reward_model
+        self._pairs = PairBuffer(first_absorbing_only=not reward_model.records_each_absorbing_pair)
+        # warn when an untrained reward is served without a callback to train it
+        self._pairs.needs_callback = reward_model.uses_discriminator and reward_model.n_disc_updates == 0
+        self._deferred: PairBuffer | None = None
+
+    @property
+    def pairs(self) -> PairBuffer:
+        """:return: the (observation, action) pairs rewarded since the callback last took them"""
+        return self._pairs
+
+    def start_recording(self) -> None:
+        """Keep every rewarded pair for the discriminator (a training run with a callback starts)."""
+        self._pairs.enabled = True
+        self._pairs.needs_callback = False  # it has one: steps served after training are not a mistake
+
+    def stop_recording(self) -> None:
+        """Keep no more pairs, and reward each step as it comes (the training run ended)."""
+        self._pairs.enabled = False
+        self._deferred = None
+
+    def defer_rewards(self) -> None:
+        """Until :meth:`take_deferred`, reward each step 0 and keep its pairs, to be rewarded in one batch."""
+        self._deferred = PairBuffer()
+        self._deferred.enabled = True
+
+    def take_deferred(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """:return: the pairs served since :meth:`defer_rewards` in their order (``None``: none); rewards steps again"""
+        deferred, self._deferred = self._deferred, None
+        return None if deferred is None or len(deferred) == 0 else deferred.take()
+
+    def _reward(self, obs: np.ndarray, acts: np.ndarray) -> np.ndarray:
+        """:return: the learned reward of a step's pairs (0 while deferred), which are recorded"""
+        if self._deferred is None:
+            rewards = self.reward_model(obs, acts).astype(np.float32, copy=False)
+        else:
+            self._deferred.add(obs, acts)
+            rewards = np.zeros(len(obs), np.float32)
+        self._pairs.add(obs, acts)
+        return rewards
+
+    def callback(self, **kwargs: Any) -> SAILCallback:
+        """:return: a :class:`~sb3_sail.SAILCallback` that trains this wrapper's discriminator (``kwargs``: its settings)"""
+        return SAILCallback(self, **kwargs)

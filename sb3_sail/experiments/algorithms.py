@@ -1,0 +1,42 @@
+"""The algorithm of a run: SB3's or sb3-contrib's, with the paper's settings (TRPO) or rl-zoo's (SAC, TD3)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import torch as th
+from sb3_contrib import TRPO
+from stable_baselines3 import PPO, SAC, TD3
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.noise import NormalActionNoise
+
+from sb3_sail.buffers import SAILReplayBuffer
+from sb3_sail.experiments.hyperparams import PAPER_NET_ARCH, off_policy_kwargs, paper_trpo_kwargs
+from sb3_sail.experiments.spec import RunSpec
+
+__all__ = ["ALGO_CLASSES", "make_algo"]
+
+ALGO_CLASSES: dict[str, type[BaseAlgorithm]] = {"trpo": TRPO, "ppo": PPO, "sac": SAC, "td3": TD3}
+
+
+def make_algo(spec: RunSpec, env: Any, tensorboard_log: str) -> BaseAlgorithm:
+    if spec.algo == "trpo":
+        kwargs = paper_trpo_kwargs(spec.n_envs, spec.gamma)
+    elif spec.off_policy:
+        kwargs = off_policy_kwargs(spec.algo, spec.total_steps)
+        kwargs.update(
+            gamma=spec.gamma,
+            replay_buffer_class=SAILReplayBuffer,
+            replay_buffer_kwargs=dict(absorbing=spec.absorbing),
+        )
+        if spec.algo == "td3":
+            n_actions = int(np.prod(env.action_space.shape))
+            kwargs["action_noise"] = NormalActionNoise(np.zeros(n_actions), 0.1 * np.ones(n_actions))
+    else:
+        policy_kwargs = dict(net_arch=dict(pi=PAPER_NET_ARCH, vf=PAPER_NET_ARCH), activation_fn=th.nn.Tanh)
+        kwargs = dict(n_steps=max(2048 // spec.n_envs, 1), gamma=spec.gamma, policy_kwargs=policy_kwargs)
+    kwargs.update(spec.algo_kwargs)
+    return ALGO_CLASSES[spec.algo](
+        "MlpPolicy", env, seed=spec.seed, device="cpu", tensorboard_log=tensorboard_log, verbose=0, **kwargs
+    )

@@ -1,0 +1,84 @@
+"""The demonstrations of a run: loaded, checked against its task, cut to its protocol, and the expert's return."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sb3_sail.compat import resolve_env_id
+from sb3_sail.data import SHIPPED_PREFIX
+from sb3_sail.demos.demonstrations import Demonstrations, load_demos
+from sb3_sail.experiments.environments import env_maker
+from sb3_sail.experiments.spec import RunSpec
+
+__all__ = ["check_demos_fit", "demos_source", "expert_return", "training_demos"]
+
+
+def demos_source(demos: str) -> str:
+    """
+    :return: where a spec's ``demos`` are: the path itself, or ``"shipped:<name>"`` for the
+        ``examples/demos/<name>.npz`` that older specs name (the shipped files live in the package)
+    """
+    legacy = Path(demos)
+    if not legacy.exists() and legacy.parent.as_posix().endswith("examples/demos") and legacy.suffix == ".npz":
+        return SHIPPED_PREFIX + legacy.stem
+    return demos
+
+
+def check_demos_fit(spec: RunSpec, used: Demonstrations) -> None:
+    """Refuse, before any training, demonstrations whose shapes are not the task's (naming both)."""
+    with env_maker(spec)() as env:
+        try:
+            used.validate(env.observation_space, env.action_space)
+        except ValueError as error:
+            hint = ""
+            if spec.task.endswith("-v5") and spec.demos.startswith(SHIPPED_PREFIX):
+                hint = (
+                    f" The shipped demonstrations were recorded on {spec.demos.removeprefix(SHIPPED_PREFIX)}, whose spaces "
+                    f"differ from {spec.task}'s: record demonstrations for {spec.task} (examples/collect_demos.py) "
+                    "and pass them with --demos."
+                )
+            raise ValueError(f"{spec.demos} does not fit {resolve_env_id(spec.task)}: {error}{hint}") from error
+
+
+def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
+    """:return: all demonstrations of the file, and those the run learns from (first ``n_trajectories``, subsampled)"""
+    demos = load_demos(demos_source(spec.demos))
+    if spec.n_trajectories > demos.n_trajectories:
+        raise ValueError(
+            f"{spec.demos} has {demos.n_trajectories} trajectories; the run asks for n_trajectories={spec.n_trajectories}."
+        )
+    used = demos.take(spec.n_trajectories)
+    # Files too large in full (Humanoid) are stored subsampled already: subsample what is left.
+    stored = int(demos.metadata.get("subsample_every", 1))
+    if spec.subsample % stored:
+        raise ValueError(
+            f"{spec.demos} is stored subsampled every {stored}; subsample={spec.subsample} is not a multiple of it."
+        )
+    factor = spec.subsample // stored
+    used = used.subsample(factor, seed=spec.subsample_seed) if factor > 1 else used
+    if spec.crash_flag:
+        from sb3_sail.experiments.lunar_lander import add_crash_flag
+
+        demos, used = add_crash_flag(demos), add_crash_flag(used)
+    return demos, used
+
+
+def expert_return(demos: Demonstrations) -> dict[str, Any]:
+    """
+    :return: the expert's return: ``mean``, ``std``, ``episodes`` from the file's metadata (an
+        evaluation of the expert) or its ``returns``; all ``None`` when the file has neither
+        (the format makes ``returns`` optional), so scores are not normalised
+    """
+    meta = demos.metadata
+    if "expert_return_mean" in meta:
+        return {
+            "mean": meta["expert_return_mean"],
+            "std": meta["expert_return_std"],
+            "episodes": meta.get("expert_eval_episodes"),
+        }
+    if demos.returns is None:
+        return {"mean": None, "std": None, "episodes": None}
+    return {"mean": float(np.mean(demos.returns)), "std": float(np.std(demos.returns)), "episodes": demos.n_trajectories}

@@ -1,0 +1,53 @@
+"""The README and the results pages say what the committed data says."""
+
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+from sb3_sail.experiments.study import read_study
+from sb3_sail.experiments.tables import markdown_table, seed_table, summarize
+
+ROOT = Path(__file__).parent.parent
+STUDIES = sorted(p.parent for p in (ROOT / "docs" / "results").glob("*/results.csv"))
+
+
+def readme_tables():
+    spec = importlib.util.spec_from_file_location("readme_tables", ROOT / "benchmarks" / "readme_tables.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_readme_tables_are_those_the_data_gives():
+    text = (ROOT / "README.md").read_text()
+    assert readme_tables().readme(text) == text, "run python benchmarks/readme_tables.py --write"
+
+
+def test_the_readme_reads_in_minutes():
+    assert len((ROOT / "README.md").read_text()) < 6000
+
+
+def test_the_readme_shows_every_current_study():
+    studies = {str(p.relative_to(ROOT)) for p in STUDIES}
+    assert set(readme_tables().STUDIES) == studies
+
+
+@pytest.mark.parametrize("folder", STUDIES, ids=lambda p: p.name)
+def test_each_results_page_shows_its_datas_tables(folder):
+    study = read_study(folder)
+    page = (folder / "README.md").read_text()
+    summaries = summarize(study.rows)
+    assert page.startswith(f"# {study.title}\n") and f"`sb3-sail report docs/results/{folder.name}`" in page
+    for task, by_method in summaries.items():
+        section = page.split(f"\n## {task}\n")[1].split("\n## ")[0]
+        for row in markdown_table(by_method).splitlines()[2:]:
+            # method, final policy's mean over seeds, normalised: as the data gives them (the page adds the IQM)
+            assert " | ".join(row.split(" | ")[:3]) + " |" in section, (task, row)
+    assert seed_table(summaries) in page
+
+
+def test_every_results_page_is_in_the_sites_table_of_contents():
+    index = (ROOT / "docs" / "index.md").read_text()
+    assert all(f"results/{p.name}/README" in index for p in STUDIES) and "results/history" in index
