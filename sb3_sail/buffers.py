@@ -14,7 +14,7 @@ discriminator is evaluated on every batch.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from gymnasium import spaces
@@ -64,14 +64,19 @@ class SAILReplayBuffer(ReplayBuffer):
         absorbing_per_episode: int = 1,
         **kwargs: Any,
     ) -> None:
+        # checked before SB3's buffer reads the spaces, which fails obscurely on a Dict
+        if not isinstance(observation_space, spaces.Box):
+            flatten = isinstance(observation_space, spaces.Dict)
+            hint = " (flatten it with gymnasium.wrappers.FlattenObservation)" if flatten else ""
+            raise ValueError(f"SAILReplayBuffer needs a Box observation space, got {observation_space}{hint}.")
+        if not isinstance(action_space, (spaces.Box, spaces.Discrete)):
+            raise ValueError(f"SAILReplayBuffer needs a Box or Discrete action space, got {action_space}.")
         super().__init__(buffer_size, observation_space, action_space, *args, **kwargs)
         if self.optimize_memory_usage:
             raise ValueError("SAILReplayBuffer does not support optimize_memory_usage=True.")
-        if not isinstance(action_space, (spaces.Box, spaces.Discrete)):
-            raise ValueError(f"SAILReplayBuffer needs a Box or Discrete action space, got {action_space}.")
         if absorbing_per_episode < 1:
             raise ValueError(f"absorbing_per_episode must be >= 1, got {absorbing_per_episode}.")
-        if absorbing and not (isinstance(observation_space, spaces.Box) and len(observation_space.shape) == 1):
+        if absorbing and len(observation_space.shape) != 1:
             raise ValueError(f"Absorbing states need a flat Box observation space, got {observation_space}.")
         self.absorbing, self.absorbing_per_episode = absorbing, absorbing_per_episode
         self.reward_model = None
@@ -147,16 +152,17 @@ class SAILReplayBuffer(ReplayBuffer):
         self.last_reward_mean = float(rewards.mean())
         if "r_red" in parts:
             self.last_r_red_mean = float(parts["r_red"].mean())
-        data = (
-            self._normalize_obs(obs, env),
+        # a Box observation space (checked at construction): SB3's normaliser gives arrays, not dicts
+        data: tuple[np.ndarray, ...] = (
+            cast(np.ndarray, self._normalize_obs(obs, env)),
             self.actions[batch_inds, env_indices, :],
-            self._normalize_obs(self.next_observations[batch_inds, env_indices, :], env),
+            cast(np.ndarray, self._normalize_obs(self.next_observations[batch_inds, env_indices, :], env)),
             # a truncation is not a termination: the target bootstraps there
             (self.dones[batch_inds, env_indices] * (1 - self.timeouts[batch_inds, env_indices])).reshape(-1, 1),
             # the learned reward is not normalised: VecNormalize's statistics are the environment's reward's
             rewards.reshape(-1, 1).astype(np.float32),
         )
-        return ReplayBufferSamples(*tuple(map(self.to_torch, data)))
+        return ReplayBufferSamples(*(self.to_torch(array) for array in data))
 
     # ------------------------------------------------------------------ storing
     def _add_row(self, *transitions: Any) -> None:

@@ -118,7 +118,8 @@ class SAILCallback(BaseCallback):
     Logged under ``sail/`` (written when the algorithm dumps its logs):
     ``reward_mean`` and ``r_red_mean`` (learned reward and support estimate on the last
     rollout's pairs), and after each update ``disc_loss``, ``disc_acc_agent``,
-    ``disc_acc_expert``, ``disc_entropy`` and ``disc_updates``.
+    ``disc_acc_expert``, ``disc_entropy``, ``disc_updates``, and the agent pairs left out of it,
+    ``disc_nonfinite_pairs`` (NaN or inf) and ``disc_outlier_pairs`` (beyond the expert's range).
 
     :param wrapper: the :class:`~sb3_sail.SAILWrapper` or :class:`~sb3_sail.VecSAILWrapper`
         whose reward is trained; it must be part of the model's environment
@@ -280,7 +281,8 @@ class SAILReplayCallback(BaseCallback):
     Logged under ``sail/``: ``reward_mean`` and ``r_red_mean`` (learned reward and its support
     term on the latest sampled batch), and
     after each update ``disc_loss``, ``disc_acc_agent``, ``disc_acc_expert``, ``disc_entropy``,
-    ``disc_updates``. The schedule follows ``model.num_timesteps``, so a resumed run keeps it.
+    ``disc_updates``, ``disc_nonfinite_pairs`` and ``disc_outlier_pairs``. The schedule follows
+    ``model.num_timesteps``, so a resumed run keeps it.
 
     :param reward_model: the learned reward; a method without a discriminator (``"red"``) is
         only relabelled, never trained
@@ -336,6 +338,13 @@ class SAILReplayCallback(BaseCallback):
             hint = " (absorbing states add one feature: wrap the env in AbsorbingIndicatorWrapper)" if buffer.absorbing else ""
             raise ValueError(
                 f"The reward model was made for observations of shape {expected}, the buffer stores {buffer.obs_shape}{hint}."
+            )
+        if self.reward_model.action_space != self.model.action_space:
+            # a rescaled or different action space would score the agent on another scale than the expert
+            raise ValueError(
+                f"The reward model was made for the action space {self.reward_model.action_space}, but "
+                f"{type(self.model).__name__} acts in {self.model.action_space}: build the reward on the "
+                "environment the algorithm trains on (after any action wrapper)."
             )
         if buffer.absorbing != self.reward_model.absorbing:
             raise ValueError(

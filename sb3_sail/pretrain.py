@@ -6,6 +6,7 @@ whatever a random network does.
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
 import numpy as np
@@ -15,20 +16,37 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.policies import ActorCriticPolicy
 from stable_baselines3.common.vec_env import VecNormalize, unwrap_vec_normalize
 
+from sb3_sail.absorbing import AbsorbingIndicatorWrapper, AbsorbingStateWrapper
 from sb3_sail.demos.demonstrations import Demonstrations
 
 __all__ = ["PolicyCloner", "pretrain_policy"]
 
 
-def _policy_observations(model: BaseAlgorithm, demos: Demonstrations) -> np.ndarray:
-    obs = demos.obs.astype(np.float32)
+def _has_absorbing_indicator(model: BaseAlgorithm) -> bool:
+    """:return: whether the model's environments add the absorbing-state indicator to the observations"""
+    env = model.get_env()
+    if env is None:
+        return False
+    return any(any(env.env_is_wrapped(wrapper)) for wrapper in (AbsorbingStateWrapper, AbsorbingIndicatorWrapper))
+
+
+def _policy_demos(model: BaseAlgorithm, demos: Demonstrations) -> Demonstrations:
+    """
+    :return: the demonstrations as the policy sees them (with the absorbing-state indicator, 0,
+        where the environment adds one), validated against the model's spaces
+    """
     space = model.observation_space
-    if isinstance(space, spaces.Box) and space.shape and obs.shape[1:] != space.shape:
-        if len(space.shape) == 1 and obs.ndim == 2 and obs.shape[1] + 1 == space.shape[0]:
+    if isinstance(space, spaces.Box) and len(space.shape) == 1 and demos.obs.ndim == 2:
+        if demos.obs.shape[1] + 1 == space.shape[0] and _has_absorbing_indicator(model):
             # an absorbing-state indicator (sb3_sail.absorbing): 0, the expert's states are ordinary
-            obs = np.concatenate([obs, np.zeros((len(obs), 1), np.float32)], axis=1)
-        else:
-            raise ValueError(f"The demonstrations' observations have shape {obs.shape[1:]}, the policy's {space.shape}.")
+            obs = np.concatenate([demos.obs, np.zeros((len(demos.obs), 1), demos.obs.dtype)], axis=1)
+            demos = dataclasses.replace(demos, obs=obs)
+    return demos.validate(space, model.action_space)
+
+
+def _policy_observations(model: BaseAlgorithm, obs: np.ndarray) -> np.ndarray:
+    """:return: the observations normalised as the policy gets them (a ``VecNormalize``'s statistics)"""
+    obs = obs.astype(np.float32)
     env = model.get_env()
     normalize = unwrap_vec_normalize(env) if env is not None else None
     if isinstance(normalize, VecNormalize) and normalize.norm_obs:
@@ -72,16 +90,19 @@ class PolicyCloner:
         if not isinstance(policy, ActorCriticPolicy):
             raise ValueError(f"{caller} needs an actor-critic policy (TRPO, PPO, A2C), got {type(policy).__name__}.")
         action_space = model.action_space
+        if not isinstance(action_space, (spaces.Box, spaces.Discrete)):
+            raise ValueError(f"{caller} supports Box and Discrete actions, got {action_space}.")
+        if not isinstance(model.observation_space, spaces.Box):
+            raise ValueError(f"{caller} supports Box observations, got {model.observation_space}.")
+        demos = _policy_demos(model, demos)  # refuses demonstrations that do not fit now, not at the first step
         if isinstance(action_space, spaces.Box):
             target = th.as_tensor(np.clip(demos.acts, action_space.low, action_space.high), dtype=th.float32)
-        elif isinstance(action_space, spaces.Discrete):
-            target = th.as_tensor(demos.acts.reshape(-1), dtype=th.long)
         else:
-            raise ValueError(f"{caller} supports Box and Discrete actions, got {action_space}.")
+            target = th.as_tensor(demos.acts.reshape(-1), dtype=th.long)
         self.model, self.demos, self.policy, self.batch_size = model, demos, policy, batch_size
         self.continuous = isinstance(action_space, spaces.Box)
         self.target = target.to(policy.device)
-        _policy_observations(model, demos)  # refuses a shape mismatch now, not at the first step
+        _policy_observations(model, demos.obs)
         parameters = [p for name, p in policy.named_parameters() if name != "log_std" and p.requires_grad]
         self.optimizer = th.optim.Adam(parameters, lr=learning_rate)
         self.rng = np.random.default_rng(seed)
@@ -93,7 +114,7 @@ class PolicyCloner:
         return th.nn.functional.cross_entropy(distribution.logits, self.target[index])
 
     def _observations(self) -> th.Tensor:
-        return th.as_tensor(_policy_observations(self.model, self.demos), device=self.policy.device)
+        return th.as_tensor(_policy_observations(self.model, self.demos.obs), device=self.policy.device)
 
     def fit(self, gradient_steps: int, learning_rate: float | None = None) -> None:
         """

@@ -168,3 +168,16 @@ def test_status_shows_runs_under_way_on_any_node(tmp_path):
     ]
     atomic_json(folder / PROGRESS, {**progress, "updated": time.time() - 3600})  # its process died an hour ago
     assert grid_status(tmp_path)[0] == (specs[0].name, "not started")
+
+
+def test_status_shows_the_process_that_holds_a_run(tmp_path):
+    import os
+    import socket
+
+    from sb3_sail.experiments.lock import run_folder_lock
+
+    specs = grid(["CartPole-v1"], ["gail"], [0], demos="d.npz", total_steps=5000)
+    (tmp_path / "grid.json").write_text(json.dumps([s.to_dict() for s in specs]))
+    with run_folder_lock(tmp_path / specs[0].name):
+        assert grid_status(tmp_path) == [(specs[0].name, f"running on {socket.gethostname()} (pid {os.getpid()})")]
+    assert grid_status(tmp_path) == [(specs[0].name, "not started")]

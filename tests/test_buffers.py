@@ -140,6 +140,15 @@ def test_bad_settings_are_refused(pendulum_env):
     assert issubclass(SAILReplayBuffer, ReplayBuffer)
 
 
+def test_a_dict_observation_space_is_refused_with_what_to_do(pendulum_env):
+    """SB3's own buffer fails on a Dict with "'str' object cannot be interpreted as an integer"."""
+    spaces = gym.spaces.Dict({"position": gym.spaces.Box(-1, 1, (2,)), "speed": gym.spaces.Box(-1, 1, (1,))})
+    with pytest.raises(ValueError, match=r"needs a Box observation space, got Dict.*FlattenObservation"):
+        SAILReplayBuffer(100, spaces, pendulum_env.action_space)
+    with pytest.raises(ValueError, match="needs a Box observation space, got Discrete"):
+        SAILReplayBuffer(100, gym.spaces.Discrete(3), pendulum_env.action_space)
+
+
 def test_saved_buffer_leaves_the_reward_model_out(pendulum_demos, tmp_path):
     model, buffer = collect(gym.make("Pendulum-v1"), steps=100)
     buffer.reward_model = SAILReward(buffer.observation_space, buffer.action_space, pendulum_demos, "gail", seed=0)

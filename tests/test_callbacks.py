@@ -19,6 +19,7 @@ from stable_baselines3.common.vec_env import SubprocVecEnv, VecEnv, VecMonitor, 
 from sb3_sail import (
     AbsorbingIndicatorWrapper,
     BCRegularizer,
+    Demonstrations,
     SAILCallback,
     SAILReplayBuffer,
     SAILReplayCallback,
@@ -275,14 +276,17 @@ def test_the_schedule_resumes_where_it_stopped(pendulum_env, pendulum_demos, rew
 
 
 def test_sac_imitates_a_pendulum_swing_up_from_the_learned_reward(pendulum_demos):
-    # measured: -132.6 after 5000 steps (expert -180, random about -1200; 4000 steps: -659); small
-    # networks because SAC's update per step is what this test's time goes to
+    # measured with 0.11.0: -197, -206 and -209 after 4000 steps with SAC seeds 0, 1 and 2 (expert
+    # -180, random about -1200); small networks and batches because SAC's update per step is what
+    # this test's time goes to
     env = gym.make("Pendulum-v1")
     demos = pendulum_demos.subsample(5, seed=0)
     reward = SAILReward(env.observation_space, env.action_space, demos, "sail-b", red_kwargs=FAST_RED, seed=0)
-    model = sac(env, learning_rate=1e-3, policy_kwargs={"net_arch": [64, 64]})
-    model.learn(5000, callback=SAILReplayCallback(reward))
-    mean, _ = evaluate_policy(model, Monitor(gym.make("Pendulum-v1")), n_eval_episodes=10)
+    model = sac(env, learning_rate=2e-3, batch_size=128, policy_kwargs={"net_arch": [64, 64]})
+    model.learn(4000, callback=SAILReplayCallback(reward, batch_size=128))
+    evaluation = Monitor(gym.make("Pendulum-v1"))
+    evaluation.reset(seed=0)
+    mean, _ = evaluate_policy(model, evaluation, n_eval_episodes=10)
     # on the environment's own reward, never shown to the agent: -500 is 0.7 of the way from a
     # random policy (about -1200) to the expert
     assert mean > -500, mean
@@ -314,6 +318,28 @@ def test_refuses_what_it_cannot_train(pendulum_env, pendulum_demos, reward, cart
         SAILReplayCallback(reward, batch_size=0)
     with pytest.raises(TypeError, match="SAILReward"):
         SAILReplayCallback(object())  # type: ignore[arg-type]
+
+
+def test_refuses_a_reward_made_for_another_action_space(pendulum_env, pendulum_demos, reward):
+    """A rescaled action space would score the agent on half the expert's scale, silently."""
+    from gymnasium.wrappers import RescaleAction
+    from stable_baselines3 import DQN
+
+    rescaled = RescaleAction(gym.make("Pendulum-v1"), -1.0, 1.0)
+    with pytest.raises(ValueError, match=r"made for the action space Box\(-2.0, 2.0.*SAC acts in Box\(-1.0, 1.0"):
+        sac(rescaled).learn(10, callback=SAILReplayCallback(reward))
+    two = gym.spaces.Box(-2.0, 2.0, (2,), np.float32)  # (2,) actions against the env's (1,)
+    wide = Demonstrations.from_arrays(pendulum_demos.obs, np.repeat(pendulum_demos.acts, 2, axis=1), pendulum_demos.lengths)
+    wide_reward = SAILReward(pendulum_env.observation_space, two, wide, "gail", seed=0)
+    with pytest.raises(ValueError, match="made for the action space"):
+        sac(pendulum_env, learning_starts=5).learn(20, callback=SAILReplayCallback(wide_reward))
+    cartpole = gym.make("CartPole-v1")
+    rng = np.random.default_rng(0)
+    box_demos = Demonstrations.from_arrays(rng.normal(size=(50, 4)), rng.uniform(-1, 1, (50, 1)))
+    box_reward = SAILReward(cartpole.observation_space, gym.spaces.Box(-1.0, 1.0, (1,), np.float32), box_demos, "gail")
+    dqn = DQN("MlpPolicy", cartpole, replay_buffer_class=SAILReplayBuffer, learning_starts=5)
+    with pytest.raises(ValueError, match="DQN acts in Discrete\\(2\\)"):
+        dqn.learn(10, callback=SAILReplayCallback(box_reward))
 
 
 def test_a_reward_without_discriminator_is_only_relabelled(pendulum_env, pendulum_demos):
@@ -407,7 +433,9 @@ def test_bad_input_is_refused(cartpole_demos, pendulum_env, random_box_demos):
         BCRegularizer(cartpole_demos, decay_steps=0)
     with pytest.raises(ValueError, match="BCRegularizer needs an actor-critic policy"):
         SAC("MlpPolicy", pendulum_env).learn(10, callback=BCRegularizer(random_box_demos))
-    with pytest.raises(ValueError, match="shape \\(4,\\), the policy's \\(3,\\)"):
+    with pytest.raises(
+        ValueError, match="observations have shape \\(4,\\) per pair, but the observation space has shape \\(3,\\)"
+    ):
         PPO("MlpPolicy", pendulum_env).learn(10, callback=BCRegularizer(cartpole_demos))
 
 

@@ -1,6 +1,7 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 from sb3_sail.experiments.cli import main
 
@@ -182,3 +183,108 @@ def test_the_ray_backend_without_ray_says_which_extra_to_install(tmp_path, capsy
     assert not (tmp_path / "b").exists()  # said before anything is written
     assert main([*bench, "--out", str(tmp_path / "b"), "--address", "auto"]) == 2
     assert "for backend='ray' only" in capsys.readouterr().err
+
+
+def _one_line_error(capsys, command: str) -> str:
+    err = capsys.readouterr().err
+    assert err.startswith(f"sb3-sail {command}: error:") and err.count("\n") == 1 and "Traceback" not in err, err
+    return err
+
+
+def test_an_environment_gymnasium_cannot_make_is_one_line_and_writes_nothing(cartpole_demos, tmp_path, capsys):
+    demos = tmp_path / "demos.npz"
+    cartpole_demos.save(demos)
+    for task, said in (("NoSuchEnv-v0", "No environment named 'NoSuchEnv'"), ("CartPole-v99", "not registered")):
+        out = tmp_path / task
+        command = ["train", "--task", task, "--method", "gail", "--demos", str(demos), "--out", str(out), *TINY]
+        assert main(command) == 2
+        assert said in _one_line_error(capsys, "train")
+        assert not out.exists()
+
+
+def test_bad_seeds_and_keyword_arguments_are_refused_before_anything_is_written(cartpole_demos, tmp_path, capsys):
+    demos = tmp_path / "demos.npz"
+    cartpole_demos.save(demos)
+    out = tmp_path / "run"
+    assert main([*train_args(demos, out), "--seed", "-1", *TINY]) == 2
+    assert "seed must be >= 0" in _one_line_error(capsys, "train")
+    assert main([*train_args(demos, out), *TINY, "--set", "demo_seed=-3"]) == 2
+    assert "demo_seed must be >= 0" in _one_line_error(capsys, "train")
+    # YAML reads {learning_starts:200} (no space) as one key, "learning_starts:200"
+    assert main([*train_args(demos, out), *TINY, "--set", "algo_kwargs={n_steps:64}"]) == 2
+    err = _one_line_error(capsys, "train")
+    assert "algo_kwargs: TRPO takes no argument 'n_steps:64'" in err and "write key: value" in err
+    assert main([*train_args(demos, out), *TINY, "--set", "reward_kwargs={disc_kwargs: {lr: 0.1}}"]) == 2
+    assert "disc_kwargs: Discriminator takes no argument 'lr'" in _one_line_error(capsys, "train")
+    assert not out.exists()
+
+
+def test_out_an_existing_file_is_one_line(cartpole_demos, tmp_path, capsys):
+    demos = tmp_path / "demos.npz"
+    cartpole_demos.save(demos)
+    (tmp_path / "taken").write_text("mine")
+    assert main([*train_args(demos, tmp_path / "taken"), *TINY]) == 2
+    assert "is a file, not a run folder" in _one_line_error(capsys, "train")
+    assert (tmp_path / "taken").read_text() == "mine"
+
+
+def test_a_second_process_on_the_same_run_folder_is_refused(cartpole_demos, tmp_path, capsys):
+    import os
+    import socket
+
+    from sb3_sail.experiments.lock import run_folder_lock
+
+    demos = tmp_path / "demos.npz"
+    cartpole_demos.save(demos)
+    run = tmp_path / "run"
+    with run_folder_lock(run):  # as a first `sb3-sail train` would hold it
+        assert main([*train_args(demos, run), *TINY]) == 2
+        assert f"process {os.getpid()} on {socket.gethostname()} is training this run" in _one_line_error(capsys, "train")
+    assert main([*train_args(demos, run, "gail", "--no-progress"), *TINY]) == 0  # freed
+    assert not (run / "lock").exists()
+
+
+def test_a_full_disk_keeps_the_last_checkpoint_and_says_why(cartpole_demos, tmp_path, capsys, monkeypatch):
+    import errno
+
+    from stable_baselines3.common.base_class import BaseAlgorithm
+
+    from sb3_sail.experiments.checkpoint import read_state
+
+    demos = tmp_path / "demos.npz"
+    cartpole_demos.save(demos)
+    run = tmp_path / "run"
+    save, calls = BaseAlgorithm.save, []
+
+    def fill_the_disk(self, path, *args, **kwargs):
+        if "checkpoint" in str(path):
+            calls.append(path)
+        if len(calls) > 1:  # the first checkpoint is written, then the disk is full
+            Path(path).write_bytes(b"half a model")
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return save(self, path, *args, **kwargs)
+
+    monkeypatch.setattr(BaseAlgorithm, "save", fill_the_disk)
+    tiny = [*TINY[:1], "2048", *TINY[2:]]
+    command = [*train_args(demos, run, "gail", "--no-progress", "--checkpoint-every", "0"), *tiny]
+    assert main(command) == 2
+    err = _one_line_error(capsys, "train")
+    assert "could not write the checkpoint" in err and "No space left on device" in err
+    assert "the last complete checkpoint, at 1,024 steps, is kept" in err
+    assert read_state(run / "checkpoint")["num_timesteps"] == 1024
+    assert not (run / "checkpoint.new").exists()
+    monkeypatch.setattr(BaseAlgorithm, "save", save)
+    assert main(command) == 0  # room again: the run resumes from its last checkpoint
+    assert "resuming" in capsys.readouterr().out
+
+
+def test_a_ray_address_where_nothing_listens_is_one_line_and_writes_nothing(tmp_path, capsys):
+    import socket
+
+    with socket.socket() as probe:  # a port nothing listens on once closed
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    bench = ["benchmark", "--tasks", "CartPole-v1", "--methods", "gail", "--seeds", "0", "--set", "demos=d.npz"]
+    assert main([*bench, "--out", str(tmp_path / "b"), "--backend", "ray", "--address", f"127.0.0.1:{port}"]) == 2
+    assert f"No Ray cluster answered at 127.0.0.1:{port}" in _one_line_error(capsys, "benchmark")
+    assert not (tmp_path / "b").exists()

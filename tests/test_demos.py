@@ -1,3 +1,5 @@
+import warnings
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -107,9 +109,28 @@ def test_wrong_observation_shape():
 
 def test_wrong_action_shape():
     env = gym.make("Pendulum-v1")
-    bad = Demonstrations.from_arrays(np.zeros((5, 3)), np.zeros((5, 2)))
-    with pytest.raises(ValueError, match="actions have shape"):
+    bad = Demonstrations.from_arrays(np.zeros((5, 3)), np.zeros((5, 2)), metadata={"env_id": "Pendulum-v1"})
+    # the message names the demonstrations, the field, both shapes and the space
+    with pytest.raises(
+        ValueError,
+        match=r"^The demonstrations \(Pendulum-v1, 1 trajectory, 5 pairs\): actions have shape \(2,\) per pair, "
+        r"but the action space has shape \(1,\) \(Box\(-2.0, 2.0, \(1,\), float32\)\)\.$",
+    ):
         bad.validate(env.observation_space, env.action_space)
+
+
+def test_actions_mostly_outside_the_bounds_warn_and_are_kept(pendulum_env):
+    """Demonstrations in other units read as actions always at the bound: say so."""
+    rng = np.random.default_rng(0)
+    acts = rng.normal(size=(200, 1)) * 50 + 10
+    demos = Demonstrations.from_arrays(rng.normal(size=(200, 3)), acts)
+    with pytest.warns(UserWarning, match=r"9\d% of the pairs have an action outside the action space's bounds"):
+        demos.validate(pendulum_env.observation_space, pendulum_env.action_space)
+    np.testing.assert_array_equal(demos.acts, acts)  # clipped where used, never in place
+    a_few = Demonstrations.from_arrays(np.zeros((100, 3)), np.r_[np.full((4, 1), 2.5), np.zeros((96, 1))])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        a_few.validate(pendulum_env.observation_space, pendulum_env.action_space)  # 4%: no warning
 
 
 def test_non_numeric_dtype():

@@ -1,3 +1,5 @@
+import dataclasses
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -8,7 +10,7 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.vec_env import VecNormalize
 
-from sb3_sail import AbsorbingStateWrapper, Demonstrations, pretrain_policy
+from sb3_sail import AbsorbingStateWrapper, BCRegularizer, Demonstrations, pretrain_policy
 
 
 def test_cloned_cartpole_policy_balances_and_keeps_its_exploration(cartpole_demos):
@@ -57,9 +59,40 @@ def test_absorbing_indicator_is_added_to_the_expert_states(cartpole_demos):
 
 
 def test_bad_input_is_refused(cartpole_demos, pendulum_env, random_box_demos):
-    with pytest.raises(ValueError, match="shape \\(4,\\), the policy's \\(3,\\)"):
+    with pytest.raises(
+        ValueError, match="observations have shape \\(4,\\) per pair, but the observation space has shape \\(3,\\)"
+    ):
         pretrain_policy(PPO("MlpPolicy", pendulum_env), cartpole_demos)
     with pytest.raises(ValueError, match="actor-critic policy"):
         pretrain_policy(SAC("MlpPolicy", pendulum_env), random_box_demos)
     with pytest.raises(ValueError, match="gradient_steps >= 0"):
         pretrain_policy(PPO("MlpPolicy", pendulum_env), random_box_demos, gradient_steps=-1)
+
+
+def test_demonstration_actions_are_checked_against_the_models_action_space(cartpole_demos, random_box_demos):
+    """Actions of the wrong shape, or floats for a Discrete env, once cloned silently to chance level."""
+    two_dims = PPO("MlpPolicy", gym.make("MountainCarContinuous-v0"))  # (1,) actions: demos with (2,)
+    wide = Demonstrations.from_arrays(np.zeros((120, 2), np.float32), np.zeros((120, 2), np.float32), random_box_demos.lengths)
+    with pytest.raises(ValueError, match="actions have shape \\(2,\\) per pair, but the action space has shape \\(1,\\)"):
+        pretrain_policy(two_dims, wide)
+    cartpole = PPO("MlpPolicy", gym.make("CartPole-v1"))
+    floats = dataclasses.replace(cartpole_demos, acts=cartpole_demos.acts * 0.9)
+    with pytest.raises(ValueError, match="is not an integer, as the action space Discrete\\(2\\) needs"):
+        pretrain_policy(cartpole, floats)
+    pairs = dataclasses.replace(cartpole_demos, acts=np.stack([cartpole_demos.acts] * 2, axis=1))
+    with pytest.raises(ValueError, match="takes one integer"):
+        pretrain_policy(cartpole, pairs)
+    out_of_range = dataclasses.replace(cartpole_demos, acts=np.where(cartpole_demos.acts == 1, 3, 0))
+    with pytest.raises(ValueError, match="outside the action space's range \\[0, 1\\]"):
+        BCRegularizer(out_of_range).init_callback(cartpole)  # at the start, not at the first fit
+
+
+def test_one_extra_feature_is_padded_only_for_an_absorbing_state_wrapper(random_box_demos):
+    """TimeFeatureWrapper adds a feature too, and it is 1 at the start, not 0: no guessing."""
+    from sb3_contrib.common.wrappers import TimeFeatureWrapper
+
+    model = PPO("MlpPolicy", TimeFeatureWrapper(gym.make("Pendulum-v1")))
+    with pytest.raises(
+        ValueError, match="observations have shape \\(3,\\) per pair, but the observation space has shape \\(4,\\)"
+    ):
+        pretrain_policy(model, random_box_demos)

@@ -158,3 +158,22 @@ def test_runs_added_to_a_study_join_its_data_and_replace_their_own(tmp_path):
     ]
     assert sorted({(c["method"], c["seed"]) for c in study.curves}) == [("gail", 0), ("gail", 1), ("sail-b", 0), ("sail-b", 1)]
     assert [c["eval_mean"] for c in study.curves if c["method"] == "sail-b" and c["seed"] == 0] == [100.0]
+
+
+def test_runs_a_table_would_pool_must_share_their_settings(tmp_path):
+    """Seeds of another algorithm or setting once averaged silently into one row."""
+    from sb3_sail.experiments.report import study_from_runs
+
+    mixed = [fake_result("sail-b", 0, [1.0], [1.0], [1.0]), fake_result("sail-b", 1, [2.0], [2.0], [2.0], bc_reg=5)]
+    with pytest.raises(
+        ValueError, match=r"Hopper-v4 sail-b \(trpo, 3,000 steps\) with seeds 0 and 1 differ in bc_reg \(0 and 5\)"
+    ):
+        study_from_runs(mixed, "t")
+    twice = [fake_result("sail-b", 0, [1.0], [1.0], [1.0]), fake_result("sail-b", 0, [2.0], [2.0], [2.0])]
+    with pytest.raises(ValueError, match=r"Two runs of Hopper-v4 sail-b .* have seed 0"):
+        study_from_runs(twice, "t")
+    # another algorithm or budget is another row, with its own setup line
+    apart = [fake_result("sail-b", 0, [1.0], [1.0], [1.0]), fake_result("sail-b", 0, [2.0], [2.0], [2.0], algo="sac")]
+    study = study_from_runs(apart, "t")
+    assert {r["algo"] for r in study.rows} == {"trpo", "sac"}
+    assert "SAIL-b (SAC)" in study.setup["Hopper-v4"] and "SAIL-b (TRPO)" in study.setup["Hopper-v4"]

@@ -138,11 +138,28 @@ def test_non_finite_agent_pairs_are_kept_out_of_the_update(random_box_demos, pen
     obs[3, 0], obs[7, 1], obs[9, 2] = np.inf, np.nan, 1e39  # 1e39: finite in float64, inf in float32
     stats = model.train_discriminator(obs, acts)
     assert stats["disc_nonfinite_pairs"] == 2.0  # the inf and the NaN; 1e39 is clipped to float32's range
+    assert stats["disc_outlier_pairs"] == 1.0  # ... and then too large to trust
     assert th.isfinite(model.disc.obs_norm.mean).all() and th.isfinite(model.disc.obs_norm.var).all()
     clean = rng.normal(size=(16, 3))
     assert np.isfinite(model(clean, rng.uniform(-2, 2, size=(16, 1)))).all()
     assert np.isfinite(model(np.full((1, 3), 1e39), np.zeros((1, 1)))).all()  # finite input, finite reward
-    assert model.train_discriminator(np.full((2, 3), np.nan), acts[:2]) == {"disc_nonfinite_pairs": 2.0}
+    assert model.train_discriminator(np.full((2, 3), np.nan), acts[:2]) == {
+        "disc_nonfinite_pairs": 2.0,
+        "disc_outlier_pairs": 0.0,
+    }
+
+
+def test_one_huge_finite_observation_does_not_ruin_the_normaliser(random_box_demos, pendulum_env):
+    """A physics blow-up (1e30, finite) once must not flatten the reward for good."""
+    model = make("gail-b", random_box_demos, pendulum_env)
+    rng = np.random.default_rng(0)
+    obs, acts = rng.normal(size=(64, 3)), rng.uniform(-2, 2, size=(64, 1))
+    obs[5] = 1e30
+    assert model.train_discriminator(obs, acts)["disc_outlier_pairs"] == 1.0
+    assert float(model.disc.obs_norm.var.sqrt().max()) < 100.0  # 2e27 when the pair got in
+    assert model.n_disc_updates == 1
+    huge_only = model.train_discriminator(np.full((2, 3), 1e30), acts[:2])
+    assert huge_only == {"disc_nonfinite_pairs": 0.0, "disc_outlier_pairs": 2.0} and model.n_disc_updates == 1
 
 
 def test_a_corrupt_reward_file_is_refused(random_box_demos, pendulum_env, tmp_path):

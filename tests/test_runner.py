@@ -287,7 +287,7 @@ def test_off_policy_run_resumes_with_its_replay_buffer_and_reward(pendulum_demos
     assert (tmp_path / "cut" / "checkpoint" / "replay_buffer.pkl").exists()
     assert not (tmp_path / "whole" / "best" / "replay_buffer.pkl").exists()  # only resuming needs it
     resumed = train(spec, tmp_path / "cut")
-    assert "resuming Pendulum-v1/sail-b/seed_0 from 300 steps" in capsys.readouterr().out
+    assert "resuming Pendulum-v1/sail-b-sac/seed_0 from 300 steps" in capsys.readouterr().out
     # one discriminator step per environment step from learning_starts, across the stop
     assert whole["disc_updates"] == resumed["disc_updates"] == 500
     # SB3 stops before it stores or trains on the step that returned False: that one step is lost

@@ -12,6 +12,8 @@ def test_for_task_takes_the_papers_defaults_then_overrides():
     assert RunSpec.for_task("Ant-v4", "gail", n_g=2).disc_rollouts == 2
     assert RunSpec.for_task("Ant-v4", "gail", n_g=2, disc_rollouts=1).disc_rollouts == 1
     assert spec.demos == "shipped:Ant-v4" and spec.name == "Ant-v4/sail-b/seed_3"
+    # runs of another algorithm get their own folder, never one beside the TRPO seeds
+    assert RunSpec.for_task("Ant-v4", "sail-b", seed=3, algo="sac").name == "Ant-v4/sail-b-sac/seed_3"
     assert spec.eval_interval == 50 and RunSpec.for_task("Ant-v4", "gail", eval_every=7).eval_interval == 7
 
 
@@ -111,3 +113,13 @@ def test_support_rewards_see_the_sampled_actions_on_the_mujoco_tasks_by_default(
     assert not RunSpec.for_task("Pendulum-v1", "sail-b", demos="x.npz").raw_actions  # not measured
     assert not RunSpec.for_task("Hopper-v4", "sail-b", raw_actions=False).raw_actions
     assert not RunSpec.from_dict({"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz"}).raw_actions
+
+
+def test_keyword_arguments_are_checked_against_what_takes_them():
+    with pytest.raises(ValueError, match=r"algo_kwargs: SAC takes no argument 'learning_starts:200'.*write key: value"):
+        RunSpec.for_task("Hopper-v4", "sail-b", algo="sac", algo_kwargs={"learning_starts:200": None})
+    assert RunSpec.for_task("Hopper-v4", "sail-b", algo="sac", algo_kwargs={"learning_starts": 200})
+    with pytest.raises(ValueError, match="red_kwargs: SupportEstimator takes no argument 'sigmaa'"):
+        RunSpec.for_task("Hopper-v4", "sail-b", reward_kwargs={"red_kwargs": {"sigmaa": 1.0}})
+    with pytest.raises(ValueError, match="seed must be >= 0"):
+        RunSpec.for_task("Hopper-v4", "sail-b", seed=-1)

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import json
 import os
+import warnings
 import zipfile
 import zlib
 from collections.abc import Iterator, Sequence
@@ -253,59 +254,101 @@ class Demonstrations:
     # ------------------------------------------------------------------ checks
     def validate(self, observation_space: spaces.Space, action_space: spaces.Space) -> Demonstrations:
         """
-        Check the pairs against an environment's spaces.
+        Check the pairs against an environment's spaces. Every place where demonstrations meet a
+        model (the reward wrappers, :class:`~sb3_sail.SAILReward`, :func:`~sb3_sail.pretrain_policy`,
+        :class:`~sb3_sail.BCRegularizer`) runs this check.
 
-        :raises ValueError: naming the problem: shape, dtype, NaN or inf, Discrete action out of range
+        Box actions outside the bounds are accepted (they are clipped to the bounds, as the
+        environment executes them), with a warning when more than
+        :attr:`OUT_OF_BOUNDS_WARNING` of the pairs have one: demonstrations in other units would
+        otherwise read as actions always at the bound.
+
+        :raises ValueError: naming the demonstrations, the field and both shapes or spaces: shape,
+            dtype, NaN or inf, Discrete action out of range or not an integer
         :return: ``self``, for chaining
         """
-        obs, acts = self.obs, self.acts
+        obs, acts, name = self.obs, self.acts, _capitalised(self.describe())
         if not isinstance(observation_space, spaces.Box):
             raise TypeError(f"Only Box observation spaces are supported, got {observation_space}.")
         if obs.shape[1:] != observation_space.shape:
             raise ValueError(
-                f"Demonstration observations have shape {obs.shape[1:]} per pair, but the environment's "
-                f"observation space has shape {observation_space.shape}."
+                f"{name}: observations have shape {obs.shape[1:]} per pair, but the observation space has shape "
+                f"{observation_space.shape} ({observation_space})."
             )
         if not np.issubdtype(obs.dtype, np.number) or np.issubdtype(obs.dtype, np.complexfloating):
-            raise ValueError(f"Demonstration observations must be real numbers, got dtype {obs.dtype}.")
+            raise ValueError(f"{name}: observations must be real numbers, got dtype {obs.dtype}.")
         # checked as the reward networks get them: float32, where 1e300 is inf
         bad = _first_bad(_as_float32(obs))
         if bad is not None:
             raise ValueError(
-                "Demonstration observations contain NaN, inf or a value "
-                f"beyond float32's range at pair {bad} ({self._where(bad)})."
+                f"{name}: observations contain NaN, inf or a value beyond float32's range at pair {bad} ({self._where(bad)})."
             )
         if not np.issubdtype(acts.dtype, np.number) or np.issubdtype(acts.dtype, np.complexfloating):
-            raise ValueError(f"Demonstration actions must be real numbers, got dtype {acts.dtype}.")
+            raise ValueError(f"{name}: actions must be real numbers, got dtype {acts.dtype}.")
         bad = _first_bad(_as_float32(acts))
         if bad is not None:
             raise ValueError(
-                f"Demonstration actions contain NaN, inf or a value beyond float32's range at pair {bad} ({self._where(bad)})."
+                f"{name}: actions contain NaN, inf or a value beyond float32's range at pair {bad} ({self._where(bad)})."
             )
         if isinstance(action_space, spaces.Discrete):
             if acts.shape[1:] not in ((), (1,)):
-                raise ValueError(f"Discrete actions must have shape (N,) or (N, 1), got {acts.shape}.")
+                raise ValueError(
+                    f"{name}: actions have shape {acts.shape[1:]} per pair, but the action space {action_space} "
+                    "takes one integer: shape (N,) or (N, 1)."
+                )
             flat = acts.reshape(len(acts))
             if not np.array_equal(flat, np.round(flat)):
                 bad = int(np.argmax(flat != np.round(flat)))
-                raise ValueError(f"Discrete action {flat[bad]} at pair {bad} ({self._where(bad)}) is not an integer.")
+                raise ValueError(
+                    f"{name}: action {flat[bad]} at pair {bad} ({self._where(bad)}) is not an integer, "
+                    f"as the action space {action_space} needs."
+                )
             low, high = int(action_space.start), int(action_space.start + action_space.n - 1)
             outside = (flat < low) | (flat > high)
             if outside.any():
                 bad = int(np.argmax(outside))
                 raise ValueError(
-                    f"Discrete action {flat[bad]:g} at pair {bad} ({self._where(bad)}) is outside the "
+                    f"{name}: Discrete action {flat[bad]:g} at pair {bad} ({self._where(bad)}) is outside the "
                     f"action space's range [{low}, {high}]."
                 )
         elif isinstance(action_space, spaces.Box):
             if acts.shape[1:] != action_space.shape:
                 raise ValueError(
-                    f"Demonstration actions have shape {acts.shape[1:]} per pair, but the environment's "
-                    f"action space has shape {action_space.shape}."
+                    f"{name}: actions have shape {acts.shape[1:]} per pair, but the action space has shape "
+                    f"{action_space.shape} ({action_space})."
                 )
+            self._warn_out_of_bounds(action_space)
         else:
             raise TypeError(f"Only Box and Discrete action spaces are supported, got {action_space}.")
         return self
+
+    #: the share of pairs with a Box action outside the bounds above which :meth:`validate` warns
+    OUT_OF_BOUNDS_WARNING = 0.05
+
+    def _warn_out_of_bounds(self, action_space: spaces.Box) -> None:
+        acts = self.acts.reshape(len(self.acts), -1).astype(np.float64)
+        low, high = action_space.low.reshape(-1).astype(np.float64), action_space.high.reshape(-1).astype(np.float64)
+        slack = 1e-6 * np.maximum(np.abs(low), np.abs(high)).clip(1.0, None)  # float32 rounding at the bound
+        outside = ((acts < low - slack) | (acts > high + slack)).any(axis=1)
+        share = float(outside.mean())
+        if share > self.OUT_OF_BOUNDS_WARNING:
+            warnings.warn(
+                f"{_capitalised(self.describe())}: {share:.0%} of the pairs have an action outside the action space's bounds "
+                f"({action_space}; the actions span [{acts.min():.3g}, {acts.max():.3g}]). They are clipped to the bounds, "
+                "as the environment executes them; if the demonstrations are in other units, rescale them first.",
+                UserWarning,
+                stacklevel=3,
+            )
+
+    def describe(self) -> str:
+        """
+        :return: these demonstrations in a few words, as errors name them:
+            ``the demonstrations (Hopper-v4, 8 trajectories, 8000 pairs)``
+        """
+        where = self.metadata.get("env_id") or self.metadata.get("minari_dataset_id") or self.metadata.get("source")
+        n = len(self.lengths)
+        sizes = f"{n} {'trajectory' if n == 1 else 'trajectories'}, {len(self.obs)} pairs"
+        return f"the demonstrations ({where + ', ' if where else ''}{sizes})"
 
     def _where(self, pair: int) -> str:
         traj = int(np.searchsorted(np.cumsum(self.lengths), pair, side="right"))
@@ -363,6 +406,10 @@ class Demonstrations:
             returns=arrays.get("returns"),
             metadata=metadata,
         )
+
+
+def _capitalised(text: str) -> str:
+    return text[:1].upper() + text[1:]
 
 
 def _is_minari(source: Any) -> bool:

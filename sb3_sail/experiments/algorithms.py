@@ -6,18 +6,14 @@ from typing import Any
 
 import numpy as np
 import torch as th
-from sb3_contrib import TRPO
-from stable_baselines3 import PPO, SAC, TD3
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.noise import NormalActionNoise
 
 from sb3_sail.buffers import SAILReplayBuffer
-from sb3_sail.experiments.hyperparams import PAPER_NET_ARCH, off_policy_kwargs, paper_trpo_kwargs
+from sb3_sail.experiments.hyperparams import ALGO_CLASSES, PAPER_NET_ARCH, off_policy_kwargs, paper_trpo_kwargs
 from sb3_sail.experiments.spec import RunSpec
 
 __all__ = ["ALGO_CLASSES", "make_algo"]
-
-ALGO_CLASSES: dict[str, type[BaseAlgorithm]] = {"trpo": TRPO, "ppo": PPO, "sac": SAC, "td3": TD3}
 
 
 def make_algo(spec: RunSpec, env: Any, tensorboard_log: str) -> BaseAlgorithm:

@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from sb3_sail.experiments.checkpoint import atomic_json, read_json, read_state
+from sb3_sail.experiments.lock import lock_holder
 from sb3_sail.experiments.progress import GridProgress, ProgressFileCallback, read_progress
 from sb3_sail.experiments.ray_backend import DRIVER, import_ray, run_on_ray
 from sb3_sail.experiments.runner import changed_settings, read_result
@@ -307,7 +308,8 @@ def grid_status(root: str | Path) -> list[tuple[str, str]]:
     """
     :param root: a benchmark folder
     :return: ``(run name, status)`` for every run of its ``grid.json``: ``finished``,
-        ``failed: <last line of error.txt>``, ``running on HOST: at N of M steps`` (from its
+        ``failed: <last line of error.txt>``, ``running on HOST (pid N): at N of M steps`` (a
+        process holds its lock here), ``running on HOST: at N of M steps`` (from its
         ``progress.json``, on any node), ``at N of M steps`` (its checkpoint), ``started, no
         checkpoint yet`` or ``not started``
     """
@@ -322,6 +324,9 @@ def grid_status(root: str | Path) -> list[tuple[str, str]]:
             status = "finished"
         elif (folder / "error.txt").exists():
             status = "failed: " + (folder / "error.txt").read_text().strip().splitlines()[-1]
+        elif (holder := lock_holder(folder)) is not None:
+            at = f": at {steps['num_timesteps']:,} of {steps['total_steps']:,} steps" if steps is not None else ""
+            status = f"running on {holder.get('host', '?')} (pid {holder.get('pid', '?')}){at}"
         elif steps is not None and steps["running"]:
             status = f"running on {steps['host']}: at {steps['num_timesteps']:,} of {steps['total_steps']:,} steps"
         elif state is not None and "bc_batches" in state:

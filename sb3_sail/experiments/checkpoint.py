@@ -28,6 +28,7 @@ from stable_baselines3.common.vec_env import VecNormalize, unwrap_vec_wrapper
 from sb3_sail.experiments.evaluation import model_policy
 
 __all__ = [
+    "CheckpointWriteError",
     "RunCheckpointCallback",
     "atomic_json",
     "learn_remaining",
@@ -155,6 +156,10 @@ def restore_normalizer(venv: VecNormalize, folder: Path) -> bool:
     return True
 
 
+class CheckpointWriteError(OSError):
+    """A checkpoint could not be written (a full disk, say); the folder keeps its last complete one."""
+
+
 def save_checkpoint(model: BaseAlgorithm, folder: Path, extra: Callable[[Path], None] | None = None, **state: Any) -> None:
     """
     Save ``model``, its ``VecNormalize`` statistics (if any), whatever ``extra(folder)`` writes,
@@ -169,15 +174,25 @@ def save_checkpoint(model: BaseAlgorithm, folder: Path, extra: Callable[[Path], 
     folder = Path(folder)
     recover(folder)
     new, old = _sibling(folder, ".new"), _sibling(folder, ".old")
-    new.mkdir(parents=True)
-    model.save(new / MODEL)
-    venv = model.get_env()
-    normalizer = unwrap_vec_wrapper(venv, VecNormalize) if venv is not None else None
-    if normalizer is not None:
-        np.savez(new / NORMALIZER, **normalizer_stats(normalizer))  # type: ignore[arg-type]  # numpy's stub types **kwds as bool
-    if extra is not None:
-        extra(new)
-    atomic_json(new / STATE, {"num_timesteps": int(model.num_timesteps), **state})
+    try:
+        new.mkdir(parents=True)
+        model.save(new / MODEL)
+        venv = model.get_env()
+        normalizer = unwrap_vec_wrapper(venv, VecNormalize) if venv is not None else None
+        if normalizer is not None:
+            np.savez(new / NORMALIZER, **normalizer_stats(normalizer))  # type: ignore[arg-type]  # numpy's stub types **kwds as bool
+        if extra is not None:
+            extra(new)
+        atomic_json(new / STATE, {"num_timesteps": int(model.num_timesteps), **state})
+    except BaseException as error:
+        # the partial generation goes (it would fill the disk further); the last complete one stays
+        shutil.rmtree(new, ignore_errors=True)
+        if isinstance(error, OSError):
+            kept = read_state(folder)
+            steps = kept.get("num_timesteps", 0) if kept else None
+            last = "no earlier checkpoint" if steps is None else f"the last complete checkpoint, at {steps:,} steps, is kept"
+            raise CheckpointWriteError(f"could not write the checkpoint in {folder}: {error}; {last}.") from error
+        raise
     if folder.exists():
         os.replace(folder, old)
     os.replace(new, folder)

@@ -14,6 +14,7 @@ Settings: the paper's defaults per task (``sb3_sail.experiments.hyperparams``), 
 from __future__ import annotations
 
 import argparse
+import errno
 import json
 import sys
 from collections.abc import Sequence
@@ -23,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from sb3_sail.experiments.benchmark import GRID_KEYS, grid_from_config, grid_status, run_benchmark
-from sb3_sail.experiments.checkpoint import read_json
+from sb3_sail.experiments.checkpoint import CheckpointWriteError, read_json
 from sb3_sail.experiments.spec import ALL_METHODS, VARIANTS, RunSpec, load_yaml, parse_overrides
 
 __all__ = ["main"]
@@ -138,6 +139,10 @@ def _benchmark(args: argparse.Namespace) -> int:
     overrides = {**{k: v for k, v in given.items() if v}, **_command_line_settings(args)}
     specs = grid_from_config(config, overrides)
     if args.backend == "ray":
+        if args.address:
+            from sb3_sail.experiments.ray_backend import check_address
+
+            check_address(args.address)
         where = f"Ray at {args.address}" if args.address else f"a local Ray of {args.workers * args.cpus_per_run} CPUs"
     else:
         where = f"{args.workers} workers"
@@ -289,8 +294,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         return args.func(args)
     # The user's errors (a file, a setting): one line. Anything else is a bug and keeps its traceback.
     # An ImportError here is a missing extra, and says which one to install.
-    except (ValueError, FileNotFoundError, IsADirectoryError, NotADirectoryError, ImportError) as error:
-        if args.debug:
+    # A full disk is the user's too: the checkpoint writer keeps the last complete checkpoint.
+    except (ValueError, FileNotFoundError, IsADirectoryError, NotADirectoryError, ImportError, OSError) as error:
+        if args.debug or (isinstance(error, OSError) and not _users_os_error(error)):
             raise
         print(f"sb3-sail {args.command}: error: {error}", file=sys.stderr)
         return 2
+
+
+def _users_os_error(error: OSError) -> bool:
+    """:return: whether an ``OSError`` is the user's (a full disk, a path), not a bug"""
+    return isinstance(error, (CheckpointWriteError, ConnectionError, FileNotFoundError, IsADirectoryError, NotADirectoryError,
+                              FileExistsError, PermissionError)) or error.errno in (errno.ENOSPC, errno.EDQUOT)  # fmt: skip

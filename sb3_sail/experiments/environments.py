@@ -38,6 +38,19 @@ def _with_crash_flag(spec: RunSpec, env: gym.Env) -> gym.Env:
     return CrashFlag(env)
 
 
+def check_environment(spec: RunSpec) -> None:
+    """
+    Make the run's environment once.
+
+    :raises ValueError: with gymnasium's message, for an id this gymnasium does not register or
+        an environment whose dependency is missing
+    """
+    try:
+        gym.make(training_env_id(spec)).close()
+    except gym.error.Error as error:
+        raise ValueError(f"cannot make {spec.task}: {error}") from error
+
+
 def training_env_id(spec: RunSpec) -> str:
     """:return: the id of the environment the run trains on (its LunarLander variant)"""
     if spec.variant == "default":

@@ -10,6 +10,9 @@ from __future__ import annotations
 from typing import Any
 
 import torch as th
+from sb3_contrib import TRPO
+from stable_baselines3 import PPO, SAC, TD3
+from stable_baselines3.common.base_class import BaseAlgorithm
 
 __all__ = [
     "GENERIC_TASK",
@@ -52,6 +55,9 @@ def paper_trpo_kwargs(n_envs: int, gamma: float = 0.99) -> dict[str, Any]:
 
 #: Off-policy algorithms the runner trains through :class:`~sb3_sail.SAILReplayBuffer`.
 OFF_POLICY = ("sac", "td3")
+
+#: the algorithm of each ``RunSpec.algo``
+ALGO_CLASSES: dict[str, type[BaseAlgorithm]] = {"trpo": TRPO, "ppo": PPO, "sac": SAC, "td3": TD3}
 #: The discriminator's gradient penalty in off-policy runs (Discriminator-Actor-Critic's 10; the
 #: guide's "Off-policy" says why)
 OFF_POLICY_GRAD_PENALTY = 10.0

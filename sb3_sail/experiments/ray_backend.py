@@ -33,6 +33,25 @@ def import_ray() -> Any:
     return ray
 
 
+def check_address(address: str, timeout_s: float = 5.0) -> None:
+    """
+    Refuse a ``HOST:PORT`` where nothing listens, before a benchmark writes anything (``auto``
+    and other forms are left to Ray).
+
+    :raises ConnectionError: saying that no Ray cluster answered there
+    """
+    host, _, port = address.rpartition(":")
+    if not host or not port.isdigit():
+        return
+    try:
+        socket.create_connection((host, int(port)), timeout=timeout_s).close()
+    except OSError as error:
+        raise ConnectionError(
+            f"No Ray cluster answered at {address} ({error.strerror or error}): start one there (`ray start --head`) "
+            "or give another --address."
+        ) from None
+
+
 def _run_on_node(run_one: Callable[..., Any], job: tuple[Any, ...], root: str, token: str) -> Any:
     """``run_one(*job)`` in a Ray worker, once it has checked that it sees the driver's benchmark folder."""
     driver = Path(root) / DRIVER
@@ -76,7 +95,16 @@ def run_on_ray(
     started_here = not ray.is_initialized()
     if started_here:
         kwargs: dict[str, Any] = {"address": address} if address else {"num_cpus": local_cpus}
-        ray.init(include_dashboard=False, log_to_driver=False, **kwargs)
+        try:
+            ray.init(include_dashboard=False, log_to_driver=False, **kwargs)
+        except Exception as error:
+            if not address:
+                raise
+            # Ray's own message (about tokens, say) misleads when nothing listens at the address
+            raise ConnectionError(
+                f"No Ray cluster answered at {address}: start one there (`ray start --head`) or give another "
+                f"--address (Ray said {type(error).__name__})."
+            ) from error
     try:
         task = ray.remote(_run_on_node).options(num_cpus=cpus_per_run, max_retries=0)
         pending = {task.remote(run_one, job, str(root), token): name for job, name in zip(jobs, names, strict=True)}

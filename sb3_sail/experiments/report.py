@@ -75,19 +75,52 @@ def describe_setup(result: Mapping[str, Any]) -> str:
 
 
 def study_from_runs(results: Sequence[Mapping[str, Any]], title: str, intro: str = "") -> Study:
-    """:return: the study of finished runs (``result.json`` contents), with each task's setup from its first run"""
+    """
+    :return: the study of finished runs (``result.json`` contents), with each task's setup from its first run
+    :raises ValueError: where runs that a table would pool as seeds of one method (same task, method,
+        algorithm and budget) differ in another setting, or share a seed
+    """
+    specs = [RunSpec.from_dict(result["spec"]) for result in results]
+    _check_poolable(specs)
+    algos: dict[tuple[str, str], set[str]] = {}
+    for spec in specs:
+        algos.setdefault((spec.task_label, spec.method_label), set()).add(spec.algo)
     by_task: dict[str, dict[str, str]] = {}
-    for result in results:
-        spec = RunSpec.from_dict(result["spec"])
-        by_task.setdefault(spec.task_label, {}).setdefault(
-            METHOD_LABELS.get(spec.method_label, spec.method_label), describe_setup(result)
-        )
+    for result, spec in zip(results, specs, strict=True):
+        label = METHOD_LABELS.get(spec.method_label, spec.method_label)
+        if len(algos[spec.task_label, spec.method_label]) > 1:
+            label += f" ({spec.algo.upper()})"
+        by_task.setdefault(spec.task_label, {}).setdefault(label, describe_setup(result))
     setup = {}
     for task, by_method in sorted(by_task.items()):
         texts = set(by_method.values())
         # one line where every method of the task had the same settings, else one per method
         setup[task] = texts.pop() if len(texts) == 1 else "\n".join(f"- {m}: {t}" for m, t in by_method.items())
     return Study(rows=results_rows(results), curves=curve_rows(results), title=title, intro=intro, setup=setup)
+
+
+def _check_poolable(specs: Sequence[RunSpec]) -> None:
+    groups: dict[tuple[str, str, str, int], list[RunSpec]] = {}
+    for spec in specs:
+        bc = spec.method == "bc"
+        key = (spec.task_label, spec.method_label, "bc" if bc else spec.algo, 0 if bc else spec.total_steps)
+        groups.setdefault(key, []).append(spec)
+    for (task, method, algo, steps), group in groups.items():
+        what = f"{task} {method} ({algo}{f', {steps:,} steps' if steps else ''})"
+        seeds = [spec.seed for spec in group]
+        repeated = sorted({seed for seed in seeds if seeds.count(seed) > 1})
+        if repeated:
+            raise ValueError(f"Two runs of {what} have seed {repeated[0]}: report each set of runs from its own folder.")
+        first = group[0].to_dict()
+        ignored = ("seed", "demo_seed", "total_steps") if algo == "bc" else ("seed", "demo_seed")  # BC takes no steps
+        for spec in group[1:]:
+            other = spec.to_dict()
+            differ = [f"{k} ({first[k]!r} and {other[k]!r})" for k in first if k not in ignored and first[k] != other[k]]
+            if differ:
+                raise ValueError(
+                    f"The runs of {what} with seeds {group[0].seed} and {spec.seed} differ in {', '.join(differ)}: "
+                    "a table would pool them as seeds of one setting; report each setting from its own folder."
+                )
 
 
 def _run_key(row: Mapping[str, Any]) -> tuple[Any, ...]:

@@ -47,6 +47,7 @@ from sb3_sail.experiments.checkpoint import (
     save_checkpoint,
 )
 from sb3_sail.experiments.environments import (
+    check_environment,
     env_maker,
     on_evaluation_env,
     training_env_id,
@@ -62,6 +63,7 @@ from sb3_sail.experiments.evaluation import (
     random_policy,
 )
 from sb3_sail.experiments.hyperparams import off_policy_reward_kwargs
+from sb3_sail.experiments.lock import run_folder_lock
 from sb3_sail.experiments.run_demos import check_demos_fit, expert_return, training_demos
 from sb3_sail.experiments.spec import RunSpec, uses_discriminator
 from sb3_sail.experiments.threads import DEFAULT_THREADS, torch_threads
@@ -139,8 +141,12 @@ def train(
         or 0: leave torch's setting (one thread per core) as it is
     :return: the result, also in ``folder/result.json``; ``None`` if stopped early
     """
-    with torch_threads(threads):
-        return _train(spec, Path(folder), progress_bar, checkpoint_every_s, checkpoint_every_steps, callback)
+    folder = Path(folder)
+    check_environment(spec)  # a bad id or a missing dependency: stopped before anything is written
+    if folder.exists() and not folder.is_dir():
+        raise NotADirectoryError(f"{folder} is a file, not a run folder: give another folder.")
+    with torch_threads(threads), run_folder_lock(folder):
+        return _train(spec, folder, progress_bar, checkpoint_every_s, checkpoint_every_steps, callback)
 
 
 def _train(
@@ -313,7 +319,7 @@ def _train_rl(
 
 def _reward_kwargs(spec: RunSpec) -> dict[str, Any]:
     """:return: the keyword arguments of a new run's reward model besides demonstrations, method and seed"""
-    reward_kwargs = dict(spec.reward_kwargs, absorbing=spec.absorbing)
+    reward_kwargs: dict[str, Any] = dict(spec.reward_kwargs, absorbing=spec.absorbing)
     if uses_discriminator(spec.method):
         reward_kwargs["disc_kwargs"] = {"learning_rate": spec.disc_lr, **reward_kwargs.get("disc_kwargs", {})}
     return reward_kwargs

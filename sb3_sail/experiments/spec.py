@@ -7,6 +7,7 @@ benchmark, so another backend can execute the same specs.
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import json
 import math
 from dataclasses import dataclass, field
@@ -16,8 +17,10 @@ from typing import Any
 import yaml
 
 from sb3_sail.absorbing import check_absorbing_state
-from sb3_sail.experiments.hyperparams import OFF_POLICY, is_mujoco, task_defaults
+from sb3_sail.experiments.hyperparams import ALGO_CLASSES, OFF_POLICY, is_mujoco, task_defaults
+from sb3_sail.rewards.discriminator import Discriminator
 from sb3_sail.rewards.methods import METHODS, PAPER_METHODS, REWARD_METHODS
+from sb3_sail.rewards.support import SupportEstimator
 
 __all__ = [
     "ALL_METHODS",
@@ -174,6 +177,9 @@ class RunSpec:
                 object.__setattr__(self, "demo_seed", int(demo_seed))
             else:
                 raise ValueError(f"demo_seed must be an integer or null, got {demo_seed!r}.")
+        if self.seed < 0 or (self.demo_seed is not None and self.demo_seed < 0):
+            name = "seed" if self.seed < 0 else "demo_seed"
+            raise ValueError(f"{name} must be >= 0 (numpy's and torch's seeds are), got {getattr(self, name)}.")
         for name in ("gamma", "disc_lr"):
             value = getattr(self, name)
             if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
@@ -199,6 +205,7 @@ class RunSpec:
             raise ValueError(
                 f"reward_kwargs: unknown key(s) {', '.join(sorted(unknown_reward))}; expected {', '.join(known_reward)}."
             )
+        self._check_keyword_arguments()
         if not uses_support(self.method) and self.reward_kwargs.get("red_kwargs"):
             raise ValueError(f"reward_kwargs: red_kwargs given, but {self.method} has no support estimator.")
         if not uses_discriminator(self.method) and self.reward_kwargs.get("disc_kwargs"):
@@ -256,6 +263,30 @@ class RunSpec:
             if self.off_policy and self.reward_kwargs["absorbing_state"] != "zeros":
                 raise ValueError(f"{self.algo}'s replay buffer stores DAC's absorbing state: absorbing_state 'zeros' only.")
 
+    def _check_keyword_arguments(self) -> None:
+        """Refuse a key the algorithm, discriminator or support estimator would not take, before anything is written."""
+        targets: list[tuple[str, Any, Any]] = [("algo_kwargs", self.algo_kwargs, ALGO_CLASSES.get(self.algo))]
+        for name, target in (("disc_kwargs", Discriminator), ("red_kwargs", SupportEstimator)):
+            value = self.reward_kwargs.get(name) or {}
+            if not isinstance(value, dict):
+                raise ValueError(f"reward_kwargs: {name} must be a mapping, got {value!r}.")
+            targets.append((f"reward_kwargs: {name}", value, target))
+        for where, kwargs, target in targets:
+            if target is None:
+                continue
+            parameters = inspect.signature(target.__init__).parameters
+            if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters.values()):
+                continue
+            known = [p for p in parameters if p not in ("self", "input_dim", "obs_dim", "act_dim", "policy", "env")]
+            unknown = sorted(str(key) for key in kwargs if key not in known)
+            if unknown:
+                one_key = any(":" in key for key in unknown)
+                hint = " (YAML reads key:value without a space as one key: write key: value)" if one_key else ""
+                raise ValueError(
+                    f"{where}: {target.__name__} takes no argument {', '.join(map(repr, unknown))}{hint}; "
+                    f"it takes {', '.join(known)}."
+                )
+
     @classmethod
     def for_task(cls, task: str, method: str, seed: int = 0, **overrides: Any) -> RunSpec:
         """
@@ -310,8 +341,13 @@ class RunSpec:
 
     @property
     def name(self) -> str:
-        """:return: ``task_label/method_label/seed_N``, the run's folder in a benchmark"""
-        return f"{self.task_label}/{self.method_label}/seed_{self.seed}"
+        """
+        :return: ``task_label/method_label/seed_N``, the run's folder in a benchmark, with the algorithm
+            after the method where it is not TRPO (``Hopper-v4/sail-b-sac/seed_0``), so runs of two
+            algorithms never share a folder
+        """
+        algo = "" if self.algo == "trpo" else f"-{self.algo}"
+        return f"{self.task_label}/{self.method_label}{algo}/seed_{self.seed}"
 
     def to_dict(self) -> dict[str, Any]:
         """:return: the fields as JSON would give them back (tuples become lists), so specs compare after a round trip"""

@@ -257,22 +257,35 @@ class SAILReward:
         :param batch_size: agent pairs per gradient step; ``None``: all in one step
         :param epochs: passes over the agent pairs
         :return: statistics: ``disc_loss``, ``disc_acc_agent``, ``disc_acc_expert``, ``disc_entropy``,
-            and ``disc_nonfinite_pairs``, the agent pairs left out because they hold NaN or inf
-            (with no finite pair left, the update is skipped)
+            ``disc_nonfinite_pairs``, the agent pairs left out because they hold NaN or inf, and
+            ``disc_outlier_pairs``, those left out because an observation feature exceeds
+            :attr:`OUTLIER_FACTOR` times the expert's largest magnitude of it (at least 1), as a
+            physics blow-up gives; with no pair left, the update is skipped
         """
         if self.disc is None:
             return {}
         if len(obs) == 0:
             raise ValueError("train_discriminator needs at least one agent pair.")
         x = self.features(obs, acts)
-        # One NaN or inf would corrupt the running normaliser, and every reward after it, for good.
+        # One NaN, inf or 1e30 would corrupt the running normaliser, and every reward after it, for good.
         finite = th.isfinite(x).all(dim=1)
-        skipped = int((~finite).sum())
-        if skipped == len(x):
-            return {"disc_nonfinite_pairs": float(skipped)}
-        stats = self.disc.train_on(x[finite], self.expert_inputs, self.rng, batch_size, epochs)
+        ordinary = finite & (x[:, : self.disc.obs_dim].abs() <= self._outlier_limit).all(dim=1)
+        counts = {"disc_nonfinite_pairs": float((~finite).sum()), "disc_outlier_pairs": float((finite & ~ordinary).sum())}
+        if not ordinary.any():
+            return counts
+        stats = self.disc.train_on(x[ordinary], self.expert_inputs, self.rng, batch_size, epochs)
         self.n_disc_updates += 1
-        return {**stats, "disc_nonfinite_pairs": float(skipped)}
+        return {**stats, **counts}
+
+    #: an agent observation feature beyond this many times the expert's largest magnitude of it
+    #: (at least 1) is an outlier, kept out of the discriminator's update
+    OUTLIER_FACTOR = 1e3
+
+    @property
+    def _outlier_limit(self) -> th.Tensor:
+        assert self.disc is not None
+        expert = self.expert_inputs[:, : self.disc.obs_dim].abs().amax(dim=0)
+        return self.OUTLIER_FACTOR * expert.clamp(min=1.0)
 
     # ------------------------------------------------------------------ persistence
     def save(self, path: str | os.PathLike) -> None:
