@@ -68,7 +68,7 @@ class SAILReplayBuffer(ReplayBuffer):
         if not isinstance(observation_space, spaces.Box):
             flatten = isinstance(observation_space, spaces.Dict)
             hint = " (flatten it with gymnasium.wrappers.FlattenObservation)" if flatten else ""
-            raise ValueError(f"SAILReplayBuffer needs a Box observation space, got {observation_space}{hint}.")
+            raise TypeError(f"SAILReplayBuffer needs a Box observation space, got {observation_space}{hint}.")
         if not isinstance(action_space, (spaces.Box, spaces.Discrete)):
             raise ValueError(f"SAILReplayBuffer needs a Box or Discrete action space, got {action_space}.")
         super().__init__(buffer_size, observation_space, action_space, *args, **kwargs)

@@ -33,7 +33,7 @@ from sb3_sail.demos import Demonstrations
 from sb3_sail.pretrain import PolicyCloner
 from sb3_sail.rewards import SAILReward
 
-__all__ = ["BCRegularizer", "RewardRecorder", "SAILCallback", "SAILReplayCallback"]
+__all__ = ["BCRegularizer", "RewardRecorder", "SAILCallback", "SAILReplayCallback", "find_reward_wrapper"]
 
 
 class RolloutPairs(Protocol):
@@ -64,18 +64,61 @@ class RewardRecorder(Protocol):
     def take_deferred(self) -> tuple[np.ndarray, np.ndarray] | None: ...
 
 
-def _contains(venv: VecEnv, wrapper: RewardRecorder) -> bool:
+def _wrappers(venv: VecEnv) -> list[object]:
+    """:return: every wrapper of ``venv``, outermost first, with those of a ``DummyVecEnv``'s environments"""
+    found: list[object] = []
     while isinstance(venv, VecEnvWrapper):
-        if venv is wrapper:
-            return True
+        found.append(venv)
         venv = venv.venv
     if isinstance(venv, DummyVecEnv):
         for env in venv.envs:
             while isinstance(env, gym.Wrapper):
-                if env is wrapper:
-                    return True
+                found.append(env)
                 env = env.env
-    return False
+    return found
+
+
+def _contains(venv: VecEnv, wrapper: RewardRecorder) -> bool:
+    return any(found is wrapper for found in _wrappers(venv))
+
+
+_SUBPROCESSES = (
+    "SAILWrapper runs inside SubprocVecEnv's worker processes, where its discriminator cannot be trained. "
+    "Wrap the vectorised env instead: VecSAILWrapper(SubprocVecEnv(...), demos)."
+)
+
+
+def _in_subprocesses(venv: VecEnv) -> bool:
+    while isinstance(venv, VecEnvWrapper):
+        venv = venv.venv
+    return isinstance(venv, SubprocVecEnv)
+
+
+def _is_recorder(wrapper: object) -> bool:
+    # looked up on the class: gymnasium's wrappers forward unknown attributes to the env they wrap
+    return all(callable(getattr(type(wrapper), name, None)) for name in ("start_recording", "take_deferred", "defer_rewards"))
+
+
+def find_reward_wrapper(venv: VecEnv) -> RewardRecorder:
+    """
+    :return: the one reward wrapper (:class:`~sb3_sail.SAILWrapper`, :class:`~sb3_sail.VecSAILWrapper`)
+        in ``venv``
+    :raises ValueError: where there is none, or more than one
+    """
+    recorders = [wrapper for wrapper in _wrappers(venv) if _is_recorder(wrapper)]
+    if len(recorders) == 1:
+        return recorders[0]  # type: ignore[return-value]
+    if recorders:
+        raise ValueError(
+            f"The model's environment holds {len(recorders)} reward wrappers (one SAILWrapper per environment?): "
+            "wrap the VecEnv once in VecSAILWrapper, or pass the one to train, SAILCallback(wrapper)."
+        )
+    if _in_subprocesses(venv):
+        raise ValueError(f"No reward wrapper is in reach: {_SUBPROCESSES}")
+    raise ValueError(
+        "The model's environment has no reward wrapper: wrap it in VecSAILWrapper(venv, demos) or "
+        "SAILWrapper(env, demos) (in rl-baselines3-zoo, under vec_env_wrapper)."
+    )
 
 
 # VecEnv wrappers that pass each step's rewards through unchanged
@@ -122,7 +165,9 @@ class SAILCallback(BaseCallback):
     ``disc_nonfinite_pairs`` (NaN or inf) and ``disc_outlier_pairs`` (beyond the expert's range).
 
     :param wrapper: the :class:`~sb3_sail.SAILWrapper` or :class:`~sb3_sail.VecSAILWrapper`
-        whose reward is trained; it must be part of the model's environment
+        whose reward is trained; it must be part of the model's environment. ``None``: the one
+        reward wrapper in the model's environment, found when training starts (as in an
+        rl-baselines3-zoo file, ``callback: [sb3_sail.SAILCallback]``)
     :param train_freq: rollouts between discriminator updates (paper: 3; 5 for Humanoid)
     :param batch_size: agent pairs per gradient step; ``None``: one step per rollout's worth
     :param epochs: passes over the agent pairs per update
@@ -135,7 +180,7 @@ class SAILCallback(BaseCallback):
 
     def __init__(
         self,
-        wrapper: RewardRecorder,
+        wrapper: RewardRecorder | None = None,
         train_freq: int = 3,
         batch_size: int | None = None,
         epochs: int = 1,
@@ -155,8 +200,10 @@ class SAILCallback(BaseCallback):
                 f"got {train_freq}, {epochs}, {batch_size}, {rollouts}."
             )
         self.rollouts = rollouts
-        self.wrapper = wrapper
-        self.reward_model = wrapper.reward_model
+        self._given = wrapper
+        if wrapper is not None:
+            self.wrapper: RewardRecorder = wrapper
+            self.reward_model: SAILReward = wrapper.reward_model
         self.train_freq, self.batch_size, self.epochs = train_freq, batch_size, epochs
         self._rollout_size = 0
         self.batch_rewards = batch_rewards
@@ -171,6 +218,9 @@ class SAILCallback(BaseCallback):
                 "discriminators long gone, and each of its steps would count as a rollout. Use PPO, A2C "
                 "or sb3-contrib's TRPO."
             )
+        if self._given is None:
+            self.wrapper = find_reward_wrapper(self.training_env)
+            self.reward_model = self.wrapper.reward_model
         if _contains(self.training_env, self.wrapper):
             self.wrapper.start_recording()
             self.batches_rewards = (
@@ -181,14 +231,8 @@ class SAILCallback(BaseCallback):
                 and _rewards_pass_through(self.training_env, self.wrapper)
             )
             return
-        base = self.training_env
-        while isinstance(base, VecEnvWrapper):
-            base = base.venv
-        if isinstance(base, SubprocVecEnv):
-            raise ValueError(
-                "This SAILWrapper runs inside SubprocVecEnv's worker processes, where its discriminator "
-                "cannot be trained. Wrap the vectorised env instead: VecSAILWrapper(SubprocVecEnv(...), demos)."
-            )
+        if _in_subprocesses(self.training_env):
+            raise ValueError(f"This {_SUBPROCESSES}")
         raise ValueError(
             "The callback's wrapper is not part of the model's environment: pass the callback of the "
             "wrapper the model trains on (model = PPO('MlpPolicy', env); model.learn(..., callback=env.callback()))."

@@ -143,9 +143,9 @@ def test_bad_settings_are_refused(pendulum_env):
 def test_a_dict_observation_space_is_refused_with_what_to_do(pendulum_env):
     """SB3's own buffer fails on a Dict with "'str' object cannot be interpreted as an integer"."""
     spaces = gym.spaces.Dict({"position": gym.spaces.Box(-1, 1, (2,)), "speed": gym.spaces.Box(-1, 1, (1,))})
-    with pytest.raises(ValueError, match=r"needs a Box observation space, got Dict.*FlattenObservation"):
+    with pytest.raises(TypeError, match=r"needs a Box observation space, got Dict.*FlattenObservation"):
         SAILReplayBuffer(100, spaces, pendulum_env.action_space)
-    with pytest.raises(ValueError, match="needs a Box observation space, got Discrete"):
+    with pytest.raises(TypeError, match="needs a Box observation space, got Discrete"):
         SAILReplayBuffer(100, gym.spaces.Discrete(3), pendulum_env.action_space)
 
 

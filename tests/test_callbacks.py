@@ -109,6 +109,31 @@ def test_refuses_a_wrapper_the_model_does_not_train_on(cartpole_demos):
         model.learn(32, callback=other.callback())
 
 
+def test_without_a_wrapper_it_trains_the_one_in_the_models_environment(cartpole_demos):
+    """As an rl-baselines3-zoo file makes it: callback: [sb3_sail.SAILCallback], no arguments."""
+    demos = cartpole_demos.take(1)
+    sail = VecSAILWrapper(make_vec_env("CartPole-v1", n_envs=2, seed=0), demos, red_kwargs=FAST_RED, seed=0)
+    model = PPO("MlpPolicy", VecNormalize(sail, norm_reward=False), n_steps=16, policy_kwargs=TINY, seed=0)
+    callback = SAILCallback(train_freq=1)
+    model.learn(64, callback=callback)
+    assert callback.wrapper is sail and callback.reward_model is sail.reward_model
+    assert sail.reward_model.n_disc_updates == 2 and callback.batches_rewards
+    one = SAILWrapper(gym.make("CartPole-v1"), demos, red_kwargs=FAST_RED)
+    single = SAILCallback()
+    PPO("MlpPolicy", one, n_steps=16, policy_kwargs=TINY).learn(16, callback=single)
+    assert single.wrapper is one
+
+
+def test_without_a_wrapper_none_or_several_are_refused(cartpole_demos):
+    demos = cartpole_demos.take(1)
+    plain = PPO("MlpPolicy", make_vec_env("CartPole-v1", n_envs=2), n_steps=16, policy_kwargs=TINY)
+    with pytest.raises(ValueError, match="has no reward wrapper: wrap it in VecSAILWrapper"):
+        plain.learn(16, callback=SAILCallback())
+    each = make_vec_env("CartPole-v1", n_envs=2, wrapper_class=lambda env: SAILWrapper(env, demos, red_kwargs=FAST_RED))
+    with pytest.raises(ValueError, match="holds 2 reward wrappers"):
+        PPO("MlpPolicy", each, n_steps=16, policy_kwargs=TINY).learn(16, callback=SAILCallback())
+
+
 def test_bad_arguments(cartpole_demos):
     env = SAILWrapper(gym.make("CartPole-v1"), cartpole_demos.take(1), method="gail")
     with pytest.raises(ValueError, match="train_freq >= 1"):

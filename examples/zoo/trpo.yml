@@ -1,0 +1,71 @@
+# SAIL-b with rl-baselines3-zoo, TRPO with the paper's settings (OpenAI baselines' TRPO:
+# 1,024 steps per iteration, 2 x 100 tanh networks), trained on the learned reward:
+#
+#   python -m rl_zoo3.train --algo trpo --env Hopper-v4 -conf examples/zoo/trpo.yml
+#
+# VecSAILWrapper sits below VecNormalize, which normalises observations only (a normalised
+# reward would make the wrapper reward step by step). SAILCallback finds the wrapper in the
+# model's environment. The zoo's evaluations and `enjoy` report the environment's own return:
+# its Monitor sits below the wrapper. The shipped demonstrations are used whole (the runner
+# takes 4 trajectories, every 20th pair), and the policy starts from scratch (the runner
+# clones the demonstrations first; on the MuJoCo tasks its support estimate also sees the
+# sampled actions, `raw_actions`).
+Hopper-v4: &sail-b-trpo
+  n_timesteps: !!float 3e6
+  policy: MlpPolicy
+  n_envs: 8
+  n_steps: 128
+  target_kl: 0.01
+  cg_max_steps: 10
+  cg_damping: 0.1
+  gae_lambda: 0.97
+  n_critic_updates: 5
+  learning_rate: !!float 1e-3
+  normalize: "{'norm_obs': True, 'norm_reward': False}"
+  policy_kwargs: "dict(net_arch=dict(pi=[100, 100], vf=[100, 100]), activation_fn=nn.Tanh)"
+  vec_env_wrapper:
+    - sb3_sail.VecSAILWrapper:
+        expert_demos: "shipped:Hopper-v4"
+        method: sail-b
+  callback:
+    - sb3_sail.SAILCallback
+HalfCheetah-v4:
+  <<: *sail-b-trpo
+  n_timesteps: !!float 3e6
+  vec_env_wrapper:
+    - sb3_sail.VecSAILWrapper:
+        expert_demos: "shipped:HalfCheetah-v4"
+        method: sail-b
+Walker2d-v4:
+  <<: *sail-b-trpo
+  n_timesteps: !!float 3e6
+  vec_env_wrapper:
+    - sb3_sail.VecSAILWrapper:
+        expert_demos: "shipped:Walker2d-v4"
+        method: sail-b
+Reacher-v4:
+  <<: *sail-b-trpo
+  n_timesteps: !!float 1e6
+  vec_env_wrapper:
+    - sb3_sail.VecSAILWrapper:
+        expert_demos: "shipped:Reacher-v4"
+        method: sail-b
+Ant-v4:
+  <<: *sail-b-trpo
+  n_timesteps: !!float 5e6
+  vec_env_wrapper:
+    - sb3_sail.VecSAILWrapper:
+        expert_demos: "shipped:Ant-v4"
+        method: sail-b
+        disc_kwargs: {learning_rate: !!float 1e-4}
+Humanoid-v4:
+  <<: *sail-b-trpo
+  n_timesteps: !!float 3e7
+  vec_env_wrapper:
+    - sb3_sail.VecSAILWrapper:
+        expert_demos: "shipped:Humanoid-v4"
+        method: sail-b
+        disc_kwargs: {learning_rate: !!float 1e-4}
+  callback:
+    - sb3_sail.SAILCallback:
+        train_freq: 5
