@@ -196,3 +196,34 @@ def test_support_term_is_computed_once_per_stored_transition(pendulum_demos, mon
         rtol=1e-5,
     )
     assert samples.rewards.shape == (50, 1)
+
+
+def _off_policy_algorithms():
+    import sb3_contrib
+
+    algorithms = [SAC, sb3_contrib.TQC]
+    crossq = getattr(sb3_contrib, "CrossQ", None)  # sb3-contrib >= 2.6: CI's newest stage
+    return algorithms + ([crossq] if crossq is not None else [])
+
+
+@pytest.mark.parametrize("algo", _off_policy_algorithms(), ids=lambda algo: algo.__name__)
+def test_every_batch_an_algorithm_trains_on_holds_the_learned_reward(algo, pendulum_demos):
+    """SAC, TQC and CrossQ sample through the buffer: their updates see the reward model's rewards, not the env's."""
+    from sb3_sail import SAILReplayCallback
+
+    env = gym.make("Pendulum-v1")
+    reward = SAILReward(env.observation_space, env.action_space, pendulum_demos, "sail-b", red_kwargs=FAST_RED, seed=0)
+    model = algo("MlpPolicy", env, learning_starts=100, batch_size=64, seed=0, replay_buffer_class=SAILReplayBuffer)
+    buffer, checked = model.replay_buffer, []
+    sample = buffer.sample
+
+    def checked_sample(batch_size, env=None):
+        batch = sample(batch_size, env)
+        obs, acts = batch.observations.numpy(), buffer.env_actions(batch.actions.numpy())
+        np.testing.assert_allclose(batch.rewards.numpy().ravel(), reward(obs, acts), rtol=1e-5, atol=1e-6)
+        checked.append(batch_size)
+        return batch
+
+    buffer.sample = checked_sample
+    model.learn(200, callback=SAILReplayCallback(reward, batch_size=32))
+    assert len(checked) == 100 and reward.n_disc_updates == 100  # every gradient step after learning_starts

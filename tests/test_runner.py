@@ -328,6 +328,18 @@ def test_off_policy_discriminator_steps_every_disc_every_environment_steps(pendu
         RunSpec.for_task("Pendulum-v1", "gail", demos=str(pendulum_demos_file), disc_every=4)
 
 
+def test_crossq_runs_where_sb3_contrib_has_it_and_is_refused_in_one_line_where_not(pendulum_demos_file, tmp_path, monkeypatch):
+    from sb3_sail.experiments import hyperparams
+
+    if "crossq" in hyperparams.ALGO_CLASSES:  # sb3-contrib >= 2.6: CI's newest stage
+        result = train(tiny_sac_spec(pendulum_demos_file, "gail", algo="crossq"), tmp_path / "run")
+        assert result["spec"]["algo"] == "crossq" and result["steps"] == 600 and result["disc_updates"] == 500
+        assert (tmp_path / "run" / "best" / "model.zip").exists()
+        monkeypatch.delitem(hyperparams.ALGO_CLASSES, "crossq")
+    with pytest.raises(ValueError, match=r"CrossQ, in sb3-contrib >= 2.6.*pip install \"sb3-contrib>=2.6\""):
+        tiny_sac_spec(pendulum_demos_file, "gail", algo="crossq")
+
+
 class LargestAction(BaseCallback):
     """The largest |action| the reward wrapper was given."""
 

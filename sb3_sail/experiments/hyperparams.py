@@ -54,10 +54,16 @@ def paper_trpo_kwargs(n_envs: int, gamma: float = 0.99) -> dict[str, Any]:
 
 
 #: Off-policy algorithms the runner trains through :class:`~sb3_sail.SAILReplayBuffer`.
-OFF_POLICY = ("sac", "td3")
+OFF_POLICY = ("sac", "td3", "crossq")
 
-#: the algorithm of each ``RunSpec.algo``
+#: the algorithm of each ``RunSpec.algo`` that this install has (sb3-contrib's CrossQ: >= 2.6)
 ALGO_CLASSES: dict[str, type[BaseAlgorithm]] = {"trpo": TRPO, "ppo": PPO, "sac": SAC, "td3": TD3}
+try:
+    from sb3_contrib import CrossQ  # type: ignore[attr-defined,unused-ignore]
+
+    ALGO_CLASSES["crossq"] = CrossQ
+except ImportError:  # sb3-contrib < 2.6, as imitation pins it
+    pass
 #: The discriminator's gradient penalty in off-policy runs (Discriminator-Actor-Critic's 10; the
 #: guide's "Off-policy" says why)
 OFF_POLICY_GRAD_PENALTY = 10.0
@@ -84,8 +90,10 @@ def off_policy_kwargs(algo: str, total_steps: int) -> dict[str, Any]:
     one gradient step per environment step) and 10k random steps first; TD3 with learning
     rate 1e-3, batch 256, one gradient step per step, Gaussian action noise 0.1 (the runner
     adds it: an object, not a setting) and 400 x 300 networks. DAC's TD3 was close to the latter.
+    CrossQ (``hyperparams/crossq.yml``, ``Hopper-v4``): learning rate 1e-3, 5k random steps,
+    an actor update every 3 critic updates, 2 x 256 actor and 2 x 2048 critic.
 
-    :param algo: ``"sac"`` or ``"td3"``
+    :param algo: ``"sac"``, ``"td3"`` or ``"crossq"``
     :param total_steps: the run's steps: the replay buffer holds all of them (at most 1M)
     """
     # one gradient step per environment step, stated: TD3's own default was once once per episode
@@ -94,6 +102,13 @@ def off_policy_kwargs(algo: str, total_steps: int) -> dict[str, Any]:
     )
     if algo == "td3":
         kwargs.update(learning_rate=1e-3, batch_size=256, policy_kwargs=dict(net_arch=[400, 300]))
+    elif algo == "crossq":
+        kwargs.update(
+            learning_rate=1e-3,
+            learning_starts=5_000,
+            policy_delay=3,
+            policy_kwargs=dict(net_arch=dict(pi=[256, 256], qf=[2048, 2048])),
+        )
     elif algo != "sac":
         raise ValueError(f"No off-policy settings for {algo!r}; expected one of {', '.join(OFF_POLICY)}.")
     return kwargs

@@ -212,6 +212,13 @@ class RunSpec:
             raise ValueError(f"reward_kwargs: disc_kwargs given, but {self.method} has no discriminator.")
         if self.algo not in ALGOS:
             raise ValueError(f"Unknown algo {self.algo!r}; expected one of {', '.join(ALGOS)}.")
+        if self.algo not in ALGO_CLASSES:
+            import sb3_contrib
+
+            raise ValueError(
+                f"algo {self.algo} is sb3-contrib's CrossQ, in sb3-contrib >= 2.6; this one is {sb3_contrib.__version__}: "
+                'pip install "sb3-contrib>=2.6" (imitation pins an older one).'
+            )
         for name in _COUNT_FIELDS:
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}.")
