@@ -7,7 +7,7 @@ discriminator of a reward wrapper from an on-policy algorithm's rollouts,
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Any, Protocol
 
 import gymnasium as gym
 import numpy as np
@@ -29,7 +29,7 @@ from stable_baselines3.common.vec_env import (
 )
 
 from sb3_sail.buffers import SAILReplayBuffer
-from sb3_sail.demos import Demonstrations
+from sb3_sail.demos import Demonstrations, load_demos
 from sb3_sail.pretrain import PolicyCloner
 from sb3_sail.rewards import SAILReward
 
@@ -329,7 +329,13 @@ class SAILReplayCallback(BaseCallback):
     ``model.num_timesteps``, so a resumed run keeps it.
 
     :param reward_model: the learned reward; a method without a discriminator (``"red"``) is
-        only relabelled, never trained
+        only relabelled, never trained. ``None``: made when training starts, on the model's
+        spaces, from ``expert_demos``, ``method`` and ``reward_kwargs`` (what a YAML file, such
+        as rl-baselines3-zoo's, can say)
+    :param expert_demos: without ``reward_model``: the demonstrations (a path, ``"shipped:<name>"``,
+        :class:`~sb3_sail.Demonstrations`, ...; :func:`~sb3_sail.load_demos`)
+    :param method: without ``reward_model``: the reward method (default ``"sail-b"``)
+    :param reward_kwargs: without ``reward_model``: more keyword arguments of :class:`~sb3_sail.SAILReward`
     :param train_freq: environment steps (per environment) between discriminator updates
     :param gradient_steps: discriminator steps per update
     :param batch_size: agent pairs per discriminator step, sampled from the replay buffer
@@ -343,17 +349,28 @@ class SAILReplayCallback(BaseCallback):
 
     def __init__(
         self,
-        reward_model: SAILReward,
+        reward_model: SAILReward | None = None,
         train_freq: int = 1,
         gradient_steps: int = 1,
         batch_size: int = 256,
         recent: int | None = None,
         learning_starts: int | None = None,
         verbose: int = 0,
+        expert_demos: Any = None,
+        method: str | None = None,
+        reward_kwargs: dict[str, Any] | None = None,
     ) -> None:
         super().__init__(verbose)
-        if not isinstance(reward_model, SAILReward):
+        if reward_model is None:
+            if expert_demos is None:
+                raise ValueError("Pass a reward_model, or expert_demos (and method, reward_kwargs) to make one.")
+        elif not isinstance(reward_model, SAILReward):
             raise TypeError(f"reward_model must be a SAILReward, got {type(reward_model).__name__}.")
+        elif expert_demos is not None or method is not None or reward_kwargs:
+            raise ValueError(
+                "expert_demos, method and reward_kwargs make a reward model: not with reward_model, which has its own."
+            )
+        self._recipe = (expert_demos, method, dict(reward_kwargs or {}))
         for name, value in (("train_freq", train_freq), ("gradient_steps", gradient_steps), ("batch_size", batch_size)):
             if not isinstance(value, int) or value < 1:
                 raise ValueError(f"{name} must be a positive integer, got {value!r}.")
@@ -361,7 +378,8 @@ class SAILReplayCallback(BaseCallback):
             raise ValueError(f"recent must be a positive integer or None, got {recent!r}.")
         if learning_starts is not None and learning_starts < 0:
             raise ValueError(f"learning_starts must be >= 0 or None, got {learning_starts!r}.")
-        self.reward_model = reward_model
+        if reward_model is not None:
+            self.reward_model: SAILReward = reward_model
         self.train_freq, self.gradient_steps, self.batch_size = train_freq, gradient_steps, batch_size
         self.recent, self.learning_starts = recent, learning_starts
 
@@ -377,6 +395,14 @@ class SAILReplayCallback(BaseCallback):
                 f"{type(self.model).__name__}'s replay buffer is a {type(buffer).__name__}: make the model with "
                 "replay_buffer_class=SAILReplayBuffer, so its rewards are the learned reward of each batch."
             )
+        if not hasattr(self, "reward_model"):
+            if buffer.absorbing:
+                raise ValueError(
+                    "An absorbing replay buffer needs its reward model made with absorbing=True: pass reward_model."
+                )
+            expert_demos, method, reward_kwargs = self._recipe
+            spaces = self.model.observation_space, self.model.action_space
+            self.reward_model = SAILReward(*spaces, load_demos(expert_demos), method or "sail-b", **reward_kwargs)
         expected = self.reward_model.observation_space.shape
         if buffer.obs_shape != expected:
             hint = " (absorbing states add one feature: wrap the env in AbsorbingIndicatorWrapper)" if buffer.absorbing else ""

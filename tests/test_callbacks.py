@@ -367,6 +367,22 @@ def test_refuses_a_reward_made_for_another_action_space(pendulum_env, pendulum_d
         dqn.learn(10, callback=SAILReplayCallback(box_reward))
 
 
+def test_the_reward_model_is_made_from_what_a_yaml_file_can_say(pendulum_env, pendulum_demos, tmp_path):
+    demos = tmp_path / "pendulum.npz"
+    pendulum_demos.save(demos)
+    callback = SAILReplayCallback(
+        expert_demos=str(demos), method="gail", reward_kwargs={"disc_kwargs": {"grad_penalty": 10.0}}
+    )
+    sac(pendulum_env, learning_starts=50).learn(100, callback=callback)
+    made = callback.reward_model
+    assert made.method == "gail" and made.disc.config["grad_penalty"] == 10.0 and made.n_disc_updates == 50
+    assert made.action_space == pendulum_env.action_space
+    with pytest.raises(ValueError, match="Pass a reward_model, or expert_demos"):
+        SAILReplayCallback()
+    with pytest.raises(ValueError, match="not with reward_model"):
+        SAILReplayCallback(made, method="sail-b")
+
+
 def test_a_reward_without_discriminator_is_only_relabelled(pendulum_env, pendulum_demos):
     space = pendulum_env.observation_space, pendulum_env.action_space
     red = SAILReward(*space, pendulum_demos, "red", red_kwargs=FAST_RED, seed=0)
