@@ -203,12 +203,20 @@ def _off_policy_algorithms():
 
     algorithms = [SAC, sb3_contrib.TQC]
     crossq = getattr(sb3_contrib, "CrossQ", None)  # sb3-contrib >= 2.6: CI's newest stage
-    return algorithms + ([crossq] if crossq is not None else [])
+    algorithms += [crossq] if crossq is not None else []
+    try:  # SBX, SB3's algorithms in JAX: CI's newest stage
+        import sbx
+    except ImportError:
+        return algorithms
+    return [*algorithms, sbx.SAC, sbx.TQC, sbx.CrossQ]
 
 
-@pytest.mark.parametrize("algo", _off_policy_algorithms(), ids=lambda algo: algo.__name__)
+@pytest.mark.parametrize("algo", _off_policy_algorithms(), ids=lambda algo: f"{algo.__module__.split('.')[0]}.{algo.__name__}")
 def test_every_batch_an_algorithm_trains_on_holds_the_learned_reward(algo, pendulum_demos):
-    """SAC, TQC and CrossQ sample through the buffer: their updates see the reward model's rewards, not the env's."""
+    """
+    SB3's, sb3-contrib's and SBX's off-policy algorithms sample through the buffer: their updates
+    see the reward model's rewards, not the env's.
+    """
     from sb3_sail import SAILReplayCallback
 
     env = gym.make("Pendulum-v1")
