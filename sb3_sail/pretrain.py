@@ -102,7 +102,6 @@ class PolicyCloner:
         self.model, self.demos, self.policy, self.batch_size = model, demos, policy, batch_size
         self.continuous = isinstance(action_space, spaces.Box)
         self.target = target.to(policy.device)
-        _policy_observations(model, demos.obs)
         parameters = [p for name, p in policy.named_parameters() if name != "log_std" and p.requires_grad]
         self.optimizer = th.optim.Adam(parameters, lr=learning_rate)
         self.rng = np.random.default_rng(seed)

@@ -295,7 +295,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     # The user's errors (a file, a setting): one line. Anything else is a bug and keeps its traceback.
     # An ImportError here is a missing extra, and says which one to install.
     # A full disk is the user's too: the checkpoint writer keeps the last complete checkpoint.
-    except (ValueError, FileNotFoundError, IsADirectoryError, NotADirectoryError, ImportError, OSError) as error:
+    except (ValueError, ImportError, OSError) as error:
         if args.debug or (isinstance(error, OSError) and not _users_os_error(error)):
             raise
         print(f"sb3-sail {args.command}: error: {error}", file=sys.stderr)

@@ -35,6 +35,7 @@ from sb3_sail.experiments.tables import (
     METHOD_LABELS,
     METHOD_ORDER,
     MethodSummary,
+    group_key,
     markdown_table,
     seed_table,
     summarize,
@@ -81,7 +82,7 @@ def study_from_runs(results: Sequence[Mapping[str, Any]], title: str, intro: str
         algorithm and budget) differ in another setting, or share a seed
     """
     specs = [RunSpec.from_dict(result["spec"]) for result in results]
-    _check_poolable(specs)
+    _check_poolable(results, specs)
     algos: dict[tuple[str, str], set[str]] = {}
     for spec in specs:
         algos.setdefault((spec.task_label, spec.method_label), set()).add(spec.algo)
@@ -99,12 +100,11 @@ def study_from_runs(results: Sequence[Mapping[str, Any]], title: str, intro: str
     return Study(rows=results_rows(results), curves=curve_rows(results), title=title, intro=intro, setup=setup)
 
 
-def _check_poolable(specs: Sequence[RunSpec]) -> None:
+def _check_poolable(results: Sequence[Mapping[str, Any]], specs: Sequence[RunSpec]) -> None:
     groups: dict[tuple[str, str, str, int], list[RunSpec]] = {}
-    for spec in specs:
-        bc = spec.method == "bc"
-        key = (spec.task_label, spec.method_label, "bc" if bc else spec.algo, 0 if bc else spec.total_steps)
-        groups.setdefault(key, []).append(spec)
+    for result, spec in zip(results, specs, strict=True):
+        (row,) = results_rows([result])  # as the tables will see it (results_rows sorts its rows)
+        groups.setdefault(group_key(row), []).append(spec)
     for (task, method, algo, steps), group in groups.items():
         what = f"{task} {method} ({algo}{f', {steps:,} steps' if steps else ''})"
         seeds = [spec.seed for spec in group]

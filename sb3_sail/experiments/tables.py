@@ -29,6 +29,7 @@ __all__ = [
     "METHOD_ORDER",
     "PAPER_RESULTS",
     "MethodSummary",
+    "group_key",
     "markdown_table",
     "method_rank",
     "seed_table",
@@ -100,7 +101,8 @@ class MethodSummary:
         return dict(self.__dict__)
 
 
-def _group_key(row: Mapping[str, Any]) -> tuple[str, str, str, int]:
+def group_key(row: Mapping[str, Any]) -> tuple[str, str, str, int]:
+    """:return: what a table pools a ``results.csv`` row's run by, as seeds of one method: task, method, algorithm, budget"""
     return row_label(row), str(row["method"]), str(row["algo"]), int(row["total_steps"])
 
 
@@ -127,7 +129,7 @@ def summarize(rows: Sequence[Mapping[str, Any]]) -> dict[str, dict[str, MethodSu
     """:return: ``{task label: {method label: MethodSummary}}``, methods in the paper's order"""
     groups: dict[tuple[str, str, str, int], list[Mapping[str, Any]]] = {}
     for row in rows:
-        groups.setdefault(_group_key(row), []).append(row)
+        groups.setdefault(group_key(row), []).append(row)
     keys = sorted(groups, key=lambda k: (k[0], method_rank(k[1]), k[2], k[3]))
     names = _labels(keys)
     out: dict[str, dict[str, MethodSummary]] = {}

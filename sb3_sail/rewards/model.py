@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 import pickle
@@ -281,8 +282,8 @@ class SAILReward:
     #: (at least 1) is an outlier, kept out of the discriminator's update
     OUTLIER_FACTOR = 1e3
 
-    @property
-    def _outlier_limit(self) -> th.Tensor:
+    @functools.cached_property
+    def _outlier_limit(self) -> th.Tensor:  # the expert pairs are fixed: computed at the first update
         assert self.disc is not None
         expert = self.expert_inputs[:, : self.disc.obs_dim].abs().amax(dim=0)
         return self.OUTLIER_FACTOR * expert.clamp(min=1.0)
