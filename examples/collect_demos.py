@@ -39,6 +39,12 @@ def main() -> None:
         default=1,
         help="store every N-th pair only (for files too large in full, e.g. Humanoid's 80 trajectories)",
     )
+    parser.add_argument(
+        "--unclipped",
+        action="store_true",
+        help="record the policy's action before SB3 clips it to the bounds, as the paper's code did "
+        "(the environment still executes the clipped action)",
+    )
     parser.add_argument("--note", default=None, help="a caveat to store in the metadata (e.g. an expert that falls)")
     args = parser.parse_args()
 
@@ -48,11 +54,20 @@ def main() -> None:
     if env_id.startswith("LunarLander"):
         policy, source = lunar_lander_heuristic(env), "gymnasium.envs.box2d.lunar_lander.heuristic"
     elif args.expert is not None:
+        from sb3_sail import UnclippedActions
         from sb3_sail.experiments.experts import expert_folder, load_expert
 
-        policy, source = load_expert(args.expert, env_id), "TRPO (rl-baselines3-zoo hyperparameters), examples/train_expert.py"
+        policy = load_expert(args.expert, env_id, clip=not args.unclipped)
         folder = expert_folder(args.expert)
         state = json.loads((folder / "state.json").read_text())
+        from sb3_contrib import TRPO
+
+        net = TRPO.load(folder / "model.zip", device="cpu").policy_kwargs.get("net_arch")
+        settings = "rl-baselines3-zoo hyperparameters" + (f", net_arch {net}" if net else "")
+        source = f"TRPO ({settings}), examples/train_expert.py"
+        if args.unclipped:  # the environment clips what it executes; the recorded action is the policy's
+            env = UnclippedActions(env)
+            extra["actions"] = "unclipped: the policy's deterministic action before SB3 clips it"
         extra["expert_budget"] = f"{state['num_timesteps']:,} steps" + (" (best evaluation)" if folder.name == "best" else "")
     else:
         parser.error(f"{env_id} needs --expert")

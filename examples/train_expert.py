@@ -33,6 +33,9 @@ def main() -> None:
         "--eval-every", type=int, default=50_000, help="steps between evaluations that keep the best policy (0: none)"
     )
     parser.add_argument("--eval-episodes", type=int, default=5)
+    parser.add_argument(
+        "--net", default=None, help="hidden layers of the policy and value networks, e.g. 256,256 (default: SB3's 64,64)"
+    )
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args()
     th.set_num_threads(1)
@@ -46,6 +49,7 @@ def main() -> None:
         progress_bar=not args.no_progress,
         eval_every=args.eval_every or None,
         eval_episodes=args.eval_episodes,
+        policy_kwargs={"net_arch": [int(n) for n in args.net.split(",")]} if args.net else None,
     )
     print(f"{args.env}: {model.num_timesteps} steps; policy in {expert_folder(args.out)}")
 

@@ -304,11 +304,14 @@ def learn_remaining(
     return model.num_timesteps >= total_steps
 
 
-def load_policy(folder: Path, algo_cls: type[BaseAlgorithm], make_env: Callable[[], Any]) -> Callable[[np.ndarray], Any]:
+def load_policy(
+    folder: Path, algo_cls: type[BaseAlgorithm], make_env: Callable[[], Any], clip: bool = True
+) -> Callable[[np.ndarray], Any]:
     """
     :param folder: a checkpoint folder of :func:`save_checkpoint`
     :param algo_cls: the algorithm class that saved it (``TRPO``, ``PPO``)
     :param make_env: builds one environment of the task (to give the normaliser its shapes)
+    :param clip: see :func:`~sb3_sail.experiments.evaluation.model_policy`
     :return: the deterministic policy on *raw* observations (normalised first if the run was)
     """
     from stable_baselines3.common.vec_env import DummyVecEnv
@@ -323,4 +326,4 @@ def load_policy(folder: Path, algo_cls: type[BaseAlgorithm], make_env: Callable[
         restore_normalizer(normalizer, folder)
         normalizer.close()
 
-    return model_policy(model, normalizer)
+    return model_policy(model, normalizer, clip)

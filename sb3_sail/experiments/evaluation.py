@@ -10,6 +10,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+import torch as th
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.vec_env import VecNormalize, unwrap_vec_wrapper
@@ -50,12 +51,24 @@ def random_policy(space: gym.Space, seed: int) -> Policy:
     return lambda obs: space.sample()
 
 
-def model_policy(model: Any, normalizer: VecNormalize | None = None) -> Policy:
-    """:return: ``model``'s deterministic policy on raw observations (normalised first when ``normalizer`` is given)"""
+def model_policy(model: Any, normalizer: VecNormalize | None = None, clip: bool = True) -> Policy:
+    """
+    :param model: an SB3 model
+    :param normalizer: normalises the observations first, when given
+    :param clip: clip Box actions to the action space, as ``predict`` does; ``False``: the
+        policy's own deterministic action (a Gaussian's mean, possibly beyond the bounds)
+    :return: ``model``'s deterministic policy on raw observations
+    """
 
-    def policy(obs: np.ndarray) -> Any:
-        action, _ = model.predict(obs if normalizer is None else normalizer.normalize_obs(obs), deterministic=True)
-        return action
+    def policy(raw: np.ndarray) -> Any:
+        obs = raw if normalizer is None else normalizer.normalize_obs(raw)
+        if clip or model.policy.squash_output or not isinstance(model.action_space, gym.spaces.Box):
+            action, _ = model.predict(obs, deterministic=True)
+            return action
+        tensor, vectorized = model.policy.obs_to_tensor(obs)
+        with th.no_grad():
+            action = model.policy._predict(tensor, deterministic=True).cpu().numpy()
+        return action.reshape((-1, *model.action_space.shape)) if vectorized else action.reshape(model.action_space.shape)
 
     return policy
 

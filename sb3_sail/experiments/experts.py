@@ -99,6 +99,7 @@ def train_expert(
     eval_every: int | None = 50_000,
     eval_episodes: int = 5,
     threads: int | None = DEFAULT_THREADS,
+    policy_kwargs: dict[str, Any] | None = None,
 ) -> TRPO:
     """
     Train (or resume training) a TRPO expert with the zoo's hyperparameters.
@@ -122,6 +123,8 @@ def train_expert(
     :param eval_every: steps between evaluations (``None``: no evaluation, no ``best``)
     :param eval_episodes: episodes per evaluation
     :param threads: torch threads while training (restored after); ``None`` or 0: torch's setting
+    :param policy_kwargs: passed to TRPO, e.g. ``{"net_arch": [256, 256]}`` for a second expert
+        unlike the first (default: SB3's two layers of 64)
     """
     env_id = resolve_env_id(env_id)
     if env_id not in EXPERT_HYPERPARAMS:
@@ -134,7 +137,15 @@ def train_expert(
     venv = _make_env(env_id, n_envs, seed)
 
     def create() -> TRPO:
-        return TRPO("MlpPolicy", venv, n_steps=spec["batch"] // n_envs, seed=seed, device="cpu", **spec["kwargs"])
+        return TRPO(
+            "MlpPolicy",
+            venv,
+            n_steps=spec["batch"] // n_envs,
+            seed=seed,
+            device="cpu",
+            policy_kwargs=policy_kwargs,
+            **spec["kwargs"],
+        )
 
     loaded, state = resume_or_create(folder / CHECKPOINT, TRPO, venv, create)
     assert isinstance(loaded, TRPO)
@@ -171,11 +182,13 @@ def expert_folder(folder: str | os.PathLike) -> Path:
     return best if read_state(best) is not None else Path(folder) / CHECKPOINT
 
 
-def load_expert(folder: str | os.PathLike, env_id: str) -> Callable[[np.ndarray], np.ndarray]:
+def load_expert(folder: str | os.PathLike, env_id: str, clip: bool = True) -> Callable[[np.ndarray], np.ndarray]:
     """
     :param folder: the folder of :func:`train_expert` (its best policy is used if it kept one)
     :param env_id: the task, to rebuild the normaliser's shapes
+    :param clip: clip the action to the action space, as SB3's ``predict`` does; ``False``: the
+        Gaussian's mean as the policy produced it, which may lie beyond the bounds
     :return: a deterministic policy on *raw* observations (it normalises them itself)
     """
     env_id = resolve_env_id(env_id)
-    return load_policy(expert_folder(folder), TRPO, lambda: gym.make(env_id))
+    return load_policy(expert_folder(folder), TRPO, lambda: gym.make(env_id), clip)
