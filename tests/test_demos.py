@@ -133,6 +133,16 @@ def test_actions_mostly_outside_the_bounds_warn_and_are_kept(pendulum_env):
         a_few.validate(pendulum_env.observation_space, pendulum_env.action_space)  # 4%: no warning
 
 
+def test_clip_actions_gives_what_the_environment_executed(pendulum_env):
+    demos = Demonstrations.from_arrays(np.zeros((3, 3)), np.array([[-5.0], [1.0], [2.5]]))
+    clipped = demos.clip_actions(pendulum_env.action_space)
+    np.testing.assert_array_equal(clipped.acts, [[-2.0], [1.0], [2.0]])
+    np.testing.assert_array_equal(demos.acts, [[-5.0], [1.0], [2.5]])  # a copy, not in place
+    assert clipped.metadata["actions_clipped"] and clipped.acts.dtype == demos.acts.dtype
+    with pytest.raises(TypeError, match="Box"):
+        demos.clip_actions(gym.spaces.Discrete(2))
+
+
 def test_non_numeric_dtype():
     env = gym.make("CartPole-v1")
     bad = Demonstrations.from_arrays(np.full((5, 4), "a"), np.zeros(5, dtype=int))

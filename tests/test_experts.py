@@ -4,6 +4,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from conftest import StopAt
+from sb3_contrib import TRPO
 
 from sb3_sail.experiments.experts import (
     EXPERT_HYPERPARAMS,
@@ -31,6 +32,23 @@ def test_resume_continues_from_the_checkpoint_step_count(tmp_path):
     obs, _ = env.reset(seed=0)
     action = policy(obs)
     assert env.action_space.contains(np.asarray(action, dtype=np.float32))
+
+
+def test_an_expert_of_another_size_and_its_unclipped_actions(tmp_path):
+    train_expert("Hopper-v4", tmp_path, total_steps=2048, eval_every=None, policy_kwargs={"net_arch": [32, 32]})
+    clipped, raw = load_expert(tmp_path, "Hopper-v4"), load_expert(tmp_path, "Hopper-v4", clip=False)
+    env = gym.make("Hopper-v4")
+    obs, _ = env.reset(seed=0)
+    observations = [obs]
+    for _ in range(200):
+        obs, *_ = env.step(env.action_space.sample())
+        observations.append(obs)
+    raw_actions = np.array([raw(o) for o in observations])
+    # the clipped policy is the unclipped one cut to the bounds
+    np.testing.assert_allclose([clipped(o) for o in observations], np.clip(raw_actions, -1, 1), atol=1e-6)
+    assert raw_actions.shape == (201, 3)
+    model = TRPO.load(tmp_path / "checkpoint" / "model.zip")
+    assert model.policy_kwargs["net_arch"] == [32, 32] and model.policy.mlp_extractor.policy_net[0].out_features == 32
 
 
 def test_every_mujoco_task_has_zoo_hyperparameters():

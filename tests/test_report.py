@@ -60,8 +60,12 @@ def test_a_study_keeps_its_title_and_introduction_when_its_runs_are_reported_aga
             "(200 pairs); crash flag in the observation (the paper's numbers are without it); discriminator",
         ),
         (
+            dict(task="Ant-v4", raw_actions=True, demo_actions="recorded"),
+            "pairs); the reward sees the agent's sampled actions, unclipped (raw_actions), and the expert's as recorded; disc",
+        ),
+        (
             dict(task="Ant-v4", raw_actions=True),
-            "pairs); the reward sees the sampled actions, unclipped (raw_actions); discriminator",
+            "unclipped (raw_actions), and the expert's clipped, as executed; discriminator",
         ),
         (
             dict(disc_rollouts=1, bc_init=0),

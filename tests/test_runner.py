@@ -6,7 +6,7 @@ from conftest import FAST_RED, StopAt
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import unwrap_vec_wrapper
 
-from sb3_sail import VecSAILWrapper
+from sb3_sail import Demonstrations, VecSAILWrapper
 from sb3_sail.experiments.environments import env_maker
 from sb3_sail.experiments.evaluation import evaluate
 from sb3_sail.experiments.runner import load_run_policy, read_result, train
@@ -380,3 +380,19 @@ def test_the_reward_sees_the_sampled_action_only_with_raw_actions(pendulum_demos
     assert np.isfinite(results[True]["final"]["returns"]).all()
     # the random policy that normalises scores samples the task's bounds, not the wide declared space
     assert results[True]["random"] == results[False]["random"]
+
+
+def test_the_expert_actions_are_clipped_to_what_the_environment_ran_unless_asked_otherwise(tmp_path):
+    from sb3_sail.experiments.run_demos import training_demos
+
+    rng = np.random.default_rng(0)
+    path = tmp_path / "pendulum.npz"
+    Demonstrations.from_arrays(rng.normal(size=(40, 3)), rng.normal(size=(40, 1)) * 3, [20, 20]).save(path)
+    settings = dict(demos=str(path), n_trajectories=2, subsample=1, raw_actions=True)
+    _, executed = training_demos(RunSpec.for_task("Pendulum-v1", "sail-b", **settings))
+    _, recorded = training_demos(RunSpec.for_task("Pendulum-v1", "sail-b", demo_actions="recorded", **settings))
+    assert np.abs(recorded.acts).max() > 2.0 and np.abs(executed.acts).max() == 2.0
+    np.testing.assert_array_equal(executed.acts, np.clip(recorded.acts, -2.0, 2.0))
+    # without raw_actions the reward clips both sides itself: the file's actions are passed on
+    _, plain = training_demos(RunSpec.for_task("Pendulum-v1", "sail-b", **{**settings, "raw_actions": False}))
+    np.testing.assert_array_equal(plain.acts, recorded.acts)

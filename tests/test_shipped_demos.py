@@ -7,8 +7,11 @@ import numpy as np
 import pytest
 
 from sb3_sail import load_demos, resolve_env_id
+from sb3_sail.data import shipped_names
 
-DEMOS = sorted((Path(__file__).parent.parent / "sb3_sail" / "data" / "demos").glob("*.npz"))
+FOLDER = Path(__file__).parent.parent / "sb3_sail" / "data" / "demos"
+DEMOS = sorted(FOLDER.glob("**/*.npz"))
+IDS = [p.relative_to(FOLDER).with_suffix("").as_posix() for p in DEMOS]
 REQUIRED = {
     "env_id",
     "expert",
@@ -32,7 +35,12 @@ def test_there_are_shipped_demonstrations():
     assert any(p.stem.startswith("LunarLander") for p in DEMOS)
 
 
-@pytest.mark.parametrize("path", DEMOS, ids=[p.stem for p in DEMOS])
+def test_every_file_is_a_shipped_name():
+    assert shipped_names() == sorted(IDS)
+    assert "Hopper-v4/unclipped" in IDS and load_demos("shipped:Hopper-v4/unclipped").metadata["env_id"] == "Hopper-v4"
+
+
+@pytest.mark.parametrize("path", DEMOS, ids=IDS)
 def test_loads_validates_and_has_complete_metadata(path):
     demos = load_demos(path)
     missing = REQUIRED - set(demos.metadata)
@@ -49,10 +57,10 @@ def test_lunar_lander_heuristic_demos_land():
     assert demos.n_trajectories >= 10
 
 
-LOCOMOTION = [p for p in DEMOS if p.stem.split("-")[0] in ("Hopper", "HalfCheetah", "Walker2d", "Ant")]
+LOCOMOTION = [p for p in DEMOS if p.relative_to(FOLDER).parts[0].split("-")[0] in ("Hopper", "HalfCheetah", "Walker2d", "Ant")]
 
 
-@pytest.mark.parametrize("path", LOCOMOTION, ids=[p.stem for p in LOCOMOTION])
+@pytest.mark.parametrize("path", LOCOMOTION, ids=[p.relative_to(FOLDER).as_posix() for p in LOCOMOTION])
 def test_locomotion_experts_do_not_fall(path):
     # An expert that falls ends its episodes early; the paper's trajectories are 1000 pairs each.
     demos = load_demos(path)
@@ -91,3 +99,15 @@ def test_v5_tasks_take_the_v4_demonstrations_or_refuse_them_clearly(path):
         with pytest.raises(ValueError, match="shape") as error:  # a clear refusal, not a crash
             demos.validate(env.observation_space, env.action_space)
         assert str(env.observation_space.shape) in str(error.value)
+
+
+UNCLIPPED = [p for p in DEMOS if p.stem != p.parent.name and p.parent != FOLDER]
+
+
+@pytest.mark.parametrize("path", UNCLIPPED, ids=[p.relative_to(FOLDER).as_posix() for p in UNCLIPPED])
+def test_the_second_sets_hold_the_policys_actions_before_clipping(path):
+    """The paper's code recorded the Gaussian's mean, which often lies past the bounds: these files keep it."""
+    demos = load_demos(path)
+    assert "unclipped" in demos.metadata["actions"]
+    beyond = float(np.mean(np.abs(demos.acts) > 1.0))
+    assert beyond > 0.1 and np.abs(demos.acts).max() > 2.0

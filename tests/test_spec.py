@@ -101,6 +101,15 @@ def test_raw_actions_are_refused_where_no_on_policy_reward_samples_them():
         RunSpec.for_task("Pendulum-v1", "bc", demos="x.npz", raw_actions=True)
 
 
+def test_the_expert_actions_are_seen_as_executed_by_default_and_as_recorded_on_request():
+    assert RunSpec.for_task("Hopper-v4", "sail-b").demo_actions == "executed"
+    assert RunSpec.for_task("Hopper-v4", "sail-b", demo_actions="recorded").demo_actions == "recorded"
+    # a spec written before the field ran with the file's actions
+    assert RunSpec.from_dict({"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz"}).demo_actions == "recorded"
+    with pytest.raises(ValueError, match="demo_actions must be one of executed, recorded, got 'clipped'"):
+        RunSpec.for_task("Hopper-v4", "sail-b", demo_actions="clipped")
+
+
 def test_support_rewards_see_the_sampled_actions_on_the_mujoco_tasks_by_default():
     # version 0.5: the paper's action path where it was measured; a spec without the field is 0.4's
     assert all(RunSpec.for_task(task, "sail-b").raw_actions for task in ("Hopper-v4", "Ant-v4", "Walker2d-v5"))

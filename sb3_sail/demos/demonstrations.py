@@ -18,6 +18,7 @@ key        shape / dtype            meaning
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import warnings
@@ -250,6 +251,18 @@ class Demonstrations:
         return self._select(
             np.concatenate(index), np.asarray(lengths), np.arange(self.n_trajectories), subsample_every=previous * every
         )
+
+    def clip_actions(self, action_space: spaces.Box) -> Demonstrations:
+        """
+        :param action_space: the environment's own bounds
+        :return: the same pairs with each Box action clipped to the bounds: what the environment
+            executed, whatever the expert's policy produced
+        """
+        if not isinstance(action_space, spaces.Box):
+            raise TypeError(f"clip_actions needs a Box action space, got {action_space}.")
+        acts = self.acts.reshape(len(self), *action_space.shape)
+        clipped = np.clip(acts, action_space.low, action_space.high).astype(self.acts.dtype).reshape(self.acts.shape)
+        return dataclasses.replace(self, acts=clipped, metadata={**self.metadata, "actions_clipped": True})
 
     # ------------------------------------------------------------------ checks
     def validate(self, observation_space: spaces.Space, action_space: spaces.Space) -> Demonstrations:

@@ -61,6 +61,11 @@ def _schedule(spec: Mapping[str, Any]) -> str:
     return f"; discriminator: {steps} every {spec['n_g']} iterations" + cloned + pulled
 
 
+def _actions(spec: Mapping[str, Any]) -> str:
+    expert = "as recorded" if spec.get("demo_actions", "recorded") == "recorded" else "clipped, as executed"
+    return f"; the reward sees the agent's sampled actions, unclipped (raw_actions), and the expert's {expert}"
+
+
 def describe_setup(result: Mapping[str, Any]) -> str:
     """:return: the settings of one run in words, for its task's section of the report"""
     spec = result["spec"]
@@ -69,7 +74,7 @@ def describe_setup(result: Mapping[str, Any]) -> str:
         + (f" subsampled every {spec['subsample']}" if spec["subsample"] > 1 else " (full)")
         + f" ({result['demo_pairs']} pairs)"
         + ("; crash flag in the observation (the paper's numbers are without it)" if spec.get("crash_flag") else "")
-        + ("; the reward sees the sampled actions, unclipped (raw_actions)" if spec.get("raw_actions") else "")
+        + (_actions(spec) if spec.get("raw_actions") else "")
         + _schedule(spec)
         + "; environment return, deterministic policies"
     )

@@ -63,6 +63,10 @@ def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
         from sb3_sail.experiments.lunar_lander import add_crash_flag
 
         demos, used = add_crash_flag(demos), add_crash_flag(used)
+    if spec.raw_actions and spec.demo_actions == "executed":
+        with env_maker(spec)() as env:  # the task's own bounds (UnclippedActions declares a wider space)
+            bounds = env.unwrapped.action_space
+        demos, used = demos.clip_actions(bounds), used.clip_actions(bounds)
     return demos, used
 
 

@@ -24,6 +24,7 @@ from sb3_sail.rewards.support import SupportEstimator
 
 __all__ = [
     "ALL_METHODS",
+    "DEMO_ACTIONS",
     "METHOD_LABELS",
     "PAPER_RUN_METHODS",
     "RunSpec",
@@ -35,6 +36,8 @@ __all__ = [
 
 #: BC (imitation's, no reward) and the reward methods, the paper's first in its order
 ALL_METHODS = ("bc", *METHODS)
+#: how the reward sees the expert's Box actions under ``raw_actions`` (:class:`RunSpec`'s ``demo_actions``)
+DEMO_ACTIONS = ("executed", "recorded")
 #: the methods the paper compares: what a benchmark without ``methods`` runs
 PAPER_RUN_METHODS = ("bc", *PAPER_METHODS)
 METHOD_LABELS = {"bc": "BC", **{name: method.label for name, method in REWARD_METHODS.items()}}
@@ -130,6 +133,11 @@ class RunSpec:
         evaluations are unchanged. :meth:`for_task` turns it on for on-policy runs of the methods
         with a support term (RED, SAIL, SAIL-b) on the MuJoCo tasks; the field's own default, off,
         is what a spec written without the field ran with
+    :param demo_actions: with ``raw_actions``, the expert's actions the reward sees (and the
+        cloned start learns): ``"executed"``, clipped to the bounds, as the environment ran them
+        (:meth:`for_task`'s default), or ``"recorded"``, as the file holds them, which may lie
+        beyond the bounds (the paper's code; the field's own default, what a spec written without
+        the field ran with). Without ``raw_actions`` the reward clips both sides anyway
     :param crash_flag: append LunarLander's crash indicator to the observations
         (:class:`~sb3_sail.experiments.lunar_lander.CrashFlag`), in training and evaluation alike; the
         demonstrations get 0 (they precede any crash)
@@ -163,6 +171,7 @@ class RunSpec:
     absorbing: bool = False
     crash_flag: bool = False
     raw_actions: bool = False
+    demo_actions: str = "recorded"
 
     def __post_init__(self) -> None:
         for name in _INT_FIELDS:  # 2e5 from YAML or the command line is a float
@@ -191,7 +200,7 @@ class RunSpec:
         for name in ("normalize", "absorbing", "crash_flag", "raw_actions"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} must be true or false, got {getattr(self, name)!r}.")
-        for name in ("task", "method", "demos", "algo", "variant"):
+        for name in ("task", "method", "demos", "algo", "variant", "demo_actions"):
             if not isinstance(getattr(self, name), str):
                 raise ValueError(f"{name} must be a string, got {getattr(self, name)!r}.")
         for name in ("algo_kwargs", "reward_kwargs"):
@@ -258,6 +267,8 @@ class RunSpec:
                 "raw_actions gives an on-policy learned reward the actions as sampled; "
                 f"{'BC has no learned reward' if self.method == 'bc' else self.algo + ' squashes its actions to the bounds'}."
             )
+        if self.demo_actions not in DEMO_ACTIONS:
+            raise ValueError(f"demo_actions must be one of {', '.join(DEMO_ACTIONS)}, got {self.demo_actions!r}.")
         if self.absorbing and (self.method == "bc" or self.variant == "no-terminal"):
             raise ValueError(
                 "Absorbing states apply to learned rewards on environments with terminal states: "
@@ -315,6 +326,9 @@ class RunSpec:
         # the reward sees the sampled actions on the MuJoCo tasks, where it has a support term
         # (GAIL's discriminator alone did worse with them: CHANGELOG, 0.5.0), on-policy only
         defaults["raw_actions"] = is_mujoco(task) and uses_support(method) and not off_policy
+        # but the expert's actions as executed: beyond a bound they told the environment nothing
+        # (docs/results/robustness)
+        defaults["demo_actions"] = "executed"
         # the discriminator trains on every rollout since its last update
         defaults["disc_rollouts"] = overrides.get("n_g", defaults.get("n_g", 3))
         if off_policy:  # DAC's setting: one environment, raw observations
