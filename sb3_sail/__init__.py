@@ -3,6 +3,7 @@ Support-weighted Adversarial Imitation Learning (SAIL) for Stable-Baselines3: th
 
 - :mod:`sb3_sail.envs`: the reward wrappers (:class:`SAILWrapper`, :class:`VecSAILWrapper`);
 - :mod:`sb3_sail.callbacks`: :class:`SAILCallback`, :class:`SAILReplayCallback`, :class:`BCRegularizer`;
+- :mod:`sb3_sail.collapse`: :class:`CollapseMonitor`, which tells when a learned reward has stopped teaching;
 - :mod:`sb3_sail.buffers`: :class:`SAILReplayBuffer`, for off-policy algorithms;
 - :mod:`sb3_sail.rewards`: the reward model, its methods, the discriminator and the support estimate;
 - :mod:`sb3_sail.demos`: demonstrations; :mod:`sb3_sail.absorbing`: absorbing states.
@@ -14,6 +15,7 @@ builds on these modules and is never imported here.
 from sb3_sail.absorbing import AbsorbingIndicatorWrapper, AbsorbingStateWrapper, pad_absorbing
 from sb3_sail.buffers import SAILReplayBuffer
 from sb3_sail.callbacks import BCRegularizer, SAILCallback, SAILReplayCallback
+from sb3_sail.collapse import CollapseMonitor, CollapseWarning
 from sb3_sail.compat import lunar_lander_id, resolve_env_id
 from sb3_sail.demos import Demonstrations, load_demos
 from sb3_sail.envs import ENV_REWARD_KEY, SAILWrapper, UnclippedActions, VecSAILWrapper
@@ -29,6 +31,8 @@ __all__ = [
     "AbsorbingIndicatorWrapper",
     "AbsorbingStateWrapper",
     "BCRegularizer",
+    "CollapseMonitor",
+    "CollapseWarning",
     "Demonstrations",
     "Discriminator",
     "RewardMethod",

@@ -7,6 +7,7 @@ discriminator of a reward wrapper from an on-policy algorithm's rollouts,
 
 from __future__ import annotations
 
+import warnings
 from typing import Any, Protocol
 
 import gymnasium as gym
@@ -29,6 +30,7 @@ from stable_baselines3.common.vec_env import (
 )
 
 from sb3_sail.buffers import SAILReplayBuffer
+from sb3_sail.collapse import CollapseMonitor, CollapseWarning
 from sb3_sail.demos import Demonstrations, load_demos
 from sb3_sail.pretrain import PolicyCloner
 from sb3_sail.rewards import SAILReward
@@ -136,6 +138,40 @@ def _rewards_pass_through(venv: VecEnv, wrapper: RewardRecorder) -> bool:
     return isinstance(venv, DummyVecEnv) and len(venv.envs) == 1 and venv.envs[0] is wrapper
 
 
+def _make_monitor(collapse: CollapseMonitor | bool) -> CollapseMonitor | None:
+    if isinstance(collapse, CollapseMonitor):
+        return collapse
+    if not isinstance(collapse, bool):
+        raise TypeError(f"collapse must be a CollapseMonitor, True or False, got {collapse!r}.")
+    return CollapseMonitor() if collapse else None
+
+
+class _CollapseWatch:
+    """What both callbacks do with a :class:`~sb3_sail.CollapseMonitor`: feed it, log it, warn once."""
+
+    def __init__(self, monitor: CollapseMonitor | None) -> None:
+        self.monitor = monitor
+        self.returns: list[float] = []
+
+    def collect(self, infos: Any) -> None:
+        if self.monitor is None or not infos:
+            return
+        for info in infos:  # Monitor sits below the reward wrapper: its episode return is the environment's
+            episode = info.get("episode") if isinstance(info, dict) else None
+            if episode is not None:
+                self.returns.append(float(episode["r"]))
+
+    def check(self, callback: BaseCallback, reward_mean: float | None) -> None:
+        if self.monitor is None:
+            return
+        returns, self.returns = self.returns, []
+        for message in self.monitor.update(callback.num_timesteps, reward_mean, returns):
+            warnings.warn(message, CollapseWarning, stacklevel=2)
+            callback.logger.log(f"sail: {message}")
+        callback.logger.record("sail/reward_vs_peak", self.monitor.reward_ratio)
+        callback.logger.record("sail/collapsed", len(self.monitor.reported))
+
+
 class SAILCallback(BaseCallback):
     """
     Every ``train_freq`` rollouts (the paper's ``n_G``), train the discriminator on the agent
@@ -175,6 +211,11 @@ class SAILCallback(BaseCallback):
         since the previous update (``train_freq`` of them, so ``train_freq`` gradient steps with
         the default ``batch_size``); 1: the paper's schedule
     :param batch_rewards: reward each rollout in one batch at its end where that is exact (see above)
+    :param collapse: warn (:class:`~sb3_sail.CollapseWarning`, and a line in SB3's logger) once
+        when the learned reward on the agent's pairs has faded or the environment's return has
+        fallen after a peak, as this :class:`~sb3_sail.CollapseMonitor` judges them; ``True``: its
+        defaults; ``False``: never. Logged as ``sail/reward_vs_peak`` and ``sail/collapsed``
+        (how many of the two have been reported)
     :param verbose: 1 prints each update's statistics
     """
 
@@ -186,6 +227,7 @@ class SAILCallback(BaseCallback):
         epochs: int = 1,
         rollouts: int | None = None,
         batch_rewards: bool = True,
+        collapse: CollapseMonitor | bool = True,
         verbose: int = 0,
     ) -> None:
         super().__init__(verbose)
@@ -209,6 +251,12 @@ class SAILCallback(BaseCallback):
         self.batch_rewards = batch_rewards
         #: whether this training run rewards each rollout in one batch (known once training starts)
         self.batches_rewards = False
+        self._watch = _CollapseWatch(_make_monitor(collapse))
+
+    @property
+    def collapse_monitor(self) -> CollapseMonitor | None:
+        """:return: the monitor that judges whether the reward has collapsed (``None``: not watched)"""
+        return self._watch.monitor
 
     def _init_callback(self) -> None:
         if isinstance(self.model, OffPolicyAlgorithm):
@@ -249,6 +297,7 @@ class SAILCallback(BaseCallback):
             self.wrapper.defer_rewards()
 
     def _on_step(self) -> bool:
+        self._watch.collect(self.locals.get("infos"))
         return True
 
     def _on_training_end(self) -> None:
@@ -284,9 +333,11 @@ class SAILCallback(BaseCallback):
         self.reward_model.n_rollouts += 1
         self._rollout_size = len(obs)
         parts = self.reward_model.components(obs, acts) if batch is None else batch
-        self.logger.record("sail/reward_mean", float(np.mean(parts["reward"])))
+        reward_mean = float(np.mean(parts["reward"]))
+        self.logger.record("sail/reward_mean", reward_mean)
         if "r_red" in parts:
             self.logger.record("sail/r_red_mean", float(np.mean(parts["r_red"])))
+        self._watch.check(self, reward_mean)
         if not self.reward_model.uses_discriminator:  # red: nothing to train
             self.wrapper.pairs.clear()
             return
@@ -342,6 +393,9 @@ class SAILReplayCallback(BaseCallback):
     :param recent: sample the agent's pairs from the latest ``recent`` steps only; ``None``:
         the whole buffer, as DAC
     :param learning_starts: steps before the first update; ``None``: the algorithm's ``learning_starts``
+    :param collapse: as :class:`SAILCallback`'s, checked every ``check_every`` environment steps
+        on the reward of the latest sampled batch
+    :param check_every: environment steps between the collapse monitor's checks
     :param verbose: 1 prints each update's statistics
     """
 
@@ -359,6 +413,8 @@ class SAILReplayCallback(BaseCallback):
         expert_demos: Any = None,
         method: str | None = None,
         reward_kwargs: dict[str, Any] | None = None,
+        collapse: CollapseMonitor | bool = True,
+        check_every: int = 1000,
     ) -> None:
         super().__init__(verbose)
         if reward_model is None:
@@ -371,7 +427,10 @@ class SAILReplayCallback(BaseCallback):
                 "expert_demos, method and reward_kwargs make a reward model: not with reward_model, which has its own."
             )
         self._recipe = (expert_demos, method, dict(reward_kwargs or {}))
-        for name, value in (("train_freq", train_freq), ("gradient_steps", gradient_steps), ("batch_size", batch_size)):
+        self._watch = _CollapseWatch(_make_monitor(collapse))
+        self.check_every, self._last_check = check_every, 0
+        named = (("train_freq", train_freq), ("gradient_steps", gradient_steps), ("batch_size", batch_size))
+        for name, value in (*named, ("check_every", check_every)):
             if not isinstance(value, int) or value < 1:
                 raise ValueError(f"{name} must be a positive integer, got {value!r}.")
         if recent is not None and recent < 1:
@@ -432,12 +491,21 @@ class SAILReplayCallback(BaseCallback):
     def _starts(self) -> int:
         return self.model.learning_starts if self.learning_starts is None else self.learning_starts
 
+    @property
+    def collapse_monitor(self) -> CollapseMonitor | None:
+        """:return: the monitor that judges whether the reward has collapsed (``None``: not watched)"""
+        return self._watch.monitor
+
     def _on_step(self) -> bool:
+        buffer = self.model.replay_buffer
+        assert isinstance(buffer, SAILReplayBuffer)
+        self._watch.collect(self.locals.get("infos"))
+        if self.num_timesteps - self._last_check >= self.check_every:
+            self._last_check = self.num_timesteps
+            self._watch.check(self, buffer.last_reward_mean if np.isfinite(buffer.last_reward_mean) else None)
         if not self.reward_model.uses_discriminator:
             return True
         steps = self.model.num_timesteps // self.model.n_envs
-        buffer = self.model.replay_buffer
-        assert isinstance(buffer, SAILReplayBuffer)
         # after learning_starts, as SB3 trains the actor-critic
         if steps % self.train_freq != 0 or self.model.num_timesteps <= self._starts or buffer.size() == 0:
             return True

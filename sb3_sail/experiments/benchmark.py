@@ -304,11 +304,22 @@ def _failed_outside(name: str, error: BaseException, folder: Path, wall_s: float
     return RunOutcome(name, "failed", wall_s, message)
 
 
+_COLLAPSED = {"reward": "the learned reward faded", "return": "the return fell after a peak"}
+
+
+def collapse_note(reports: list[dict[str, Any]] | None) -> str:
+    """:return: ``"; collapsed: ..."`` naming what a run's collapse monitor reported, and where (or "")"""
+    if not reports:
+        return ""
+    return "; collapsed: " + ", ".join(f"{_COLLAPSED[r['kind']]} (at {r['at']:,} steps)" for r in reports)
+
+
 def grid_status(root: str | Path) -> list[tuple[str, str]]:
     """
     :param root: a benchmark folder
     :return: ``(run name, status)`` for every run of its ``grid.json``: ``finished``,
-        ``failed: <last line of error.txt>``, ``running on HOST (pid N): at N of M steps`` (a
+        ``failed: <last line of error.txt>``, either followed by ``; collapsed: ...`` where the
+        run's :class:`~sb3_sail.CollapseMonitor` reported, ``running on HOST (pid N): at N of M steps`` (a
         process holds its lock here), ``running on HOST: at N of M steps`` (from its
         ``progress.json``, on any node), ``at N of M steps`` (its checkpoint), ``started, no
         checkpoint yet`` or ``not started``
@@ -320,8 +331,9 @@ def grid_status(root: str | Path) -> list[tuple[str, str]]:
         folder = root / spec.name
         state = read_state(folder / "checkpoint")
         steps = read_progress(folder)
-        if read_result(folder) is not None:
-            status = "finished"
+        result = read_result(folder)
+        if result is not None:
+            status = "finished" + collapse_note(result.get("collapse"))
         elif (folder / "error.txt").exists():
             status = "failed: " + (folder / "error.txt").read_text().strip().splitlines()[-1]
         elif (holder := lock_holder(folder)) is not None:
@@ -332,7 +344,7 @@ def grid_status(root: str | Path) -> list[tuple[str, str]]:
         elif state is not None and "bc_batches" in state:
             status = f"at {state['bc_batches']:,} of {spec.bc_batches:,} batches"
         elif state is not None:
-            status = f"at {state['num_timesteps']:,} of {spec.total_steps:,} steps"
+            status = f"at {state['num_timesteps']:,} of {spec.total_steps:,} steps" + collapse_note(state.get("collapse"))
         elif (folder / "spec.json").exists():
             status = "started, no checkpoint yet"
         else:

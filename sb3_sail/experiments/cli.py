@@ -171,7 +171,7 @@ def _status(args: argparse.Namespace) -> int:
     width = max(len(name) for name, _ in rows)
     for name, status in rows:
         print(f"{name:<{width}}  {status}")
-    print(f"{sum(status == 'finished' for _, status in rows)} of {len(rows)} runs finished")
+    print(f"{sum(status.startswith('finished') for _, status in rows)} of {len(rows)} runs finished")
     return 0
 
 

@@ -31,6 +31,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
 from sb3_sail.absorbing import ordinary_observation
 from sb3_sail.callbacks import BCRegularizer, SAILReplayCallback
+from sb3_sail.collapse import CollapseMonitor
 from sb3_sail.compat import resolve_env_id
 from sb3_sail.demos.demonstrations import Demonstrations
 from sb3_sail.demos.rollouts import package_versions
@@ -279,15 +280,18 @@ def _train_rl(
             "best_at": best_at[0],
             "train_wall_s": wall_before + time.monotonic() - started,
             "episodes": episodes.history,
+            "collapse": monitor.reports,
         }
 
     checkpoints = RunCheckpointCallback(
         checkpoint, checkpoint_every_s, checkpoint_every_steps, extra=save_resumable, state=run_state
     )
+    monitor = CollapseMonitor()
+    monitor.restore(state.get("collapse", []))
     if sail is None:
-        sail_callback: BaseCallback = SAILReplayCallback(reward_model, train_freq=spec.disc_every)
+        sail_callback: BaseCallback = SAILReplayCallback(reward_model, train_freq=spec.disc_every, collapse=monitor)
     else:
-        sail_callback = sail.callback(train_freq=spec.n_g, rollouts=spec.disc_rollouts)
+        sail_callback = sail.callback(train_freq=spec.n_g, rollouts=spec.disc_rollouts, collapse=monitor)
     callbacks: list[BaseCallback] = [
         sail_callback,
         evaluations,
@@ -307,6 +311,8 @@ def _train_rl(
         "curve": final["curve"],
         "curve_unit": "steps",
         "train_episodes": final["episodes"],
+        # what the collapse monitor said (sb3_sail.CollapseMonitor): kind, step, message
+        "collapse": final["collapse"],
         "best_at": best_at[0],
         "train_wall_s": final["train_wall_s"],
         "previous_wall_s": wall_before,

@@ -1,0 +1,153 @@
+"""
+Telling the user when a learned reward has stopped teaching.
+
+An adversarial run can fail without an error: the learned reward on the agent's pairs fades
+to almost nothing (the support estimate and the discriminator both score them near 0), the
+policy has no gradient worth following, and the environment's return, having risen, falls and
+stays down. :class:`CollapseMonitor` watches both signals and says so once each; the callbacks
+(:class:`~sb3_sail.SAILCallback`, :class:`~sb3_sail.SAILReplayCallback`) feed it and turn what
+it says into a :class:`CollapseWarning` and a line in SB3's logger.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Iterable
+from typing import Any
+
+import numpy as np
+
+__all__ = ["CollapseMonitor", "CollapseWarning"]
+
+
+class CollapseWarning(UserWarning):
+    """The learned reward, or the environment's return, has collapsed during training."""
+
+
+class CollapseMonitor:
+    """
+    Two conditions, each of which must hold for ``patience`` environment steps in a row:
+
+    - **the learned reward has faded**: the median of the last ``window`` checks' mean reward on
+      the agent's pairs is below ``reward_fraction`` of the highest such median so far;
+    - **the return has fallen after a peak**: the mean environment return of the last
+      ``episodes`` episodes has lost more than ``1 - return_fraction`` of what it had gained, from
+      the first such mean to the best one.
+
+    Each is reported once (the first time it has held for ``patience`` steps).
+
+    :param reward_fraction: see above; 0 turns the reward condition off
+    :param return_fraction: see above; 0 turns the return condition off
+    :param patience: environment steps a condition must hold before it is reported
+    :param window: checks (rollouts, on-policy) whose median is the reward's current level
+    :param episodes: episodes whose mean is the return's current level
+    """
+
+    def __init__(
+        self,
+        reward_fraction: float = 0.1,
+        return_fraction: float = 0.5,
+        patience: int = 100_000,
+        window: int = 10,
+        episodes: int = 20,
+    ) -> None:
+        if not (0 <= reward_fraction < 1 and 0 <= return_fraction < 1):
+            raise ValueError(
+                f"reward_fraction and return_fraction must be in [0, 1), got {reward_fraction}, {return_fraction}."
+            )
+        if patience < 0 or window < 1 or episodes < 1:
+            raise ValueError(f"Need patience >= 0, window >= 1, episodes >= 1; got {patience}, {window}, {episodes}.")
+        self.reward_fraction, self.return_fraction = reward_fraction, return_fraction
+        self.patience, self.window, self.episodes = patience, window, episodes
+        self._rewards: deque[float] = deque(maxlen=window)
+        self._returns: deque[float] = deque(maxlen=episodes)
+        #: highest median of the reward so far, its current median, and their ratio
+        self.reward_peak, self.reward_level = -math.inf, math.nan
+        #: the first, best and current mean return over ``episodes`` episodes
+        self.return_start, self.return_peak, self.return_level = math.nan, -math.inf, math.nan
+        self._reward_low_since: int | None = None
+        self._return_low_since: int | None = None
+        #: what has been reported: ``{"kind": "reward" or "return", "at": steps, "message": ...}``
+        self.reports: list[dict[str, Any]] = []
+
+    @property
+    def reported(self) -> set[str]:
+        """:return: the kinds reported so far, ``"reward"`` and/or ``"return"``"""
+        return {report["kind"] for report in self.reports}
+
+    def restore(self, reports: Iterable[dict[str, Any]]) -> None:
+        """Take the reports of an earlier part of the run (a resumed run does not report them again)."""
+        self.reports = [dict(report) for report in reports]
+
+    @property
+    def reward_ratio(self) -> float:
+        """:return: the reward's current level over its peak (NaN before the first full window)"""
+        if not math.isfinite(self.reward_level) or self.reward_peak <= 0:
+            return math.nan
+        return self.reward_level / self.reward_peak
+
+    @property
+    def return_kept(self) -> float:
+        """:return: the share of the return's gain (first mean to best mean) the current mean keeps"""
+        gain = self.return_peak - self.return_start
+        if not math.isfinite(self.return_level) or not gain > 0:
+            return math.nan
+        return (self.return_level - self.return_start) / gain
+
+    def update(self, num_timesteps: int, reward_mean: float | None, returns: Iterable[float] = ()) -> list[str]:
+        """
+        :param num_timesteps: the algorithm's environment steps so far
+        :param reward_mean: the learned reward's mean on the agent's latest pairs (``None``: not known this time)
+        :param returns: the environment returns of the episodes finished since the last update
+        :return: the messages of the conditions reported now (at most once each over the monitor's life)
+        """
+        messages = []
+        if reward_mean is not None and math.isfinite(reward_mean):
+            self._rewards.append(float(reward_mean))
+            if len(self._rewards) == self.window:
+                self.reward_level = float(np.median(self._rewards))
+                self.reward_peak = max(self.reward_peak, self.reward_level)
+        faded = self.reward_fraction > 0 and self.reward_ratio < self.reward_fraction
+        self._reward_low_since = _since(self._reward_low_since, num_timesteps, faded)
+        held = self._held(self._reward_low_since, num_timesteps)
+        if held is not None and "reward" not in self.reported:
+            messages.append(
+                f"The learned reward on the agent's pairs has faded: its median over the last {self.window} "
+                f"updates is {self.reward_level:.3g}, {self.reward_ratio:.1%} of its peak of {self.reward_peak:.3g}, "
+                f"for {held:,} steps (at {num_timesteps:,} steps). The policy gets almost no reward to follow. "
+                "Try: demonstrations whose actions are those the environment executed (clipped to the bounds), "
+                "raw_actions off, or GAIL's reward (method='gail')."
+            )
+            self.reports.append({"kind": "reward", "at": num_timesteps, "message": messages[-1]})
+        for value in returns:
+            self._returns.append(float(value))
+            if len(self._returns) == self.episodes:
+                level = float(np.mean(self._returns))
+                if math.isnan(self.return_start):
+                    self.return_start = level
+                self.return_level, self.return_peak = level, max(self.return_peak, level)
+        kept = self.return_kept
+        fallen = self.return_fraction > 0 and kept < self.return_fraction
+        self._return_low_since = _since(self._return_low_since, num_timesteps, fallen)
+        held = self._held(self._return_low_since, num_timesteps)
+        if held is not None and "return" not in self.reported:
+            messages.append(
+                f"The environment's return has fallen after a peak: {self.return_level:.4g} over the last "
+                f"{self.episodes} episodes, against a best of {self.return_peak:.4g} and {self.return_start:.4g} at "
+                f"the start ({kept:.0%} of the gain kept), for {held:,} steps (at {num_timesteps:,} steps). "
+                "The best checkpoint may be better than the final policy."
+            )
+            self.reports.append({"kind": "return", "at": num_timesteps, "message": messages[-1]})
+        return messages
+
+    def _held(self, since: int | None, now: int) -> int | None:
+        """:return: for how many steps a condition has held, if for at least ``patience``"""
+        return now - since if since is not None and now - since >= self.patience else None
+
+
+def _since(since: int | None, now: int, low: bool) -> int | None:
+    """:return: the step since which a condition holds (``None``: it does not hold now)"""
+    if not low:
+        return None
+    return now if since is None else since

@@ -1,0 +1,111 @@
+"""CollapseMonitor: the learned reward fading and the return falling after a peak, each said once."""
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+from stable_baselines3 import PPO
+from stable_baselines3.common.logger import configure
+
+from sb3_sail import CollapseMonitor, CollapseWarning, Demonstrations, SAILCallback, VecSAILWrapper
+
+
+def feed(monitor, rewards, step=2048, returns=None):
+    """One update per reward, ``step`` environment steps apart; returns the messages and the last step."""
+    messages, t = [], 0
+    for i, reward in enumerate(rewards):
+        t += step
+        messages += monitor.update(t, reward, [] if returns is None else [returns[i]])
+    return messages
+
+
+def test_a_faded_reward_is_reported_once_with_its_numbers():
+    monitor = CollapseMonitor(reward_fraction=0.1, patience=100_000, window=10)
+    messages = feed(monitor, [0.5] * 20 + [0.01] * 80)
+    assert len(messages) == 1 and monitor.reported == {"reward"}
+    assert "has faded" in messages[0] and "0.01, 2.0% of its peak of 0.5" in messages[0]
+    assert math.isclose(monitor.reward_ratio, 0.02)
+
+
+def test_a_reward_that_falls_only_so_far_or_only_for_a_while_is_not_reported():
+    assert feed(CollapseMonitor(), [0.5] * 20 + [0.06] * 200) == []  # 12% of its peak
+    # below 10% of the peak for 40 rollouts (82k steps), then back: under the patience of 100k
+    assert feed(CollapseMonitor(), [0.5] * 20 + [0.01] * 50 + [0.5] * 50) == []
+    # not known (NaN) or turned off
+    assert feed(CollapseMonitor(), [math.nan] * 200) == []
+    assert feed(CollapseMonitor(reward_fraction=0), [0.5] * 20 + [0.0] * 200) == []
+
+
+def test_a_return_that_falls_after_a_peak_is_reported_once():
+    monitor = CollapseMonitor(reward_fraction=0, return_fraction=0.5, patience=100_000, episodes=5)
+    returns = [100.0] * 10 + [3000.0] * 20 + [300.0] * 80
+    messages = feed(monitor, [None] * len(returns), returns=returns)
+    assert len(messages) == 1 and monitor.reported == {"return"}
+    assert "fallen after a peak: 300 over the last 5 episodes, against a best of 3000 and 100 at the start" in messages[0]
+    assert monitor.return_kept == pytest.approx(200 / 2900)
+
+
+def test_a_return_that_rises_and_stays_or_never_rises_is_not_reported():
+    rising = list(np.linspace(100, 3000, 50)) + [2900.0] * 100
+    assert feed(CollapseMonitor(episodes=5), [None] * len(rising), returns=rising) == []
+    flat = [-50.0] * 200  # no gain, so nothing to lose
+    assert feed(CollapseMonitor(episodes=5), [None] * len(flat), returns=flat) == []
+
+
+def test_bad_settings_are_refused():
+    with pytest.raises(ValueError, match=r"in \[0, 1\)"):
+        CollapseMonitor(reward_fraction=1.5)
+    with pytest.raises(ValueError, match="window >= 1"):
+        CollapseMonitor(window=0)
+    with pytest.raises(TypeError, match="collapse must be a CollapseMonitor"):
+        SAILCallback(collapse="yes")
+
+
+def test_the_callback_warns_and_logs_what_its_monitor_reports(cartpole_demos: Demonstrations, tmp_path):
+    from stable_baselines3.common.env_util import make_vec_env
+
+    env = VecSAILWrapper(make_vec_env("CartPole-v1", n_envs=2, seed=0), cartpole_demos, "gail", seed=0)
+    # a hair-trigger monitor: any rollout whose reward is below its best so far, at once
+    monitor = CollapseMonitor(reward_fraction=0.999999, return_fraction=0, patience=0, window=1)
+    callback = SAILCallback(collapse=monitor)
+    model = PPO("MlpPolicy", env, n_steps=64, batch_size=64, n_epochs=1, seed=0)
+    model.set_logger(configure(str(tmp_path), ["csv", "log"]))
+    with pytest.warns(CollapseWarning, match="has faded") as caught:
+        model.learn(64 * 2 * 12, callback=callback)
+    assert len([w for w in caught if issubclass(w.category, CollapseWarning)]) == 1
+    assert callback.collapse_monitor is monitor and monitor.reported == {"reward"}
+    assert "sail: The learned reward on the agent's pairs has faded" in (tmp_path / "log.txt").read_text()
+    assert "sail/collapsed" in (tmp_path / "progress.csv").read_text().splitlines()[0]
+    # and none at all with collapse=False
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", CollapseWarning)
+        PPO("MlpPolicy", env, n_steps=64, batch_size=64, n_epochs=1, seed=0).learn(
+            64 * 2 * 12, callback=SAILCallback(collapse=False)
+        )
+
+
+def test_the_replay_callback_feeds_its_monitor_every_check_every_steps(pendulum_env, pendulum_demos):
+    from conftest import FAST_RED
+    from stable_baselines3 import SAC
+
+    from sb3_sail import SAILReplayBuffer, SAILReplayCallback, SAILReward
+
+    updates = []
+
+    class Spy(CollapseMonitor):
+        def update(self, num_timesteps, reward_mean, returns=()):
+            returns = list(returns)
+            updates.append((num_timesteps, reward_mean, returns))
+            return super().update(num_timesteps, reward_mean, returns)
+
+    reward = SAILReward(
+        pendulum_env.observation_space, pendulum_env.action_space, pendulum_demos, "sail-b", red_kwargs=FAST_RED
+    )
+    model = SAC("MlpPolicy", pendulum_env, seed=0, replay_buffer_class=SAILReplayBuffer, learning_starts=450)
+    model.learn(600, callback=SAILReplayCallback(reward, batch_size=32, collapse=Spy(), check_every=100))
+    assert [t for t, _, _ in updates] == [100, 200, 300, 400, 500, 600]
+    # the reward of the latest sampled batch, once the algorithm samples (after learning_starts)
+    assert [r is None for _, r, _ in updates] == [True] * 4 + [False] * 2 and updates[-1][1] > 0
+    returns = [r for _, _, episode in updates for r in episode]
+    assert len(returns) == 3 and all(r < 0 for r in returns)  # Pendulum's own return (Monitor below), 200 steps each
