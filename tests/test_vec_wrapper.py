@@ -10,7 +10,7 @@ from stable_baselines3.common.vec_env import (
     VecNormalize,
 )
 
-from sb3_sail import SAILReward, SAILWrapper, VecSAILWrapper
+from sb3_sail import SAILCallback, SAILReward, SAILWrapper, VecSAILWrapper
 
 
 @pytest.fixture
@@ -101,3 +101,32 @@ def test_pairs_are_the_previous_obs_and_the_actions(reward_model):
     seen_obs, seen_acts = vec.pairs.take()
     np.testing.assert_array_equal(seen_obs, obs)
     np.testing.assert_array_equal(seen_acts, actions)
+
+
+@pytest.mark.parametrize("vectorised", [True, False])
+def test_outside_training_the_environments_reward_on_request(reward_model, vectorised):
+    """An evaluation copy of the wrapper (the zoo's enjoy) prints the task's return; training gets the learned reward."""
+    from stable_baselines3 import PPO
+
+    if vectorised:
+        venv = VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=2), reward_model=reward_model, outside_training="env")
+        wrapper = venv
+    else:
+        wrapper = SAILWrapper(gym.make("Pendulum-v1"), reward_model=reward_model, outside_training="env")
+        venv = DummyVecEnv([lambda: wrapper])
+    rewards, infos = run(venv, n_steps=20)
+    np.testing.assert_allclose(rewards, [[info["env_reward"] for info in step] for step in infos], rtol=1e-6)
+    served = []
+
+    class Spy(SAILCallback):
+        def _on_step(self):
+            served.append(self.locals["rewards"].copy())
+            return super()._on_step()
+
+    PPO("MlpPolicy", venv, n_steps=32, batch_size=32, seed=0).learn(32, callback=Spy(wrapper, batch_rewards=False))
+    env_served = np.array([[info["env_reward"] for info in step] for step in infos])
+    assert np.all(np.concatenate(served) >= 0) and np.all(env_served < 0)  # learned (>= 0), not Pendulum's (< 0)
+    after, infos = run(venv, n_steps=5)
+    np.testing.assert_allclose(after, [[info["env_reward"] for info in step] for step in infos], rtol=1e-6)
+    with pytest.raises(ValueError, match="outside_training must be 'learned' or 'env'"):
+        VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=1), reward_model=reward_model, outside_training="true")

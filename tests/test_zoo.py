@@ -15,9 +15,7 @@ from conftest import FAST_RED
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def test_a_zoo_file_trains_sail_b_and_evaluates_on_the_environments_return(cartpole_demos, tmp_path):
-    demos = tmp_path / "demos.npz"
-    cartpole_demos.take(2).save(demos)
+def write_conf(tmp_path, demos, **wrapper):
     conf = tmp_path / "sail.yml"
     conf.write_text(
         yaml.safe_dump(
@@ -30,24 +28,68 @@ def test_a_zoo_file_trains_sail_b_and_evaluates_on_the_environments_return(cartp
                     "normalize": "{'norm_obs': True, 'norm_reward': False}",
                     "policy_kwargs": "dict(net_arch=[16])",
                     "vec_env_wrapper": [
-                        {"sb3_sail.VecSAILWrapper": {"expert_demos": str(demos), "method": "sail-b", "red_kwargs": FAST_RED}}
+                        {
+                            "sb3_sail.VecSAILWrapper": {
+                                "expert_demos": str(demos),
+                                "method": "sail-b",
+                                "red_kwargs": FAST_RED,
+                                **wrapper,
+                            }
+                        }
                     ],
                     "callback": [{"sb3_sail.SAILCallback": {"train_freq": 1, "verbose": 1}}],
                 }
             }
         )
     )
-    logs = tmp_path / "logs"
-    command = [sys.executable, "-m", "rl_zoo3.train", "--algo", "trpo", "--env", "CartPole-v1", "-conf", str(conf),
-               "-f", str(logs), "-n", "2048", "--seed", "0", "--eval-freq", "512", "--eval-episodes", "3"]  # fmt: skip
-    done = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    return conf
+
+
+@pytest.fixture
+def demos(cartpole_demos, tmp_path):
+    path = tmp_path / "demos.npz"
+    cartpole_demos.take(2).save(path)
+    return path
+
+
+def zoo(module, *args, cwd):
+    done = subprocess.run(
+        [sys.executable, "-m", module, *map(str, args)], capture_output=True, text=True, timeout=600, cwd=cwd
+    )
     assert done.returncode == 0, done.stderr[-3000:]
+    return done.stdout
+
+
+def test_a_zoo_file_trains_sail_b_and_evaluates_on_the_environments_return(demos, tmp_path):
+    conf, logs = write_conf(tmp_path, demos, outside_training="env"), tmp_path / "logs"
+    out = zoo("rl_zoo3.train", "--algo", "trpo", "--env", "CartPole-v1", "-conf", conf, "-f", logs, "-n", 2048,
+              "--seed", 0, "--eval-freq", 512, "--eval-episodes", 3, cwd=tmp_path)  # fmt: skip
     # the callback found the wrapper and trained its discriminator, once per rollout of 512 steps
-    assert "sail: discriminator update 4:" in done.stdout
+    assert "sail: discriminator update 4:" in out
     evaluations = np.load(next(logs.glob("trpo/CartPole-v1_*/evaluations.npz")))
     # CartPole pays 1 per step: an episode's own return is its length, which a learned reward is not
     np.testing.assert_array_equal(evaluations["results"], evaluations["ep_lengths"])
     assert evaluations["results"].shape == (4, 3)
+    # enjoy makes the wrapper again, with an untrained reward model: it serves the environment's reward
+    out = zoo("rl_zoo3.enjoy", "--algo", "trpo", "--env", "CartPole-v1", "-f", logs, "--exp-id", 1,
+              "-n", 400, "--no-render", "--deterministic", cwd=tmp_path)  # fmt: skip
+    rewards = [float(line.split(": ")[1]) for line in out.splitlines() if line.startswith("Episode Reward:")]
+    lengths = [int(line.split()[-1]) for line in out.splitlines() if line.startswith("Episode Length")]
+    assert rewards and rewards == lengths
+
+
+def test_zoo_tuning_scores_each_trial_on_the_environments_return(demos, tmp_path):
+    conf, logs = write_conf(tmp_path, demos, outside_training="env"), tmp_path / "logs"
+    out = zoo("rl_zoo3.train", "--algo", "trpo", "--env", "CartPole-v1", "-conf", conf, "-f", logs, "-n", 1024,
+              "-optimize", "--n-trials", 2, "--n-jobs", 1, "--sampler", "random", "--pruner", "none",
+              "--n-evaluations", 1, "--eval-episodes", 2, "--seed", 0, cwd=tmp_path)  # fmt: skip
+    assert "sail: discriminator update 1:" in out  # each trial trains the learned reward
+    import pandas as pd
+
+    trials = pd.read_csv(next(logs.glob("trpo/report_CartPole-v1_2-trials-1024-*.csv")))
+    assert len(trials) == 2 and (trials["state"] == "COMPLETE").all()
+    # the mean of 2 CartPole returns, which are episode lengths: a multiple of 0.5, at least 8
+    assert all((2 * v).is_integer() and v >= 8 for v in trials["value"])
 
 
 def test_the_shipped_zoo_files_name_sb3_sail_for_every_mujoco_task():

@@ -5,8 +5,9 @@
 #
 # VecSAILWrapper sits below VecNormalize, which normalises observations only (a normalised
 # reward would make the wrapper reward step by step). SAILCallback finds the wrapper in the
-# model's environment. The zoo's evaluations and `enjoy` report the environment's own return:
-# its Monitor sits below the wrapper. The shipped demonstrations are used whole (the runner
+# model's environment. The zoo's evaluations report the environment's own return (its Monitor
+# sits below the wrapper), and so does `enjoy`: a wrapper that no SAILCallback trains serves the
+# environment's reward (`outside_training: env`; enjoy's copy has an untrained reward model). The shipped demonstrations are used whole (the runner
 # takes 4 trajectories, every 20th pair), and the policy starts from scratch (the runner
 # clones the demonstrations first; on the MuJoCo tasks its support estimate also sees the
 # sampled actions, `raw_actions`).
@@ -27,6 +28,7 @@ Hopper-v4: &sail-b-trpo
     - sb3_sail.VecSAILWrapper:
         expert_demos: "shipped:Hopper-v4"
         method: sail-b
+        outside_training: env
   callback:
     - sb3_sail.SAILCallback
 HalfCheetah-v4:
@@ -36,6 +38,7 @@ HalfCheetah-v4:
     - sb3_sail.VecSAILWrapper:
         expert_demos: "shipped:HalfCheetah-v4"
         method: sail-b
+        outside_training: env
 Walker2d-v4:
   <<: *sail-b-trpo
   n_timesteps: !!float 3e6
@@ -43,6 +46,7 @@ Walker2d-v4:
     - sb3_sail.VecSAILWrapper:
         expert_demos: "shipped:Walker2d-v4"
         method: sail-b
+        outside_training: env
 Reacher-v4:
   <<: *sail-b-trpo
   n_timesteps: !!float 1e6
@@ -50,6 +54,7 @@ Reacher-v4:
     - sb3_sail.VecSAILWrapper:
         expert_demos: "shipped:Reacher-v4"
         method: sail-b
+        outside_training: env
 Ant-v4:
   <<: *sail-b-trpo
   n_timesteps: !!float 5e6
@@ -57,6 +62,7 @@ Ant-v4:
     - sb3_sail.VecSAILWrapper:
         expert_demos: "shipped:Ant-v4"
         method: sail-b
+        outside_training: env
         disc_kwargs: {learning_rate: !!float 1e-4}
 Humanoid-v4:
   <<: *sail-b-trpo
@@ -65,6 +71,7 @@ Humanoid-v4:
     - sb3_sail.VecSAILWrapper:
         expert_demos: "shipped:Humanoid-v4"
         method: sail-b
+        outside_training: env
         disc_kwargs: {learning_rate: !!float 1e-4}
   callback:
     - sb3_sail.SAILCallback:

@@ -80,8 +80,11 @@ class PairRecorder:
 
     reward_model: SAILReward
 
-    def _init_recording(self, reward_model: SAILReward) -> None:
+    def _init_recording(self, reward_model: SAILReward, outside_training: str = "learned") -> None:
+        if outside_training not in ("learned", "env"):
+            raise ValueError(f"outside_training must be 'learned' or 'env', got {outside_training!r}.")
         self.reward_model = reward_model
+        self.outside_training = outside_training
         self._pairs = PairBuffer(first_absorbing_only=not reward_model.records_each_absorbing_pair)
         # warn when an untrained reward is served without a callback to train it
         self._pairs.needs_callback = reward_model.uses_discriminator and reward_model.n_disc_updates == 0
@@ -112,8 +115,10 @@ class PairRecorder:
         deferred, self._deferred = self._deferred, None
         return None if deferred is None or len(deferred) == 0 else deferred.take()
 
-    def _reward(self, obs: np.ndarray, acts: np.ndarray) -> np.ndarray:
+    def _reward(self, obs: np.ndarray, acts: np.ndarray, env_rewards: np.ndarray) -> np.ndarray:
         """:return: the learned reward of a step's pairs (0 while deferred), which are recorded"""
+        if self.outside_training == "env" and not self._pairs.enabled:
+            return np.asarray(env_rewards, dtype=np.float32)
         if self._deferred is None:
             rewards = self.reward_model(obs, acts).astype(np.float32, copy=False)
         else:

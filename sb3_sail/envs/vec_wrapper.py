@@ -49,6 +49,10 @@ class VecSAILWrapper(PairRecorder, VecEnvWrapper):
     :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`); the environments must
         be wrapped in :class:`~sb3_sail.AbsorbingStateWrapper`
         (``make_vec_env(..., wrapper_class=AbsorbingStateWrapper)``)
+    :param outside_training: the reward served while no :class:`~sb3_sail.SAILCallback` is
+        training this wrapper (before or after ``learn``, or in a copy made for evaluation, such
+        as rl-baselines3-zoo's ``enjoy``, whose reward model is untrained): ``"learned"`` (the
+        default) or ``"env"``, the environment's own, so that what is printed is the task's return
     :param reward_kwargs: passed to :class:`~sb3_sail.SAILReward`
     """
 
@@ -59,6 +63,7 @@ class VecSAILWrapper(PairRecorder, VecEnvWrapper):
         method: str | None = None,
         reward_model: SAILReward | None = None,
         absorbing: bool = False,
+        outside_training: str = "learned",
         **reward_kwargs: Any,
     ) -> None:
         if unwrap_vec_wrapper(venv, VecNormalize) is not None:
@@ -80,7 +85,8 @@ class VecSAILWrapper(PairRecorder, VecEnvWrapper):
             venv = VecMonitor(venv)
         super().__init__(venv)
         self._init_recording(
-            build_reward_model(venv.observation_space, venv.action_space, expert_demos, method, reward_model, **reward_kwargs)
+            build_reward_model(venv.observation_space, venv.action_space, expert_demos, method, reward_model, **reward_kwargs),
+            outside_training,
         )
         if absorbing:
             check_absorbing_states(venv.get_attr("absorbing_state"), self.reward_model)
@@ -102,7 +108,7 @@ class VecSAILWrapper(PairRecorder, VecEnvWrapper):
             raise RuntimeError("Call reset() before step().")
         # Auto-reset returns the next episode's first observation in obs, but the pair that
         # earned this reward is the previous observation and this action.
-        rewards = self._reward(self._last_obs, self._actions)
+        rewards = self._reward(self._last_obs, self._actions, env_rewards)
         for info, env_reward in zip(infos, env_rewards, strict=False):
             info[ENV_REWARD_KEY] = float(env_reward)
         self._last_obs = obs

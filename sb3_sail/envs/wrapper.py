@@ -55,6 +55,10 @@ class SAILWrapper(PairRecorder, gym.Wrapper):
         wrapped in :class:`~sb3_sail.AbsorbingStateWrapper` (below this wrapper, above the
         ``Monitor``; with the reward's ``absorbing_state``) and the expert trajectories that
         terminated are padded to the time limit
+    :param outside_training: the reward served while no :class:`~sb3_sail.SAILCallback` is
+        training this wrapper (before or after ``learn``, or in a copy made for evaluation, such
+        as rl-baselines3-zoo's ``enjoy``, whose reward model is untrained): ``"learned"`` (the
+        default) or ``"env"``, the environment's own, so that what is printed is the task's return
     :param reward_kwargs: passed to :class:`~sb3_sail.SAILReward`: ``disc_kwargs``,
         ``red_kwargs``, ``seed``
     """
@@ -66,6 +70,7 @@ class SAILWrapper(PairRecorder, gym.Wrapper):
         method: str | None = None,
         reward_model: SAILReward | None = None,
         absorbing: bool = False,
+        outside_training: str = "learned",
         **reward_kwargs: Any,
     ) -> None:
         if not is_wrapped(env, Monitor):
@@ -77,7 +82,8 @@ class SAILWrapper(PairRecorder, gym.Wrapper):
             reward_kwargs.update(absorbing=True, max_episode_steps=_absorbing_wrapper(env).max_episode_steps)
         super().__init__(env)
         self._init_recording(
-            build_reward_model(env.observation_space, env.action_space, expert_demos, method, reward_model, **reward_kwargs)
+            build_reward_model(env.observation_space, env.action_space, expert_demos, method, reward_model, **reward_kwargs),
+            outside_training,
         )
         if absorbing:
             check_absorbing_states([_absorbing_wrapper(env).absorbing_state], self.reward_model)
@@ -93,7 +99,7 @@ class SAILWrapper(PairRecorder, gym.Wrapper):
             raise gym.error.ResetNeeded("Call reset() before step().")
         obs, env_reward, terminated, truncated, info = self.env.step(action)
         prev_obs, act = np.asarray(self._last_obs)[None], np.asarray(action)[None]
-        reward = float(self._reward(prev_obs, act)[0])
+        reward = float(self._reward(prev_obs, act, np.asarray([env_reward]))[0])
         info[ENV_REWARD_KEY] = env_reward
         self._last_obs = obs
         return obs, reward, terminated, truncated, info
