@@ -51,6 +51,9 @@ def test_overrides_and_yaml(tmp_path):
         "normalize": False,
     }
     assert RunSpec.for_task("Hopper-v4", "gail", **parse_overrides(["total_steps=2e5"])).total_steps == 200_000
+    # YAML 1.1's 1e-4 is a string at any depth: a nested one reached the discriminator as text
+    nested = parse_overrides(["reward_kwargs={disc_kwargs: {learning_rate: 1e-4}, red_kwargs: {sizes: [1e2]}}"])
+    assert nested == {"reward_kwargs": {"disc_kwargs": {"learning_rate": 1e-4}, "red_kwargs": {"sizes": [100.0]}}}
     with pytest.raises(ValueError, match="n_envs must be an integer, got 'four'"):
         RunSpec.for_task("Hopper-v4", "gail", **parse_overrides(["n_envs=four"]))
     with pytest.raises(ValueError, match="Expected key=value"):

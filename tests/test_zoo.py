@@ -100,3 +100,35 @@ def test_the_shipped_zoo_files_name_sb3_sail_for_every_mujoco_task():
         assert wrapper["sb3_sail.VecSAILWrapper"]["expert_demos"] == f"shipped:{task}"
         assert "sb3_sail.SAILCallback" in str(settings["callback"])
         assert settings["normalize"] == "{'norm_obs': True, 'norm_reward': False}"
+
+
+def test_an_off_policy_zoo_file_trains_sac_on_the_relabelled_reward(pendulum_demos, tmp_path):
+    demos = tmp_path / "pendulum.npz"
+    pendulum_demos.save(demos)
+    conf = tmp_path / "sail.py"
+    conf.write_text(
+        "from sb3_sail import SAILReplayBuffer\n"
+        "hyperparams = {'Pendulum-v1': dict(n_timesteps=400, policy='MlpPolicy', learning_starts=100, "
+        "replay_buffer_class=SAILReplayBuffer, policy_kwargs=dict(net_arch=[16]), callback=[{'sb3_sail.SAILReplayCallback': "
+        f"dict(expert_demos={str(demos)!r}, method='sail-b', train_freq=50, verbose=1, "
+        f"reward_kwargs=dict(red_kwargs={FAST_RED!r}))}}])}}\n"
+    )
+    logs = tmp_path / "logs"
+    out = zoo("rl_zoo3.train", "--algo", "sac", "--env", "Pendulum-v1", "-conf", conf, "-f", logs, "--seed", 0,
+              "--eval-freq", 200, "--eval-episodes", 2, cwd=tmp_path)  # fmt: skip
+    assert "sail: discriminator update 6:" in out  # steps 150, 200, ..., 400
+    evaluations = np.load(next(logs.glob("sac/Pendulum-v1_*/evaluations.npz")))
+    assert evaluations["results"].shape == (2, 2) and (evaluations["results"] < 0).all()  # Pendulum's return; SAIL-b's is >= 0
+
+
+def test_the_shipped_off_policy_zoo_file_relabels_every_mujoco_task():
+    import runpy
+
+    conf = runpy.run_path(str(ROOT / "examples" / "zoo" / "off_policy.py"))["hyperparams"]
+    assert set(conf) == {"Hopper-v4", "HalfCheetah-v4", "Walker2d-v4", "Ant-v4", "Reacher-v4", "Humanoid-v4"}
+    from sb3_sail import SAILReplayBuffer
+
+    for task, settings in conf.items():
+        assert settings["replay_buffer_class"] is SAILReplayBuffer
+        ((name, kwargs),) = settings["callback"][0].items()
+        assert name == "sb3_sail.SAILReplayCallback" and kwargs["expert_demos"] == f"shipped:{task}"

@@ -416,6 +416,11 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
 
 
 def _number_or_text(value: Any) -> Any:
+    """``value`` with every string that reads as a number a number, in nested mappings and lists too"""
+    if isinstance(value, dict):  # reward_kwargs={disc_kwargs: {learning_rate: 1e-4}}
+        return {key: _number_or_text(inner) for key, inner in value.items()}
+    if isinstance(value, list):
+        return [_number_or_text(inner) for inner in value]
     if isinstance(value, str):
         try:
             return float(value)
