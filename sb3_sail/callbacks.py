@@ -161,11 +161,11 @@ class _CollapseWatch:
             if episode is not None:
                 self.returns.append(float(episode["r"]))
 
-    def check(self, callback: BaseCallback, reward_mean: float | None) -> None:
+    def check(self, callback: BaseCallback, reward_mean: float | None, support_mean: float | None) -> None:
         if self.monitor is None:
             return
         returns, self.returns = self.returns, []
-        for message in self.monitor.update(callback.num_timesteps, reward_mean, returns):
+        for message in self.monitor.update(callback.num_timesteps, reward_mean, returns, support_mean):
             warnings.warn(message, CollapseWarning, stacklevel=2)
             callback.logger.log(f"sail: {message}")
         callback.logger.record("sail/reward_vs_peak", self.monitor.reward_ratio)
@@ -212,10 +212,11 @@ class SAILCallback(BaseCallback):
         the default ``batch_size``); 1: the paper's schedule
     :param batch_rewards: reward each rollout in one batch at its end where that is exact (see above)
     :param collapse: warn (:class:`~sb3_sail.CollapseWarning`, and a line in SB3's logger) once
-        when the learned reward on the agent's pairs has faded or the environment's return has
-        fallen after a peak, as this :class:`~sb3_sail.CollapseMonitor` judges them; ``True``: its
+        when the agent's pairs stay off the expert's support, the learned reward on them has
+        faded or the environment's return has fallen after a peak, as this
+        :class:`~sb3_sail.CollapseMonitor` judges them; ``True``: its
         defaults; ``False``: never. Logged as ``sail/reward_vs_peak`` and ``sail/collapsed``
-        (how many of the two have been reported)
+        (how many of the three have been reported)
     :param verbose: 1 prints each update's statistics
     """
 
@@ -334,10 +335,11 @@ class SAILCallback(BaseCallback):
         self._rollout_size = len(obs)
         parts = self.reward_model.components(obs, acts) if batch is None else batch
         reward_mean = float(np.mean(parts["reward"]))
+        support_mean = float(np.mean(parts["r_red"])) if "r_red" in parts else None
         self.logger.record("sail/reward_mean", reward_mean)
-        if "r_red" in parts:
-            self.logger.record("sail/r_red_mean", float(np.mean(parts["r_red"])))
-        self._watch.check(self, reward_mean)
+        if support_mean is not None:
+            self.logger.record("sail/r_red_mean", support_mean)
+        self._watch.check(self, reward_mean, support_mean)
         if not self.reward_model.uses_discriminator:  # red: nothing to train
             self.wrapper.pairs.clear()
             return
@@ -502,7 +504,12 @@ class SAILReplayCallback(BaseCallback):
         self._watch.collect(self.locals.get("infos"))
         if self.num_timesteps - self._last_check >= self.check_every:
             self._last_check = self.num_timesteps
-            self._watch.check(self, buffer.last_reward_mean if np.isfinite(buffer.last_reward_mean) else None)
+            reward_mean, support_mean = buffer.last_reward_mean, buffer.last_r_red_mean
+            self._watch.check(
+                self,
+                reward_mean if np.isfinite(reward_mean) else None,
+                support_mean if np.isfinite(support_mean) else None,
+            )
         if not self.reward_model.uses_discriminator:
             return True
         steps = self.model.num_timesteps // self.model.n_envs

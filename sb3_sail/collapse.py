@@ -1,10 +1,10 @@
 """
 Telling the user when a learned reward has stopped teaching.
 
-An adversarial run can fail without an error: the learned reward on the agent's pairs fades
-to almost nothing (the support estimate and the discriminator both score them near 0), the
-policy has no gradient worth following, and the environment's return, having risen, falls and
-stays down. :class:`CollapseMonitor` watches both signals and says so once each; the callbacks
+An adversarial run can fail without an error: the support estimate scores the agent's pairs
+near 0 and the discriminator takes most of what is left, so the policy has no gradient worth
+following; or the learned reward fades after a good start; or the environment's return, having
+risen, falls and stays down. :class:`CollapseMonitor` watches these signals and says so once each; the callbacks
 (:class:`~sb3_sail.SAILCallback`, :class:`~sb3_sail.SAILReplayCallback`) feed it and turn what
 it says into a :class:`CollapseWarning` and a line in SB3's logger.
 """
@@ -27,16 +27,27 @@ class CollapseWarning(UserWarning):
 
 class CollapseMonitor:
     """
-    Two conditions, each of which must hold for ``patience`` environment steps in a row:
+    Three conditions:
 
+    - **the agent is off the expert's support and not moving towards it** (methods with a
+      support estimate): from ``support_after`` steps on, the median of the last ``window``
+      checks' mean ``r_red`` on the agent's pairs is below ``support_threshold`` and has risen by
+      less than ``support_rise`` over the last ``patience`` steps. ``r_red`` is calibrated on the
+      expert's own unseen pairs (most of them score 0.8 or more), so the threshold means the
+      same on every task. A policy cloned from the demonstrations starts with its initial noise
+      and is off the support at first: the condition waits for ``support_after`` steps;
     - **the learned reward has faded**: the median of the last ``window`` checks' mean reward on
       the agent's pairs is below ``reward_fraction`` of the highest such median so far;
     - **the return has fallen after a peak**: the mean environment return of the last
       ``episodes`` episodes has lost more than ``1 - return_fraction`` of what it had gained, from
       the first such mean to the best one.
 
-    Each is reported once (the first time it has held for ``patience`` steps).
+    The last two must hold for ``patience`` environment steps in a row. Each condition is
+    reported once.
 
+    :param support_threshold: see above; 0 turns the support condition off
+    :param support_rise: see above
+    :param support_after: see above
     :param reward_fraction: see above; 0 turns the reward condition off
     :param return_fraction: see above; 0 turns the return condition off
     :param patience: environment steps a condition must hold before it is reported
@@ -46,6 +57,9 @@ class CollapseMonitor:
 
     def __init__(
         self,
+        support_threshold: float = 0.2,
+        support_rise: float = 0.05,
+        support_after: int = 150_000,
         reward_fraction: float = 0.1,
         return_fraction: float = 0.5,
         patience: int = 100_000,
@@ -58,6 +72,16 @@ class CollapseMonitor:
             )
         if patience < 0 or window < 1 or episodes < 1:
             raise ValueError(f"Need patience >= 0, window >= 1, episodes >= 1; got {patience}, {window}, {episodes}.")
+        if not 0 <= support_threshold < 1 or support_rise < 0 or support_after < 0:
+            raise ValueError(
+                "Need support_threshold in [0, 1), support_rise >= 0, support_after >= 0; "
+                f"got {support_threshold}, {support_rise}, {support_after}."
+            )
+        self.support_threshold, self.support_rise, self.support_after = support_threshold, support_rise, support_after
+        self._supports: deque[float] = deque(maxlen=window)
+        #: ``(steps, median r_red)`` of the last ``patience`` steps, for the rise
+        self._support_history: deque[tuple[int, float]] = deque()
+        self.support_level = math.nan
         self.reward_fraction, self.return_fraction = reward_fraction, return_fraction
         self.patience, self.window, self.episodes = patience, window, episodes
         self._rewards: deque[float] = deque(maxlen=window)
@@ -68,12 +92,12 @@ class CollapseMonitor:
         self.return_start, self.return_peak, self.return_level = math.nan, -math.inf, math.nan
         self._reward_low_since: int | None = None
         self._return_low_since: int | None = None
-        #: what has been reported: ``{"kind": "reward" or "return", "at": steps, "message": ...}``
+        #: what has been reported: ``{"kind": "support", "reward" or "return", "at": steps, "message": ...}``
         self.reports: list[dict[str, Any]] = []
 
     @property
     def reported(self) -> set[str]:
-        """:return: the kinds reported so far, ``"reward"`` and/or ``"return"``"""
+        """:return: the kinds reported so far: ``"support"``, ``"reward"``, ``"return"``"""
         return {report["kind"] for report in self.reports}
 
     def restore(self, reports: Iterable[dict[str, Any]]) -> None:
@@ -95,14 +119,23 @@ class CollapseMonitor:
             return math.nan
         return (self.return_level - self.return_start) / gain
 
-    def update(self, num_timesteps: int, reward_mean: float | None, returns: Iterable[float] = ()) -> list[str]:
+    def update(
+        self,
+        num_timesteps: int,
+        reward_mean: float | None,
+        returns: Iterable[float] = (),
+        support_mean: float | None = None,
+    ) -> list[str]:
         """
         :param num_timesteps: the algorithm's environment steps so far
         :param reward_mean: the learned reward's mean on the agent's latest pairs (``None``: not known this time)
         :param returns: the environment returns of the episodes finished since the last update
+        :param support_mean: the mean ``r_red`` on the agent's latest pairs (``None``: not known, or no support term)
         :return: the messages of the conditions reported now (at most once each over the monitor's life)
         """
         messages = []
+        if support_mean is not None and math.isfinite(support_mean) and self.support_threshold > 0:
+            messages += self._check_support(num_timesteps, float(support_mean))
         if reward_mean is not None and math.isfinite(reward_mean):
             self._rewards.append(float(reward_mean))
             if len(self._rewards) == self.window:
@@ -140,6 +173,35 @@ class CollapseMonitor:
             )
             self.reports.append({"kind": "return", "at": num_timesteps, "message": messages[-1]})
         return messages
+
+    def _check_support(self, num_timesteps: int, support_mean: float) -> list[str]:
+        self._supports.append(support_mean)
+        if len(self._supports) < self.window:
+            return []
+        self.support_level = level = float(np.median(self._supports))
+        history = self._support_history
+        history.append((num_timesteps, level))
+        while len(history) > 1 and history[1][0] <= num_timesteps - self.patience:
+            history.popleft()
+        then, before = history[0]
+        if (
+            "support" in self.reported
+            or num_timesteps < self.support_after
+            or num_timesteps - then < self.patience
+            or level >= self.support_threshold
+            or level - before >= self.support_rise
+        ):
+            return []
+        message = (
+            f"The agent's pairs are off the expert's support and not moving towards it: their median r_red over "
+            f"the last {self.window} updates is {level:.3g} (the expert's unseen pairs mostly score 0.8 or more), "
+            f"against {before:.3g} {num_timesteps - then:,} steps earlier (at {num_timesteps:,} steps). The learned reward "
+            "has little to teach from here. Try: demonstrations whose actions are those the environment executed "
+            "(clipped to the bounds; the runner's demo_actions='executed'), raw_actions off, or GAIL's reward "
+            "(method='gail')."
+        )
+        self.reports.append({"kind": "support", "at": num_timesteps, "message": message})
+        return [message]
 
     def _held(self, since: int | None, now: int) -> int | None:
         """:return: for how many steps a condition has held, if for at least ``patience``"""

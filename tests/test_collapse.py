@@ -20,6 +20,33 @@ def feed(monitor, rewards, step=2048, returns=None):
     return messages
 
 
+def feed_support(monitor, supports, step=2048):
+    messages = []
+    for i, support in enumerate(supports):
+        messages += monitor.update((i + 1) * step, 0.1, [], support)
+    return messages
+
+
+def test_an_agent_that_stays_off_the_support_is_reported_once():
+    # as a failed Hopper run on unclipped demonstrations: r_red 0.17-0.19 from 120k steps on
+    stuck = [0.0] * 60 + [0.18] * 100
+    monitor = CollapseMonitor()
+    messages = feed_support(monitor, stuck)
+    assert len(messages) == 1 and monitor.reported == {"support"}
+    assert "off the expert's support and not moving towards it: their median r_red" in messages[0]
+    at = monitor.reports[0]["at"]
+    assert 150_000 <= at <= 2048 * 160 and "0.18" in messages[0]
+
+
+def test_an_agent_that_starts_off_the_support_and_climbs_is_not_reported():
+    # a run that learned (Hopper, seed 1 of the screen): r_red per 30k steps, 0.00 for 120k steps, then rising
+    measured = [0.00, 0.00, 0.00, 0.01, 0.09, 0.17, 0.24, 0.28, 0.33, 0.39]
+    late = list(np.interp(np.arange(150) * 2048, np.arange(10) * 30_000 + 15_000, measured))
+    assert feed_support(CollapseMonitor(), late) == []
+    assert feed_support(CollapseMonitor(), [0.6] * 200) == []  # on the support
+    assert feed_support(CollapseMonitor(support_threshold=0), [0.0] * 200) == []  # turned off
+
+
 def test_a_faded_reward_is_reported_once_with_its_numbers():
     monitor = CollapseMonitor(reward_fraction=0.1, patience=100_000, window=10)
     messages = feed(monitor, [0.5] * 20 + [0.01] * 80)
@@ -58,6 +85,8 @@ def test_bad_settings_are_refused():
         CollapseMonitor(reward_fraction=1.5)
     with pytest.raises(ValueError, match="window >= 1"):
         CollapseMonitor(window=0)
+    with pytest.raises(ValueError, match="support_threshold in"):
+        CollapseMonitor(support_threshold=2)
     with pytest.raises(TypeError, match="collapse must be a CollapseMonitor"):
         SAILCallback(collapse="yes")
 

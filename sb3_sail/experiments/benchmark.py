@@ -304,7 +304,11 @@ def _failed_outside(name: str, error: BaseException, folder: Path, wall_s: float
     return RunOutcome(name, "failed", wall_s, message)
 
 
-_COLLAPSED = {"reward": "the learned reward faded", "return": "the return fell after a peak"}
+_COLLAPSED = {
+    "support": "the agent stayed off the expert's support",
+    "reward": "the learned reward faded",
+    "return": "the return fell after a peak",
+}
 
 
 def collapse_note(reports: list[dict[str, Any]] | None) -> str:
