@@ -96,8 +96,15 @@ def main() -> None:
     for _ in range(args.repeats):
         for name in names:
             for sail in (False, True):
+                started = time.perf_counter()
                 w, c = timed_run(name, env_id, demos, sail, args.warmup, args.steps, args.seed)
                 key = (name, sail)
+                reward = "SAIL-b" if sail else "environment"
+                total = time.perf_counter() - started
+                print(
+                    f"  {name}, {reward}: {args.steps / w:.0f} steps/s timed ({total:.0f} s with setup and warm-up)",
+                    flush=True,
+                )
                 wall[key], cpu[key] = min(wall.get(key, np.inf), w), min(cpu.get(key, np.inf), c)
     print(
         "| algorithm | reward | steps/s | CPU s per 1k steps | wall vs SB3 SAC | CPU vs SB3 SAC "

@@ -1,5 +1,5 @@
 """
-Print the Markdown table of the shipped experts from the metadata of ``sb3_sail/data/demos/*.npz``:
+Print the Markdown table of the shipped experts from the metadata of ``sb3_sail/data/demos/``:
 each expert's return (mean ± std over its evaluation episodes) next to the paper's expert and
 rl-baselines3-zoo's published TRPO agent.
 
@@ -12,6 +12,7 @@ import argparse
 from pathlib import Path
 
 from sb3_sail import load_demos
+from sb3_sail.data import shipped_demos, shipped_names
 
 # The paper's appendix table (its experts ran on gym's -v2 MuJoCo tasks; LunarLander: 10 human landings).
 PAPER_EXPERT = {
@@ -35,14 +36,18 @@ ZOO_TRPO = {
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--demos", type=Path, default=Path(__file__).parent / "demos")
+    parser.add_argument("--demos", type=Path, default=None, help="a folder of .npz files (default: the shipped ones)")
     args = parser.parse_args()
     print(
-        "| task | expert | training budget | expert return (ours, deterministic) "
+        "| demonstrations | expert | training budget | actions | expert return (ours, deterministic) "
         "| paper's expert | zoo TRPO (published) | trajectories, pairs shipped |"
     )
-    print("|---|---|---|---|---|---|---|")
-    for path in sorted(args.demos.glob("*.npz")):
+    print("|---|---|---|---|---|---|---|---|")
+    if args.demos is None:
+        files = {f"shipped:{name}": shipped_demos(name) for name in shipped_names()}
+    else:
+        files = {path.relative_to(args.demos).as_posix(): path for path in sorted(args.demos.glob("**/*.npz"))}
+    for name, path in files.items():
         demos = load_demos(path)
         meta = demos.metadata
         task = meta["env_id"].split("-")[0]
@@ -53,8 +58,11 @@ def main() -> None:
         stored = f"{meta['n_episodes']}, {sum(demos.lengths)}"
         if meta.get("subsample_every", 1) > 1:
             stored += f" (every {meta['subsample_every']}th pair)"
+        actions = "as the policy produced them" if "unclipped" in meta.get("actions", "") else "as executed"
+        if demos.acts.dtype.kind in "iu" or task.startswith("LunarLander"):
+            actions = "discrete"
         print(
-            f"| {meta['env_id']} | {meta['expert']} | {budget} | {ours} | {PAPER_EXPERT.get(task, '-')} | "
+            f"| {name} | {meta['expert']} | {budget} | {actions} | {ours} | {PAPER_EXPERT.get(task, '-')} | "
             f"{ZOO_TRPO.get(task, '-')} | {stored} |"
         )
 

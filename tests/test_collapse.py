@@ -123,18 +123,19 @@ def test_the_replay_callback_feeds_its_monitor_every_check_every_steps(pendulum_
     updates = []
 
     class Spy(CollapseMonitor):
-        def update(self, num_timesteps, reward_mean, returns=()):
+        def update(self, num_timesteps, reward_mean, returns=(), support_mean=None):
             returns = list(returns)
-            updates.append((num_timesteps, reward_mean, returns))
-            return super().update(num_timesteps, reward_mean, returns)
+            updates.append((num_timesteps, reward_mean, returns, support_mean))
+            return super().update(num_timesteps, reward_mean, returns, support_mean)
 
     reward = SAILReward(
         pendulum_env.observation_space, pendulum_env.action_space, pendulum_demos, "sail-b", red_kwargs=FAST_RED
     )
     model = SAC("MlpPolicy", pendulum_env, seed=0, replay_buffer_class=SAILReplayBuffer, learning_starts=450)
     model.learn(600, callback=SAILReplayCallback(reward, batch_size=32, collapse=Spy(), check_every=100))
-    assert [t for t, _, _ in updates] == [100, 200, 300, 400, 500, 600]
+    assert [t for t, *_ in updates] == [100, 200, 300, 400, 500, 600]
     # the reward of the latest sampled batch, once the algorithm samples (after learning_starts)
-    assert [r is None for _, r, _ in updates] == [True] * 4 + [False] * 2 and updates[-1][1] > 0
-    returns = [r for _, _, episode in updates for r in episode]
+    assert [r is None for _, r, _, _ in updates] == [True] * 4 + [False] * 2 and updates[-1][1] > 0
+    assert 0 < updates[-1][3] <= 1  # and its support term, r_red
+    returns = [r for _, _, episode, _ in updates for r in episode]
     assert len(returns) == 3 and all(r < 0 for r in returns)  # Pendulum's own return (Monitor below), 200 steps each

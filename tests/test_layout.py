@@ -16,6 +16,8 @@ PUBLIC_090 = {
     "SAILReplayCallback", "SAILReward", "SAILWrapper", "SupportEstimator", "UnclippedActions", "VecSAILWrapper",
     "__version__", "load_demos", "lunar_lander_id", "pad_absorbing", "pretrain_policy", "resolve_env_id",
 }  # fmt: skip
+#: added since, and kept
+PUBLIC_ADDED = {"CollapseMonitor", "CollapseWarning"}  # 0.12
 
 
 def module_name(path: Path) -> str:
@@ -90,6 +92,6 @@ def test_the_plug_in_is_grouped_by_role():
     assert not {"wrapper.py", "vec_wrapper.py", "reward.py", "callback.py", "replay_buffer.py", "inference.py"} & top
 
 
-def test_the_public_api_is_that_of_090():
-    assert set(sb3_sail.__all__) == PUBLIC_090
-    assert all(hasattr(sb3_sail, name) for name in PUBLIC_090)
+def test_the_public_api_is_that_of_090_and_what_was_added_since():
+    assert set(sb3_sail.__all__) == PUBLIC_090 | PUBLIC_ADDED
+    assert all(hasattr(sb3_sail, name) for name in PUBLIC_090 | PUBLIC_ADDED)
