@@ -59,7 +59,7 @@ class CollapseMonitor:
         self,
         support_threshold: float = 0.2,
         support_rise: float = 0.05,
-        support_after: int = 150_000,
+        support_after: int = 200_000,
         reward_fraction: float = 0.1,
         return_fraction: float = 0.5,
         patience: int = 100_000,

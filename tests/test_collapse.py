@@ -35,7 +35,7 @@ def test_an_agent_that_stays_off_the_support_is_reported_once():
     assert len(messages) == 1 and monitor.reported == {"support"}
     assert "off the expert's support and not moving towards it: their median r_red" in messages[0]
     at = monitor.reports[0]["at"]
-    assert 150_000 <= at <= 2048 * 160 and "0.18" in messages[0]
+    assert 200_000 <= at <= 2048 * 160 and "0.18" in messages[0]
 
 
 def test_an_agent_that_starts_off_the_support_and_climbs_is_not_reported():
