@@ -1,0 +1,4 @@
+title: SAIL-b on the package's Hopper expert recorded unclipped, the expert's actions as recorded
+intro: 'Part of the [robustness screen](../README.md). SAIL-b with `demo_actions=recorded` on `shipped:Hopper-v4/unclipped`, the package''s own Hopper expert recorded as its policy produced its actions, 300k TRPO steps; 3 of the config''s 8 seeds were run (stopped there to give the second expert''s screen the machine). The runs, at commit 457a03b: `sb3-sail benchmark --config benchmarks/studies/robustness_screen.yaml --set demo_actions=recorded --out runs/screen-recorded --workers 1`.'
+setup:
+  Hopper-v4: 'TRPO, 4 expert trajectories subsampled every 20 (200 pairs); the reward sees the agent''s sampled actions, unclipped (raw_actions), and the expert''s as recorded; discriminator: 3 gradient steps every 3 iterations; policy cloned first (1000 steps); environment return, deterministic policies'
