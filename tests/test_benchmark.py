@@ -181,3 +181,26 @@ def test_status_shows_the_process_that_holds_a_run(tmp_path):
     with run_folder_lock(tmp_path / specs[0].name):
         assert grid_status(tmp_path) == [(specs[0].name, f"running on {socket.gethostname()} (pid {os.getpid()})")]
     assert grid_status(tmp_path) == [(specs[0].name, "not started")]
+
+
+def test_status_names_what_a_runs_collapse_monitor_reported(tmp_path):
+    from sb3_sail.experiments.checkpoint import atomic_json
+    from sb3_sail.experiments.runner import RESULT
+
+    specs = grid(["CartPole-v1"], ["gail", "red"], [0], demos="d.npz", total_steps=5000)
+    (tmp_path / "grid.json").write_text(json.dumps([s.to_dict() for s in specs]))
+    reports = [
+        {"kind": "support", "at": 210_944, "message": "..."},
+        {"kind": "return", "at": 240_640, "message": "..."},
+    ]
+    for spec, collapse in zip(specs, (reports, []), strict=True):
+        (tmp_path / spec.name).mkdir(parents=True)
+        atomic_json(tmp_path / spec.name / RESULT, {"spec": spec.to_dict(), "collapse": collapse})
+    assert grid_status(tmp_path) == [
+        (
+            specs[0].name,
+            "finished; collapsed: the agent stayed off the expert's support (at 210,944 steps), "
+            "the return fell after a peak (at 240,640 steps)",
+        ),
+        (specs[1].name, "finished"),
+    ]

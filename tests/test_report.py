@@ -181,3 +181,20 @@ def test_runs_a_table_would_pool_must_share_their_settings(tmp_path):
     study = study_from_runs(apart, "t")
     assert {r["algo"] for r in study.rows} == {"trpo", "sac"}
     assert "SAIL-b (SAC)" in study.setup["Hopper-v4"] and "SAIL-b (TRPO)" in study.setup["Hopper-v4"]
+
+
+def test_the_seeds_a_collapse_monitor_spoke_on_are_marked_and_kept_in_the_study(tmp_path):
+    from sb3_sail.experiments.study import read_study
+
+    runs = three_runs()
+    runs[1]["collapse"] = [{"kind": "support", "at": 210_944, "message": "..."}]
+    write_runs(runs, tmp_path / "bench")
+    text = write_report(tmp_path / "bench", tmp_path / "out", reps=200).read_text()
+    assert "| Hopper-v4 | GAIL | 0.30 | 0.13† |" in text
+    assert "† the run's collapse monitor reported during training" in text
+    study = read_study(tmp_path / "out")
+    assert [r["collapse"] for r in study.rows if r["method"] == "gail"] == ["", "support@210944"]
+    # a study written before the column reads as one where nothing was reported
+    csv = tmp_path / "out" / "results.csv"
+    csv.write_text("\n".join(",".join(line.split(",")[:-1]) for line in csv.read_text().splitlines()) + "\n")
+    assert all(r["collapse"] == "" for r in read_study(tmp_path / "out").rows)

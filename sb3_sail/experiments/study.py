@@ -43,6 +43,9 @@ RESULTS_COLUMNS = (
     "task", "variant", "method", "algo", "seed", "total_steps",
     "final_mean", "final_std", "best_mean", "best_std", "expert_mean", "random_mean",
 )  # fmt: skip
+#: optional columns of ``results.csv`` (studies written before them lack them): what the run's
+#: collapse monitor reported, ``kind@step`` joined by ``;`` (:class:`~sb3_sail.CollapseMonitor`)
+RESULTS_OPTIONAL = ("collapse",)
 #: the columns of ``curves.csv``, one row per evaluation during training
 CURVE_COLUMNS = ("task", "variant", "method", "algo", "seed", "step", "eval_mean", "eval_std")
 
@@ -85,6 +88,7 @@ def results_rows(results: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
             final_mean=result["final"]["mean"], final_std=result["final"]["std"],
             best_mean=result["best"]["mean"], best_std=result["best"]["std"],
             expert_mean=result["expert"]["mean"], random_mean=result["random"]["mean"],
+            collapse=";".join(f"{r['kind']}@{r['at']}" for r in result.get("collapse") or []),
         )  # fmt: skip
         rows.append(row)
     return sorted(rows, key=_order)
@@ -174,7 +178,7 @@ def write_study(study: Study, folder: str | Path) -> Path:
 
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    atomic_text(folder / "results.csv", _csv(study.rows, RESULTS_COLUMNS))
+    atomic_text(folder / "results.csv", _csv(study.rows, RESULTS_COLUMNS + RESULTS_OPTIONAL))
     atomic_text(folder / "curves.csv", _csv(study.curves, CURVE_COLUMNS))
     meta = {"title": study.title, "intro": study.intro, "setup": study.setup}
     atomic_text(folder / "study.yaml", yaml.safe_dump(meta, sort_keys=False, allow_unicode=True, width=1000))
@@ -188,7 +192,7 @@ def read_study(folder: str | Path) -> Study:
     folder = Path(folder)
     if not (folder / "results.csv").is_file():
         raise FileNotFoundError(f"{folder}: no results.csv (and no finished runs, result.json).")
-    rows = _read_csv(folder / "results.csv", RESULTS_COLUMNS)
+    rows = [{**dict.fromkeys(RESULTS_OPTIONAL, ""), **row} for row in _read_csv(folder / "results.csv", RESULTS_COLUMNS)]
     curves = _read_csv(folder / "curves.csv", CURVE_COLUMNS) if (folder / "curves.csv").is_file() else []
     meta: dict[str, Any] = {}
     if (folder / "study.yaml").is_file():

@@ -16,7 +16,7 @@ budget agree; a method run with several algorithms or budgets gets one row each.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -96,6 +96,8 @@ class MethodSummary:
     normalized_seeds: list[float]
     expert: float | None
     random: float
+    #: the seeds whose collapse monitor reported during training
+    collapsed: list[int] = field(default_factory=list)
 
     def as_dict(self) -> dict[str, Any]:
         return dict(self.__dict__)
@@ -158,6 +160,7 @@ def summarize(rows: Sequence[Mapping[str, Any]]) -> dict[str, dict[str, MethodSu
             normalized_seeds=[_normalise(float(f), expert, random) for f in finals],
             expert=expert,
             random=random,
+            collapsed=[int(r["seed"]) for r in runs if r.get("collapse")],
         )
     return out
 
@@ -209,8 +212,10 @@ def seed_table(summaries: Mapping[str, Mapping[str, MethodSummary]], threshold: 
     for task, by_method in summaries.items():
         for label, s in by_method.items():
             by_seed = dict(zip(s.seeds, s.normalized_seeds, strict=True))
-            cells = [f"{by_seed[i]:.2f}" if i in by_seed else "" for i in seeds]
+            cells = [f"{by_seed[i]:.2f}" + ("†" if i in s.collapsed else "") if i in by_seed else "" for i in seeds]
             reached = sum(n >= threshold for n in s.normalized_seeds)
             count = f"{reached} of {len(s.seeds)}" if s.expert is not None and s.expert > s.random else ""
             lines.append(f"| {task} | {label} | " + " | ".join(cells) + f" | {s.normalized:.2f} | {count} |")
+    if any(s.collapsed for by in summaries.values() for s in by.values()):
+        lines.append("\n† the run's collapse monitor reported during training (`sb3-sail status` says what, and when).")
     return "\n".join(lines)
