@@ -13,6 +13,7 @@ alike. Prints steps per second (wall), CPU seconds per 1,000 steps (the process'
 each algorithm's ratio to SB3's SAC on the same reward, and SAIL-b's cost on each.
 
     python benchmarks/offpolicy_speed.py --env Hopper-v4 --steps 2000 --repeats 2
+    python benchmarks/offpolicy_speed.py --algorithms "SBX SAC" "SBX CrossQ"
 
 Needs the newest stack (sb3-contrib >= 2.6 for CrossQ) and ``pip install sbx-rl``; an
 algorithm that is not installed is left out, saying so.
@@ -79,6 +80,10 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=2)
     parser.add_argument("--demos", default=None, help="demonstrations (default: the shipped ones of the task)")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--algorithms", nargs="+", default=list(ALGORITHMS), choices=list(ALGORITHMS), metavar="NAME",
+        help=f"which to time (default: all; SB3 SAC, the baseline, always): {', '.join(ALGORITHMS)}",
+    )  # fmt: skip
     args = parser.parse_args()
     env_id = resolve_env_id(args.env)
     try:
@@ -87,8 +92,9 @@ def main() -> None:
         env = gym.make(env_id)
         demos = collect_demos(env, lambda obs: env.action_space.sample(), 4, seed=args.seed)
     th.set_num_threads(1)  # torch's small networks gain nothing from more; JAX keeps its own setting
-    names = [name for name in ALGORITHMS if algorithm_class(name) is not None]
-    for name in set(ALGORITHMS) - set(names):
+    wanted = {"SB3 SAC", *args.algorithms}
+    names = [name for name in ALGORITHMS if name in wanted and algorithm_class(name) is not None]
+    for name in sorted(wanted - set(names)):
         print(f"{name}: not installed, left out")
     print(f"{env_id}: {args.steps} timed training steps per run after {args.warmup}, best of {args.repeats}, torch threads=1")
     wall: dict[tuple[str, bool], float] = {}
