@@ -4,6 +4,7 @@ from report_fixtures import fake_result, three_runs, write_runs
 from sb3_sail.experiments.study import (
     CURVE_COLUMNS,
     RESULTS_COLUMNS,
+    RESULTS_OPTIONAL,
     Study,
     curve_rows,
     load_results,
@@ -35,7 +36,7 @@ def test_a_study_written_reads_back_the_same(tmp_path):
     results = load_results(write_runs(three_runs(), tmp_path / "runs"))
     study = Study(results_rows(results), curve_rows(results), title="T", intro="Some words.", setup={"Hopper-v4": "TRPO"})
     write_study(study, tmp_path / "study")
-    assert (tmp_path / "study" / "results.csv").read_text().splitlines()[0] == ",".join(RESULTS_COLUMNS)
+    assert (tmp_path / "study" / "results.csv").read_text().splitlines()[0] == ",".join(RESULTS_COLUMNS + RESULTS_OPTIONAL)
     assert (tmp_path / "study" / "curves.csv").read_text().splitlines()[0] == ",".join(CURVE_COLUMNS)
     assert read_study(tmp_path / "study") == study
 

@@ -28,6 +28,7 @@ from sb3_sail.experiments.spec import RunSpec, task_label
 __all__ = [
     "CURVE_COLUMNS",
     "RESULTS_COLUMNS",
+    "RESULTS_OPTIONAL",
     "Study",
     "curve_rows",
     "load_results",
