@@ -90,8 +90,8 @@ class CollapseMonitor:
         self.reward_peak, self.reward_level = -math.inf, math.nan
         #: the first, best and current mean return over ``episodes`` episodes
         self.return_start, self.return_peak, self.return_level = math.nan, -math.inf, math.nan
-        self._reward_low_since: int | None = None
-        self._return_low_since: int | None = None
+        #: per condition, the step since which it has held (``None``: it does not hold now)
+        self._low_since: dict[str, int | None] = {}
         #: what has been reported: ``{"kind": "support", "reward" or "return", "at": steps, "message": ...}``
         self.reports: list[dict[str, Any]] = []
 
@@ -142,17 +142,17 @@ class CollapseMonitor:
                 self.reward_level = float(np.median(self._rewards))
                 self.reward_peak = max(self.reward_peak, self.reward_level)
         faded = self.reward_fraction > 0 and self.reward_ratio < self.reward_fraction
-        self._reward_low_since = _since(self._reward_low_since, num_timesteps, faded)
-        held = self._held(self._reward_low_since, num_timesteps)
-        if held is not None and "reward" not in self.reported:
-            messages.append(
+        held = self._sustained("reward", num_timesteps, faded)
+        if held is not None:
+            messages += self._report(
+                "reward",
+                num_timesteps,
                 f"The learned reward on the agent's pairs has faded: its median over the last {self.window} "
                 f"updates is {self.reward_level:.3g}, {self.reward_ratio:.1%} of its peak of {self.reward_peak:.3g}, "
                 f"for {held:,} steps (at {num_timesteps:,} steps). The policy gets almost no reward to follow. "
                 "Try: demonstrations whose actions are those the environment executed (clipped to the bounds), "
-                "raw_actions off, or GAIL's reward (method='gail')."
+                "raw_actions off, or GAIL's reward (method='gail').",
             )
-            self.reports.append({"kind": "reward", "at": num_timesteps, "message": messages[-1]})
         for value in returns:
             self._returns.append(float(value))
             if len(self._returns) == self.episodes:
@@ -161,17 +161,16 @@ class CollapseMonitor:
                     self.return_start = level
                 self.return_level, self.return_peak = level, max(self.return_peak, level)
         kept = self.return_kept
-        fallen = self.return_fraction > 0 and kept < self.return_fraction
-        self._return_low_since = _since(self._return_low_since, num_timesteps, fallen)
-        held = self._held(self._return_low_since, num_timesteps)
-        if held is not None and "return" not in self.reported:
-            messages.append(
+        held = self._sustained("return", num_timesteps, self.return_fraction > 0 and kept < self.return_fraction)
+        if held is not None:
+            messages += self._report(
+                "return",
+                num_timesteps,
                 f"The environment's return has fallen after a peak: {self.return_level:.4g} over the last "
                 f"{self.episodes} episodes, against a best of {self.return_peak:.4g} and {self.return_start:.4g} at "
                 f"the start ({kept:.0%} of the gain kept), for {held:,} steps (at {num_timesteps:,} steps). "
-                "The best checkpoint may be better than the final policy."
+                "The best checkpoint may be better than the final policy.",
             )
-            self.reports.append({"kind": "return", "at": num_timesteps, "message": messages[-1]})
         return messages
 
     def _check_support(self, num_timesteps: int, support_mean: float) -> list[str]:
@@ -200,16 +199,17 @@ class CollapseMonitor:
             "(clipped to the bounds; the runner's demo_actions='executed'), raw_actions off, or GAIL's reward "
             "(method='gail')."
         )
-        self.reports.append({"kind": "support", "at": num_timesteps, "message": message})
+        return self._report("support", num_timesteps, message)
+
+    def _sustained(self, kind: str, now: int, holds: bool) -> int | None:
+        """:return: for how many steps condition ``kind`` has held, if for at least ``patience`` and not reported yet"""
+        previous = self._low_since.get(kind)
+        since = (now if previous is None else previous) if holds else None
+        self._low_since[kind] = since
+        if since is None or now - since < self.patience or kind in self.reported:
+            return None
+        return now - since
+
+    def _report(self, kind: str, now: int, message: str) -> list[str]:
+        self.reports.append({"kind": kind, "at": now, "message": message})
         return [message]
-
-    def _held(self, since: int | None, now: int) -> int | None:
-        """:return: for how many steps a condition has held, if for at least ``patience``"""
-        return now - since if since is not None and now - since >= self.patience else None
-
-
-def _since(since: int | None, now: int, low: bool) -> int | None:
-    """:return: the step since which a condition holds (``None``: it does not hold now)"""
-    if not low:
-        return None
-    return now if since is None else since
