@@ -198,3 +198,24 @@ def test_the_seeds_a_collapse_monitor_spoke_on_are_marked_and_kept_in_the_study(
     csv = tmp_path / "out" / "results.csv"
     csv.write_text("\n".join(",".join(line.split(",")[:-1]) for line in csv.read_text().splitlines()) + "\n")
     assert all(r["collapse"] == "" for r in read_study(tmp_path / "out").rows)
+
+
+def test_runs_on_a_second_set_of_demonstrations_are_a_task_of_their_own(tmp_path):
+    pytest.importorskip("rliable")
+    from sb3_sail.experiments.aggregate import score_sets
+    from sb3_sail.experiments.study import read_study
+
+    write_report(write_runs(three_runs(), tmp_path / "shipped"), tmp_path / "study", reps=200)
+    other = [fake_result(m, 0, [f], [f], [f], demos="shipped:Hopper-v4/b") for m, f in (("gail", 600.0), ("sail-b", 2700.0))]
+    text = write_report(write_runs(other, tmp_path / "b"), tmp_path / "study", reps=200, add=True).read_text()
+    assert "## Hopper-v4\n" in text and "## Hopper-v4-demos-b\n" in text
+    rows = read_study(tmp_path / "study").rows
+    assert [(r["variant"], r["method"], r["seed"]) for r in rows] == [
+        ("default", "gail", 0), ("default", "gail", 1), ("default", "sail-b", 0),
+        ("demos-b", "gail", 0), ("demos-b", "sail-b", 0),
+    ]  # fmt: skip
+    # rliable's tasks across both sets: sail-b scores 2900/3000 on one and 2700/3000 on the other
+    assert sorted(score_sets(rows, per_task=True)) == ["Hopper-v4", "Hopper-v4-demos-b"]
+    sail = score_sets(rows)["all tasks"]["sail-b"]
+    assert sail.tasks == ("Hopper-v4", "Hopper-v4-demos-b")
+    assert np.concatenate(sail.per_task) == pytest.approx([2900 / 3000, 2700 / 3000])

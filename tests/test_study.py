@@ -7,6 +7,7 @@ from sb3_sail.experiments.study import (
     RESULTS_OPTIONAL,
     Study,
     curve_rows,
+    demos_variant,
     load_results,
     read_study,
     results_rows,
@@ -24,6 +25,21 @@ def test_rows_of_finished_runs_in_the_results_csv_form():
     assert rows[0]["variant"] == "default" and rows[0]["algo"] == "trpo" and rows[0]["total_steps"] == 3000
     bc = results_rows([fake_result("bc", 0, [1.0], [1.0], [])])[0]
     assert bc["algo"] == "bc" and bc["total_steps"] == 0  # BC never steps the environment
+
+
+def test_runs_on_other_demonstrations_are_rows_of_their_own_variant():
+    assert demos_variant("shipped:Hopper-v4") == "" and demos_variant("") == ""
+    assert demos_variant("shipped:Hopper-v4/b") == "demos-b"
+    assert demos_variant("shipped:Walker2d-v4/unclipped") == "demos-unclipped"
+    assert demos_variant("/data/my_expert.npz") == "" and demos_variant("examples/demos/Hopper-v4.npz") == ""
+    runs = [
+        fake_result("sail-b", 0, [1.0], [1.0], [1.0]),
+        fake_result("sail-b", 0, [2.0], [2.0], [2.0], demos="shipped:Hopper-v4/b"),
+    ]
+    assert [r["variant"] for r in results_rows(runs)] == ["default", "demos-b"]
+    assert [r["variant"] for r in curve_rows(runs)] == ["default", "demos-b"]
+    lunar = fake_result("gail", 0, [1.0], [1.0], [], task="LunarLander", variant="no-terminal", demos="shipped:LunarLander/c")
+    assert results_rows([lunar])[0]["variant"] == "no-terminal-demos-c"
 
 
 def test_curves_are_one_row_per_evaluation():

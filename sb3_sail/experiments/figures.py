@@ -13,7 +13,7 @@ import numpy as np
 
 from sb3_sail.data import SHIPPED_PREFIX, shipped_demos
 from sb3_sail.experiments.spec import RunSpec
-from sb3_sail.experiments.study import METHOD_LABELS, METHOD_ORDER, row_label
+from sb3_sail.experiments.study import METHOD_LABELS, METHOD_ORDER, row_label, run_label
 from sb3_sail.experiments.tables import MethodSummary
 
 __all__ = [
@@ -103,7 +103,7 @@ def plot_curves(
 
 def _run_label(result: Mapping[str, Any]) -> tuple[str, str, int]:
     spec = RunSpec.from_dict(result["spec"])
-    return spec.task_label, spec.method_label, spec.seed
+    return run_label(result), spec.method_label, spec.seed
 
 
 def plot_histograms(

@@ -13,6 +13,7 @@ import numpy as np
 
 from sb3_sail.experiments.figures import figure, save_figure
 from sb3_sail.experiments.spec import RunSpec
+from sb3_sail.experiments.study import run_label
 from sb3_sail.experiments.tables import METHOD_LABELS, METHOD_ORDER, PAPER_RESULTS, MethodSummary
 
 __all__ = ["goal_rewards", "goal_section", "plot_goal_rewards", "variant_section", "variant_table"]
@@ -95,7 +96,7 @@ def goal_rewards(
     by_run = {}
     for result in results:
         spec = RunSpec.from_dict(result["spec"])
-        by_run[(spec.task_label, spec.method_label, spec.seed)] = result
+        by_run[(run_label(result), spec.method_label, spec.seed)] = result
     out: dict[str, dict[str, list[float]]] = {}
     for task, by_method in summaries.items():
         if not task.startswith("LunarLander"):

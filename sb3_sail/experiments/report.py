@@ -30,7 +30,16 @@ from sb3_sail.experiments.checkpoint import atomic_text, read_json
 from sb3_sail.experiments.figures import plot_curves, plot_episode_lengths, plot_histograms, training_episodes
 from sb3_sail.experiments.lunar_lander_report import goal_section, variant_section
 from sb3_sail.experiments.spec import RunSpec
-from sb3_sail.experiments.study import Study, curve_rows, load_results, read_study, results_rows, sort_rows, write_study
+from sb3_sail.experiments.study import (
+    Study,
+    curve_rows,
+    load_results,
+    read_study,
+    results_rows,
+    run_label,
+    sort_rows,
+    write_study,
+)
 from sb3_sail.experiments.tables import (
     METHOD_LABELS,
     METHOD_ORDER,
@@ -88,15 +97,16 @@ def study_from_runs(results: Sequence[Mapping[str, Any]], title: str, intro: str
     """
     specs = [RunSpec.from_dict(result["spec"]) for result in results]
     _check_poolable(results, specs)
+    tasks = [run_label(result) for result in results]
     algos: dict[tuple[str, str], set[str]] = {}
-    for spec in specs:
-        algos.setdefault((spec.task_label, spec.method_label), set()).add(spec.algo)
+    for task, spec in zip(tasks, specs, strict=True):
+        algos.setdefault((task, spec.method_label), set()).add(spec.algo)
     by_task: dict[str, dict[str, str]] = {}
-    for result, spec in zip(results, specs, strict=True):
+    for result, task, spec in zip(results, tasks, specs, strict=True):
         label = METHOD_LABELS.get(spec.method_label, spec.method_label)
-        if len(algos[spec.task_label, spec.method_label]) > 1:
+        if len(algos[task, spec.method_label]) > 1:
             label += f" ({spec.algo.upper()})"
-        by_task.setdefault(spec.task_label, {}).setdefault(label, describe_setup(result))
+        by_task.setdefault(task, {}).setdefault(label, describe_setup(result))
     setup = {}
     for task, by_method in sorted(by_task.items()):
         texts = set(by_method.values())
@@ -308,7 +318,7 @@ def _episodes_section(results: Sequence[Mapping[str, Any]], figure: Path) -> lis
         "|---|---|---|---|---|",
     ]
     for task, by_method in episodes.items():
-        expert = expert_episode_length(next(r for r in results if RunSpec.from_dict(r["spec"]).task_label == task))
+        expert = expert_episode_length(next(r for r in results if run_label(r) == task))
         for method in (m for m in METHOD_ORDER if m in by_method):
             length, spread, ret = by_method[method]
             parts.append(

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from sb3_sail.data import SHIPPED_PREFIX
 from sb3_sail.experiments.checkpoint import atomic_text, read_json
 from sb3_sail.experiments.spec import METHOD_LABELS as RUN_METHOD_LABELS
 from sb3_sail.experiments.spec import RunSpec, task_label
@@ -31,10 +32,12 @@ __all__ = [
     "RESULTS_OPTIONAL",
     "Study",
     "curve_rows",
+    "demos_variant",
     "load_results",
     "read_study",
     "results_rows",
     "row_label",
+    "run_label",
     "sort_rows",
     "write_study",
 ]
@@ -68,17 +71,32 @@ def load_results(root: str | Path) -> list[dict[str, Any]]:
     return [{**read_json(path), "folder": str(path.parent)} for path in sorted(Path(root).glob("**/result.json"))]
 
 
+def demos_variant(demos: str) -> str:
+    """
+    :return: what a run's ``variant`` says of its demonstrations: ``demos-b`` for a task's second shipped set
+        (``shipped:Hopper-v4/b``), ``""`` for its own (``shipped:Hopper-v4``) and for a file of the user's
+        (runs on two files are refused as seeds of one setting, see :func:`~sb3_sail.experiments.report.study_from_runs`)
+    """
+    name = demos.removeprefix(SHIPPED_PREFIX) if demos.startswith(SHIPPED_PREFIX) else ""
+    return f"demos-{name.rpartition('/')[2]}" if "/" in name else ""
+
+
 def _key(result: Mapping[str, Any]) -> dict[str, Any]:
     spec = RunSpec.from_dict(result["spec"])
     bc = spec.method == "bc"
-    return {"task": spec.task, "variant": spec.variant, "method": spec.method_label, "algo": "bc" if bc else spec.algo,
+    # runs on other demonstrations are another task of the study: their own table, their own rliable task
+    variant = spec.variant
+    if other := demos_variant(spec.demos):
+        variant = other if variant == "default" else f"{variant}-{other}"
+    return {"task": spec.task, "variant": variant, "method": spec.method_label, "algo": "bc" if bc else spec.algo,
             "seed": spec.seed}  # fmt: skip
 
 
 def results_rows(results: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     """
     :return: one row per run: ``method`` with ``+as`` for absorbing states, ``variant`` ``default``
-        outside LunarLander, ``total_steps`` 0 for BC (it never steps the environment),
+        outside LunarLander, or :func:`demos_variant`'s name (after LunarLander's variant) where the
+        demonstrations are not the task's own, ``total_steps`` 0 for BC (it never steps the environment),
         ``expert_mean`` ``None`` where the demonstrations had no returns
     """
     rows = []
@@ -117,6 +135,11 @@ def sort_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
 
 def _order(row: Mapping[str, Any]) -> tuple[Any, ...]:
     return (row["task"], row["variant"], method_rank(str(row["method"])), row["algo"], row["seed"])
+
+
+def run_label(result: Mapping[str, Any]) -> str:
+    """:return: the task label of a finished run's ``results.csv`` row (:func:`row_label`), e.g. ``Hopper-v4-demos-b``"""
+    return row_label(_key(result))
 
 
 def row_label(row: Mapping[str, Any]) -> str:
