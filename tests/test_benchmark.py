@@ -29,7 +29,10 @@ def test_restart_keeps_finished_runs_and_redoes_the_failed_one(cartpole_demos, t
     assert done_result.stat().st_mtime_ns == stamp  # not recomputed
     assert not (root / specs[1].name / "error.txt").exists()
     assert len(json.loads((root / "grid.json").read_text())) == 2
-    assert grid_status(root) == [(specs[0].name, "finished"), (specs[1].name, "finished")]
+    assert [(name, status.startswith("finished: final policy")) for name, status in grid_status(root)] == [
+        (specs[0].name, True),
+        (specs[1].name, True),
+    ]
 
     # the same runs with another setting: refused, not passed off as finished
     with pytest.raises(ValueError, match="holds runs with other settings: CartPole-v1/red/seed_0 \\(disc_rollouts\\)"):
@@ -204,3 +207,17 @@ def test_status_names_what_a_runs_collapse_monitor_reported(tmp_path):
         ),
         (specs[1].name, "finished"),
     ]
+
+
+def test_a_finished_run_says_how_close_to_the_expert_its_policies_came():
+    from sb3_sail.experiments.benchmark import score_note
+
+    def result(final: float, best: float, expert: float | None = 3000.0) -> dict:
+        return {"expert": {"mean": expert}, "random": {"mean": 100.0}, "final": {"mean": final}, "best": {"mean": best}}
+
+    assert score_note(result(2900.0, 3000.0)) == ": final policy 0.97 of the expert, best checkpoint 1.00"
+    fell = score_note(result(825.0, 2855.0))
+    assert fell.startswith(": final policy 0.25 of the expert, best checkpoint 0.95 (the final policy has not learned")
+    assert "sb3-sail evaluate RUN --which best" in fell
+    assert "--which best" not in score_note(result(400.0, 500.0))  # neither has learned
+    assert score_note(result(1.0, 1.0, expert=None)) == "" and score_note({}) == ""

@@ -76,7 +76,8 @@ def test_a_failing_run_is_recorded_and_the_grid_goes_on(local_ray, demos_file, t
     assert [o.status for o in outcomes] == ["failed", "done"]
     assert "FileNotFoundError" in outcomes[0].message
     assert (tmp_path / "bench" / specs[0].name / "error.txt").exists()
-    assert grid_status(tmp_path / "bench")[1] == (specs[1].name, "finished")
+    name, status = grid_status(tmp_path / "bench")[1]
+    assert name == specs[1].name and status.startswith("finished: final policy")
 
 
 def test_a_node_that_does_not_see_the_folder_fails_its_runs_with_a_message(local_ray, demos_file, tmp_path):

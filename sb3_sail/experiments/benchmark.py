@@ -17,7 +17,7 @@ import socket
 import time
 import traceback
 import uuid
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,7 +30,16 @@ from sb3_sail.experiments.ray_backend import DRIVER, import_ray, run_on_ray
 from sb3_sail.experiments.runner import changed_settings, read_result
 from sb3_sail.experiments.spec import PAPER_RUN_METHODS, RunSpec, uses_discriminator, uses_support
 
-__all__ = ["RunOutcome", "grid", "grid_from_config", "grid_status", "run_benchmark"]
+__all__ = [
+    "FAILED_BELOW",
+    "RunOutcome",
+    "collapse_note",
+    "grid",
+    "grid_from_config",
+    "grid_status",
+    "run_benchmark",
+    "score_note",
+]
 
 
 def grid(
@@ -318,11 +327,37 @@ def collapse_note(reports: list[dict[str, Any]] | None) -> str:
     return "; collapsed: " + ", ".join(f"{_COLLAPSED[r['kind']]} (at {r['at']:,} steps)" for r in reports)
 
 
+#: a finished run whose final policy scores below this share of the expert's return is said to have failed
+FAILED_BELOW = 0.5
+
+
+def score_note(result: Mapping[str, Any]) -> str:
+    """
+    :return: ``": final policy 0.97 of the expert, best checkpoint 1.00"`` (returns normalised from the random
+        policy's to the expert's), saying so where the final policy is below :data:`FAILED_BELOW`; ``""`` where the
+        expert's return is unknown
+    """
+    try:
+        expert, random = float(result["expert"]["mean"]), float(result["random"]["mean"])
+        final, best = float(result["final"]["mean"]), float(result["best"]["mean"])
+    except (KeyError, TypeError):
+        return ""
+    if expert == random:
+        return ""
+    final, best = (final - random) / (expert - random), (best - random) / (expert - random)
+    note = f": final policy {final:.2f} of the expert, best checkpoint {best:.2f}"
+    if final < FAILED_BELOW:
+        note += " (the final policy has not learned the task" + (
+            "; the best checkpoint has: sb3-sail evaluate RUN --which best)" if best >= FAILED_BELOW else ")"
+        )
+    return note
+
+
 def grid_status(root: str | Path) -> list[tuple[str, str]]:
     """
     :param root: a benchmark folder
-    :return: ``(run name, status)`` for every run of its ``grid.json``: ``finished``,
-        ``failed: <last line of error.txt>``, either followed by ``; collapsed: ...`` where the
+    :return: ``(run name, status)`` for every run of its ``grid.json``: ``finished`` (with its
+        :func:`score_note`), ``failed: <last line of error.txt>``, either followed by ``; collapsed: ...`` where the
         run's :class:`~sb3_sail.CollapseMonitor` reported, ``running on HOST (pid N): at N of M steps`` (a
         process holds its lock here), ``running on HOST: at N of M steps`` (from its
         ``progress.json``, on any node), ``at N of M steps`` (its checkpoint), ``started, no
@@ -337,7 +372,7 @@ def grid_status(root: str | Path) -> list[tuple[str, str]]:
         steps = read_progress(folder)
         result = read_result(folder)
         if result is not None:
-            status = "finished" + collapse_note(result.get("collapse"))
+            status = "finished" + score_note(result) + collapse_note(result.get("collapse"))
         elif (folder / "error.txt").exists():
             status = "failed: " + (folder / "error.txt").read_text().strip().splitlines()[-1]
         elif (holder := lock_holder(folder)) is not None:

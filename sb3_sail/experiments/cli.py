@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from sb3_sail.experiments.benchmark import GRID_KEYS, grid_from_config, grid_status, run_benchmark
+from sb3_sail.experiments.benchmark import GRID_KEYS, grid_from_config, grid_status, run_benchmark, score_note
 from sb3_sail.experiments.checkpoint import CheckpointWriteError, read_json
 from sb3_sail.experiments.spec import ALL_METHODS, VARIANTS, RunSpec, load_yaml, parse_overrides
 
@@ -108,6 +108,7 @@ def _result_line(result: dict[str, Any]) -> str:
             if result["expert"]["mean"] is not None
             else "expert unknown"
         )
+        + score_note(result)
     )
 
 
