@@ -73,9 +73,16 @@ def test_a_study_keeps_its_title_and_introduction_when_its_runs_are_reported_aga
         ),
         (
             dict(algo="sac", disc_every=1),
-            "discriminator: one gradient step per environment step (DAC's schedule), no cloned start",
+            "discriminator: one gradient step per environment step (DAC's schedule), gradient penalty 10, no cloned start",
         ),
-        (dict(algo="sac", disc_every=10), "discriminator: one gradient step every 10 environment steps, no cloned start"),
+        (
+            dict(algo="sac", disc_every=10),
+            "discriminator: one gradient step every 10 environment steps, gradient penalty 10, no cloned start",
+        ),
+        (
+            dict(reward_kwargs={"disc_kwargs": {"grad_penalty": 5.0}}),
+            "discriminator: 3 gradient steps every 3 iterations, gradient penalty 5; policy cloned first",
+        ),
         (dict(task="LunarLander", bc_reg=10), "policy cloned first (1000 steps), 10 cloning steps after each policy update"),
     ],
 )

@@ -28,8 +28,9 @@ from sb3_sail.experiments.aggregate import (
 )
 from sb3_sail.experiments.checkpoint import atomic_text, read_json
 from sb3_sail.experiments.figures import plot_curves, plot_episode_lengths, plot_histograms, training_episodes
+from sb3_sail.experiments.hyperparams import OFF_POLICY_GRAD_PENALTY
 from sb3_sail.experiments.lunar_lander_report import goal_section, variant_section
-from sb3_sail.experiments.spec import RunSpec
+from sb3_sail.experiments.spec import RunSpec, uses_discriminator
 from sb3_sail.experiments.study import (
     Study,
     curve_rows,
@@ -55,6 +56,10 @@ __all__ = ["describe_setup", "merge_studies", "study_from_runs", "write_report"]
 
 def _schedule(spec: Mapping[str, Any]) -> str:
     """:return: the discriminator schedule and the cloning settings the run had"""
+    penalty = ((spec.get("reward_kwargs") or {}).get("disc_kwargs") or {}).get("grad_penalty")
+    if spec.get("algo") in ("sac", "td3") and penalty is None and uses_discriminator(spec["method"]):
+        penalty = OFF_POLICY_GRAD_PENALTY  # the runner's, see off_policy_reward_kwargs
+    penalised = f", gradient penalty {penalty:g}" if penalty else ""
     if spec.get("algo") in ("sac", "td3"):
         every = spec.get("disc_every", 1)
         steps = (
@@ -62,12 +67,12 @@ def _schedule(spec: Mapping[str, Any]) -> str:
             if every == 1
             else f"one gradient step every {every} environment steps"
         )
-        return f"; discriminator: {steps}, no cloned start"
+        return f"; discriminator: {steps}{penalised}, no cloned start"
     rollouts = spec.get("disc_rollouts", 1)
     steps = "one gradient step (the paper's)" if rollouts == 1 else f"{rollouts} gradient steps"
     cloned = f"; policy cloned first ({spec['bc_init']} steps)" if spec.get("bc_init") else "; no cloned start"
     pulled = f", {spec['bc_reg']} cloning steps after each policy update" if spec.get("bc_reg") else ""
-    return f"; discriminator: {steps} every {spec['n_g']} iterations" + cloned + pulled
+    return f"; discriminator: {steps} every {spec['n_g']} iterations{penalised}" + cloned + pulled
 
 
 def _actions(spec: Mapping[str, Any]) -> str:
