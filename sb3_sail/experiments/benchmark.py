@@ -12,6 +12,7 @@ does not stop the others.
 from __future__ import annotations
 
 import contextlib
+import math
 import multiprocessing
 import socket
 import time
@@ -29,6 +30,7 @@ from sb3_sail.experiments.progress import GridProgress, ProgressFileCallback, re
 from sb3_sail.experiments.ray_backend import DRIVER, import_ray, run_on_ray
 from sb3_sail.experiments.runner import changed_settings, read_result
 from sb3_sail.experiments.spec import PAPER_RUN_METHODS, RunSpec, uses_discriminator, uses_support
+from sb3_sail.experiments.tables import normalise
 
 __all__ = [
     "FAILED_BELOW",
@@ -333,18 +335,18 @@ FAILED_BELOW = 0.5
 
 def score_note(result: Mapping[str, Any]) -> str:
     """
-    :return: ``": final policy 0.97 of the expert, best checkpoint 1.00"`` (returns normalised from the random
-        policy's to the expert's), saying so where the final policy is below :data:`FAILED_BELOW`; ``""`` where the
-        expert's return is unknown
+    :return: ``": final policy 0.97 of the expert, best checkpoint 1.00"`` (expert-normalised, see
+        :func:`~sb3_sail.experiments.tables.normalise`), saying so where the final policy is below
+        :data:`FAILED_BELOW`; ``""`` where the expert's return is unknown
     """
     try:
-        expert, random = float(result["expert"]["mean"]), float(result["random"]["mean"])
-        final, best = float(result["final"]["mean"]), float(result["best"]["mean"])
+        expert, random = result["expert"]["mean"], float(result["random"]["mean"])
+        final = normalise(float(result["final"]["mean"]), expert, random)
+        best = normalise(float(result["best"]["mean"]), expert, random)
     except (KeyError, TypeError):
         return ""
-    if expert == random:
+    if not math.isfinite(final):
         return ""
-    final, best = (final - random) / (expert - random), (best - random) / (expert - random)
     note = f": final policy {final:.2f} of the expert, best checkpoint {best:.2f}"
     if final < FAILED_BELOW:
         note += " (the final policy has not learned the task" + (

@@ -28,7 +28,7 @@ from sb3_sail.experiments.aggregate import (
 )
 from sb3_sail.experiments.checkpoint import atomic_text, read_json
 from sb3_sail.experiments.figures import plot_curves, plot_episode_lengths, plot_histograms, training_episodes
-from sb3_sail.experiments.hyperparams import OFF_POLICY_GRAD_PENALTY
+from sb3_sail.experiments.hyperparams import off_policy_reward_kwargs
 from sb3_sail.experiments.lunar_lander_report import goal_section, variant_section
 from sb3_sail.experiments.spec import RunSpec, uses_discriminator
 from sb3_sail.experiments.study import (
@@ -56,9 +56,12 @@ __all__ = ["describe_setup", "merge_studies", "study_from_runs", "write_report"]
 
 def _schedule(spec: Mapping[str, Any]) -> str:
     """:return: the discriminator schedule and the cloning settings the run had"""
-    penalty = ((spec.get("reward_kwargs") or {}).get("disc_kwargs") or {}).get("grad_penalty")
-    if spec.get("algo") in ("sac", "td3") and penalty is None and uses_discriminator(spec["method"]):
-        penalty = OFF_POLICY_GRAD_PENALTY  # the runner's, see off_policy_reward_kwargs
+    reward_kwargs = dict(spec.get("reward_kwargs") or {})
+    if uses_discriminator(spec["method"]):
+        reward_kwargs.setdefault("disc_kwargs", {})
+    if spec.get("algo") in ("sac", "td3"):  # what the runner adds for an off-policy run
+        reward_kwargs = off_policy_reward_kwargs(reward_kwargs)
+    penalty = (reward_kwargs.get("disc_kwargs") or {}).get("grad_penalty")
     penalised = f", gradient penalty {penalty:g}" if penalty else ""
     if spec.get("algo") in ("sac", "td3"):
         every = spec.get("disc_every", 1)

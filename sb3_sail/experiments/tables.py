@@ -123,7 +123,8 @@ def _labels(keys: Sequence[tuple[str, str, str, int]]) -> dict[tuple[str, str, s
     return out
 
 
-def _normalise(value: float, expert: float | None, random: float) -> float:
+def normalise(value: float, expert: float | None, random: float) -> float:
+    """:return: ``(value - random) / (expert - random)``, NaN where the expert's return is unknown or the random policy's"""
     return (value - random) / (expert - random) if expert is not None and expert != random else float("nan")
 
 
@@ -156,8 +157,8 @@ def summarize(rows: Sequence[Mapping[str, Any]]) -> dict[str, dict[str, MethodSu
             seeds_best=(float(best_means.mean()), float(best_means.std())),
             seeds_final=(float(finals.mean()), float(finals.std())),
             finals=[float(f) for f in finals],
-            normalized=_normalise(float(finals.mean()), expert, random),
-            normalized_seeds=[_normalise(float(f), expert, random) for f in finals],
+            normalized=normalise(float(finals.mean()), expert, random),
+            normalized_seeds=[normalise(float(f), expert, random) for f in finals],
             expert=expert,
             random=random,
             collapsed=[int(r["seed"]) for r in runs if r.get("collapse")],
