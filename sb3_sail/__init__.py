@@ -2,7 +2,8 @@
 Support-weighted Adversarial Imitation Learning (SAIL) for Stable-Baselines3: the plug-in.
 
 - :mod:`sb3_sail.envs`: the reward wrappers (:class:`SAILWrapper`, :class:`VecSAILWrapper`);
-- :mod:`sb3_sail.callbacks`: :class:`SAILCallback`, :class:`SAILReplayCallback`, :class:`BCRegularizer`;
+- :mod:`sb3_sail.callbacks`: :class:`SAILCallback`, :class:`SAILReplayCallback`, :class:`BCRegularizer`,
+  :class:`WatchEvaluations`;
 - :mod:`sb3_sail.collapse`: :class:`CollapseMonitor`, which tells when a learned reward has stopped teaching;
 - :mod:`sb3_sail.buffers`: :class:`SAILReplayBuffer`, for off-policy algorithms;
 - :mod:`sb3_sail.rewards`: the reward model, its methods, the discriminator and the support estimate;
@@ -14,7 +15,7 @@ builds on these modules and is never imported here.
 
 from sb3_sail.absorbing import AbsorbingIndicatorWrapper, AbsorbingStateWrapper, pad_absorbing
 from sb3_sail.buffers import SAILReplayBuffer
-from sb3_sail.callbacks import BCRegularizer, SAILCallback, SAILReplayCallback
+from sb3_sail.callbacks import BCRegularizer, SAILCallback, SAILReplayCallback, WatchEvaluations
 from sb3_sail.collapse import CollapseMonitor, CollapseWarning
 from sb3_sail.compat import lunar_lander_id, resolve_env_id
 from sb3_sail.demos import Demonstrations, load_demos
@@ -44,6 +45,7 @@ __all__ = [
     "SupportEstimator",
     "UnclippedActions",
     "VecSAILWrapper",
+    "WatchEvaluations",
     "__version__",
     "load_demos",
     "lunar_lander_id",

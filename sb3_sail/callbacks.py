@@ -35,7 +35,7 @@ from sb3_sail.demos import Demonstrations, load_demos
 from sb3_sail.pretrain import PolicyCloner
 from sb3_sail.rewards import SAILReward
 
-__all__ = ["BCRegularizer", "RewardRecorder", "SAILCallback", "SAILReplayCallback", "find_reward_wrapper"]
+__all__ = ["BCRegularizer", "RewardRecorder", "SAILCallback", "SAILReplayCallback", "WatchEvaluations", "find_reward_wrapper"]
 
 
 class RolloutPairs(Protocol):
@@ -153,6 +153,22 @@ class _CollapseWatch:
         self.monitor = monitor
         self.returns: list[float] = []
 
+    def start(self, demos: Demonstrations) -> None:
+        """Take the demonstrations' return, where the monitor was not told one, for the end-of-training condition."""
+        if self.monitor is not None and self.monitor.expert_return is None:
+            self.monitor.expert_return = demos.expert_return
+
+    def finish(self, callback: BaseCallback) -> None:
+        if self.monitor is not None:
+            self._say(callback, self.monitor, self.monitor.finish(callback.num_timesteps))
+
+    @staticmethod
+    def _say(callback: BaseCallback, monitor: CollapseMonitor, messages: list[str]) -> None:
+        for message in messages:
+            warnings.warn(message, CollapseWarning, stacklevel=3)
+            callback.logger.log(f"sail: {message}")
+        callback.logger.record("sail/collapsed", len(monitor.reported))
+
     def collect(self, infos: Any) -> None:
         if self.monitor is None or not infos:
             return
@@ -165,11 +181,9 @@ class _CollapseWatch:
         if self.monitor is None:
             return
         returns, self.returns = self.returns, []
-        for message in self.monitor.update(callback.num_timesteps, reward_mean, returns, support_mean):
-            warnings.warn(message, CollapseWarning, stacklevel=2)
-            callback.logger.log(f"sail: {message}")
+        messages = self.monitor.update(callback.num_timesteps, reward_mean, returns, support_mean)
         callback.logger.record("sail/reward_vs_peak", self.monitor.reward_ratio)
-        callback.logger.record("sail/collapsed", len(self.monitor.reported))
+        self._say(callback, self.monitor, messages)
 
 
 class SAILCallback(BaseCallback):
@@ -213,10 +227,11 @@ class SAILCallback(BaseCallback):
     :param batch_rewards: reward each rollout in one batch at its end where that is exact (see above)
     :param collapse: warn (:class:`~sb3_sail.CollapseWarning`, and a line in SB3's logger) once
         when the agent's pairs stay off the expert's support, the learned reward on them has
-        faded or the environment's return has fallen after a peak, as this
-        :class:`~sb3_sail.CollapseMonitor` judges them; ``True``: its
-        defaults; ``False``: never. Logged as ``sail/reward_vs_peak`` and ``sail/collapsed``
-        (how many of the three have been reported)
+        faded or the environment's return has fallen after a peak, and at the end of training
+        when the evaluated policy is far below the demonstrations (give it SB3's ``EvalCallback``'s
+        evaluations with :class:`WatchEvaluations`), as this :class:`~sb3_sail.CollapseMonitor`
+        judges them; ``True``: its defaults; ``False``: never. Logged as ``sail/reward_vs_peak``
+        and ``sail/collapsed`` (how many conditions have been reported)
     :param verbose: 1 prints each update's statistics
     """
 
@@ -271,6 +286,7 @@ class SAILCallback(BaseCallback):
             self.wrapper = find_reward_wrapper(self.training_env)
             self.reward_model = self.wrapper.reward_model
         if _contains(self.training_env, self.wrapper):
+            self._watch.start(self.reward_model.expert_demos)
             self.wrapper.start_recording()
             self.batches_rewards = (
                 self.batch_rewards
@@ -303,6 +319,7 @@ class SAILCallback(BaseCallback):
 
     def _on_training_end(self) -> None:
         self.wrapper.stop_recording()
+        self._watch.finish(self)
 
     def _reward_rollout(self) -> dict[str, np.ndarray] | None:
         """Add the rollout's learned rewards to the rollout buffer and compute its returns and advantages again."""
@@ -488,6 +505,10 @@ class SAILReplayCallback(BaseCallback):
                 f"the reward model has absorbing_state={self.reward_model.absorbing_state!r} (on-policy only)."
             )
         buffer.reward_model = self.reward_model
+        self._watch.start(self.reward_model.expert_demos)
+
+    def _on_training_end(self) -> None:
+        self._watch.finish(self)
 
     @property
     def _starts(self) -> int:
@@ -533,6 +554,39 @@ class SAILReplayCallback(BaseCallback):
                 f"sail: discriminator update {self.reward_model.n_disc_updates}: "
                 + ", ".join(f"{k}={v:.3f}" for k, v in totals.items())
             )
+        return True
+
+
+class WatchEvaluations(BaseCallback):
+    """
+    Give SB3's ``EvalCallback``'s evaluations to a SAIL callback's collapse monitor, which then
+    says at the end of training whether the evaluated policy has learned the task
+    (:class:`~sb3_sail.CollapseMonitor`'s end-of-training condition). Pass it as the
+    ``EvalCallback``'s ``callback_after_eval``, as SB3's ``StopTrainingOnNoModelImprovement``::
+
+        sail = env.callback()
+        evaluations = EvalCallback(eval_env, callback_after_eval=WatchEvaluations(sail))
+        model.learn(1_000_000, callback=[sail, evaluations])
+
+    :param watched: the :class:`SAILCallback` or :class:`SAILReplayCallback` (or a
+        :class:`~sb3_sail.CollapseMonitor`) that takes the evaluations
+    """
+
+    def __init__(self, watched: SAILCallback | SAILReplayCallback | CollapseMonitor) -> None:
+        super().__init__()
+        monitor = watched if isinstance(watched, CollapseMonitor) else watched.collapse_monitor
+        if monitor is None:
+            raise ValueError("That callback watches nothing (collapse=False): there is no monitor to give evaluations to.")
+        self.monitor = monitor
+
+    def _on_step(self) -> bool:
+        mean = getattr(self.parent, "last_mean_reward", None)
+        if mean is None:
+            raise ValueError(
+                "WatchEvaluations reads the evaluations of SB3's EvalCallback: pass it as "
+                "EvalCallback(..., callback_after_eval=WatchEvaluations(sail_callback))."
+            )
+        self.monitor.evaluation(self.num_timesteps, float(mean))
         return True
 
 

@@ -4,7 +4,8 @@ Telling the user when a learned reward has stopped teaching.
 An adversarial run can fail without an error: the support estimate scores the agent's pairs
 near 0 and the discriminator takes most of what is left, so the policy has no gradient worth
 following; or the learned reward fades after a good start; or the environment's return, having
-risen, falls and stays down. :class:`CollapseMonitor` watches these signals and says so once each; the callbacks
+risen, falls and stays down; or training ends with a policy far below the demonstrations.
+:class:`CollapseMonitor` watches these signals and says so once each; the callbacks
 (:class:`~sb3_sail.SAILCallback`, :class:`~sb3_sail.SAILReplayCallback`) feed it and turn what
 it says into a :class:`CollapseWarning` and a line in SB3's logger.
 """
@@ -22,12 +23,12 @@ __all__ = ["CollapseMonitor", "CollapseWarning"]
 
 
 class CollapseWarning(UserWarning):
-    """The learned reward, or the environment's return, has collapsed during training."""
+    """The learned reward, or the environment's return, has collapsed, or training ended without learning the task."""
 
 
 class CollapseMonitor:
     """
-    Three conditions:
+    Four conditions:
 
     - **the agent is off the expert's support and not moving towards it** (methods with a
       support estimate): from ``support_after`` steps on, the median of the last ``window``
@@ -42,8 +43,17 @@ class CollapseMonitor:
       ``episodes`` episodes has lost more than ``1 - return_fraction`` of what it had gained, from
       the first such mean to the best one.
 
-    The last two must hold for ``patience`` environment steps in a row. Each condition is
-    reported once.
+    The last two must hold for ``patience`` environment steps in a row.
+
+    - **training ended without learning the task** (where the demonstrations' return is known and
+      the policy is evaluated, :meth:`evaluation`): when training ends (:meth:`finish`), the
+      latest evaluation scores below ``learned_fraction`` of the demonstrations, as
+      ``(R - random_return) / (expert_return - random_return)``. Evaluations, not training
+      episodes, because the policy a user keeps is the deterministic one: training returns come
+      from the noisy policy, and on some tasks from another environment (a goal that ends the
+      episode, say).
+
+    Each condition is reported once.
 
     :param support_threshold: see above; 0 turns the support condition off
     :param support_rise: see above
@@ -53,6 +63,10 @@ class CollapseMonitor:
     :param patience: environment steps a condition must hold before it is reported
     :param window: checks (rollouts, on-policy) whose median is the reward's current level
     :param episodes: episodes whose mean is the return's current level
+    :param learned_fraction: see above; 0 turns the end-of-training condition off
+    :param expert_return: the demonstrations' return; ``None``: unknown (the callbacks take it
+        from their demonstrations' returns, where they have them)
+    :param random_return: the return of a random policy, the score's zero
     """
 
     def __init__(
@@ -65,6 +79,9 @@ class CollapseMonitor:
         patience: int = 100_000,
         window: int = 10,
         episodes: int = 20,
+        learned_fraction: float = 0.5,
+        expert_return: float | None = None,
+        random_return: float = 0.0,
     ) -> None:
         if not (0 <= reward_fraction < 1 and 0 <= return_fraction < 1):
             raise ValueError(
@@ -77,6 +94,11 @@ class CollapseMonitor:
                 "Need support_threshold in [0, 1), support_rise >= 0, support_after >= 0; "
                 f"got {support_threshold}, {support_rise}, {support_after}."
             )
+        if not 0 <= learned_fraction < 1:
+            raise ValueError(f"learned_fraction must be in [0, 1), got {learned_fraction}.")
+        self.learned_fraction, self.expert_return, self.random_return = learned_fraction, expert_return, random_return
+        #: ``(steps, mean return)`` of the policy's evaluations, as :meth:`evaluation` got them
+        self.evaluations: list[tuple[int, float]] = []
         self.support_threshold, self.support_rise, self.support_after = support_threshold, support_rise, support_after
         self._supports: deque[float] = deque(maxlen=window)
         #: ``(steps, median r_red)`` of the last ``patience`` steps, for the rise
@@ -172,6 +194,50 @@ class CollapseMonitor:
                 "The best checkpoint may be better than the final policy.",
             )
         return messages
+
+    def score(self, value: float) -> float:
+        """:return: ``value`` as a share of the demonstrations' return over a random policy's (NaN where unknown)"""
+        if self.expert_return is None or not self.expert_return > self.random_return:
+            return math.nan
+        return (value - self.random_return) / (self.expert_return - self.random_return)
+
+    def evaluation(self, num_timesteps: int, mean_return: float) -> None:
+        """
+        Take an evaluation of the policy, on the task's own environment (SB3's ``EvalCallback``
+        gives one to :class:`~sb3_sail.callbacks.WatchEvaluations`).
+
+        :param num_timesteps: the algorithm's environment steps when it was evaluated
+        :param mean_return: its mean return
+        """
+        self.evaluations.append((int(num_timesteps), float(mean_return)))
+
+    def finish(self, num_timesteps: int) -> list[str]:
+        """
+        Judge the end of training: the end-of-training condition.
+
+        :param num_timesteps: the algorithm's environment steps so far
+        :return: the message, if the condition is reported now
+        """
+        if not self.evaluations or self.learned_fraction == 0 or "unlearned" in self.reported:
+            return []
+        at, last = self.evaluations[-1]
+        score = self.score(last)
+        if not score < self.learned_fraction:  # False for NaN: the demonstrations' return is unknown
+            return []
+        best_at, best = max(self.evaluations, key=lambda e: e[1])
+        hint = (
+            f" Its best evaluation had: {best:.4g} at {best_at:,} steps ({self.score(best):.2f}); keep that policy "
+            "(SB3's EvalCallback saves it with best_model_save_path)."
+            if self.score(best) >= self.learned_fraction
+            else ""
+        )
+        message = (
+            f"Training ended with the policy at {score:.2f} of the demonstrations' return: its latest evaluation "
+            f"(at {at:,} steps) returned {last:.4g}, against the demonstrations' {self.expert_return:.4g} and a random "
+            f"policy's {self.random_return:.4g}. It has not learned the task.{hint} Try another seed, more steps, or "
+            "another method (method='sail-b' or 'gail')."
+        )
+        return self._report("unlearned", num_timesteps, message)
 
     def _check_support(self, num_timesteps: int, support_mean: float) -> list[str]:
         self._supports.append(support_mean)

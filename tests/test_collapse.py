@@ -1,4 +1,4 @@
-"""CollapseMonitor: the learned reward fading and the return falling after a peak, each said once."""
+"""CollapseMonitor: the reward fading, the return falling after a peak, training ending unlearned; each said once."""
 
 import math
 import warnings
@@ -8,7 +8,7 @@ import pytest
 from stable_baselines3 import PPO
 from stable_baselines3.common.logger import configure
 
-from sb3_sail import CollapseMonitor, CollapseWarning, Demonstrations, SAILCallback, VecSAILWrapper
+from sb3_sail import CollapseMonitor, CollapseWarning, Demonstrations, SAILCallback, VecSAILWrapper, WatchEvaluations
 
 
 def feed(monitor, rewards, step=2048, returns=None):
@@ -80,6 +80,105 @@ def test_a_return_that_rises_and_stays_or_never_rises_is_not_reported():
     assert feed(CollapseMonitor(episodes=5), [None] * len(flat), returns=flat) == []
 
 
+def test_training_that_ends_far_below_the_demonstrations_is_reported_once():
+    monitor = CollapseMonitor(expert_return=1000.0)
+    for steps, mean in ((100, 200.0), (200, 800.0), (300, 300.0)):
+        monitor.evaluation(steps, mean)
+    [message] = monitor.finish(300)
+    assert "at 0.30 of the demonstrations' return" in message and "returned 300" in message
+    assert "Its best evaluation had: 800 at 200 steps (0.80)" in message
+    assert monitor.reported == {"unlearned"} and monitor.finish(400) == []
+    # a run that never got there has no better policy to point to
+    never = CollapseMonitor(expert_return=1000.0)
+    never.evaluation(100, 10.0)
+    [message] = never.finish(100)
+    assert "has not learned the task" in message and "best evaluation" not in message
+
+
+@pytest.mark.parametrize(
+    ("expert", "random", "last", "reported"),
+    [
+        (1000.0, 0.0, 600.0, False),  # learned enough
+        (None, 0.0, 10.0, False),  # the demonstrations' return is unknown
+        (100.0, -100.0, 1.0, False),  # 0.505 of the way from a random policy to the expert
+        (100.0, -100.0, -1.0, True),  # 0.495
+    ],
+)
+def test_the_end_of_training_is_scored_from_a_random_policy_to_the_expert(expert, random, last, reported):
+    monitor = CollapseMonitor(expert_return=expert, random_return=random)
+    monitor.evaluation(100, last)
+    assert bool(monitor.finish(100)) is reported
+
+
+def test_without_evaluations_the_end_of_training_is_not_judged():
+    # training episodes come from the noisy policy, which may score far below the evaluated one
+    assert CollapseMonitor(expert_return=1000.0).finish(100) == []
+    assert CollapseMonitor(expert_return=1000.0, learned_fraction=0).finish(100) == []
+
+
+def test_it_tells_issue_31s_runs_that_ended_below_half_from_those_above_0_9():
+    """Replayed over the 44 runs of docs/results/robustness/both-sets: their evaluation curves and final policies."""
+    from collections import defaultdict
+    from pathlib import Path
+
+    from sb3_sail.experiments.study import read_study
+
+    study = read_study(Path(__file__).parents[1] / "docs" / "results" / "robustness" / "both-sets")
+    run = ("task", "variant", "method", "seed")
+    curves = defaultdict(list)
+    for point in study.curves:
+        curves[tuple(point[k] for k in run)].append((point["step"], point["eval_mean"]))
+    warned = {"below 0.5": [], "above 0.9": []}
+    for row in study.rows:
+        monitor = CollapseMonitor(expert_return=row["expert_mean"], random_return=row["random_mean"])
+        for steps, mean in curves[tuple(row[k] for k in run)]:
+            monitor.evaluation(steps, mean)
+        final = monitor.score(row["final_mean"])
+        band = "below 0.5" if final < 0.5 else "above 0.9" if final > 0.9 else None
+        if band is not None:
+            warned[band].append(bool(monitor.finish(row["total_steps"])))
+    assert warned["below 0.5"] == [True] * 4
+    assert len(warned["above 0.9"]) == 28 and not any(warned["above 0.9"])
+
+
+def test_the_callback_says_when_training_ended_unlearned(cartpole_demos: Demonstrations, tmp_path):
+    from stable_baselines3.common.callbacks import EvalCallback
+    from stable_baselines3.common.env_util import make_vec_env
+
+    assert cartpole_demos.expert_return == 500.0
+    env = VecSAILWrapper(make_vec_env("CartPole-v1", n_envs=2, seed=0), cartpole_demos, "gail", seed=0)
+    callback = SAILCallback()
+    evaluations = EvalCallback(
+        make_vec_env("CartPole-v1", n_envs=1, seed=1),
+        eval_freq=256,
+        n_eval_episodes=2,
+        callback_after_eval=WatchEvaluations(callback),
+        verbose=0,
+    )
+    model = PPO("MlpPolicy", env, n_steps=64, batch_size=64, n_epochs=1, seed=0)
+    model.set_logger(configure(str(tmp_path), ["csv", "log"]))
+    with pytest.warns(CollapseWarning, match="has not learned the task"):
+        model.learn(64 * 2 * 8, callback=[callback, evaluations])  # far too short to balance the pole
+    monitor = callback.collapse_monitor
+    assert monitor is not None and monitor.expert_return == 500.0  # from the demonstrations' returns
+    assert [steps for steps, _ in monitor.evaluations] == [512, 1024]  # EvalCallback counts its own calls
+    assert monitor.reported == {"unlearned"}
+    assert "sail: Training ended with the policy at" in (tmp_path / "log.txt").read_text()
+
+
+def test_watch_evaluations_needs_a_monitor_and_an_eval_callback(cartpole_demos: Demonstrations):
+    from stable_baselines3.common.env_util import make_vec_env
+
+    with pytest.raises(ValueError, match="watches nothing"):
+        WatchEvaluations(SAILCallback(collapse=False))
+    env = VecSAILWrapper(make_vec_env("CartPole-v1", n_envs=1, seed=0), cartpole_demos, "gail", seed=0)
+    model = PPO("MlpPolicy", env, n_steps=64, batch_size=64, n_epochs=1, seed=0)
+    watch = WatchEvaluations(CollapseMonitor())
+    watch.init_callback(model)
+    with pytest.raises(ValueError, match="callback_after_eval"):
+        watch.on_step()
+
+
 def test_bad_settings_are_refused():
     with pytest.raises(ValueError, match=r"in \[0, 1\)"):
         CollapseMonitor(reward_fraction=1.5)
@@ -87,6 +186,8 @@ def test_bad_settings_are_refused():
         CollapseMonitor(window=0)
     with pytest.raises(ValueError, match="support_threshold in"):
         CollapseMonitor(support_threshold=2)
+    with pytest.raises(ValueError, match="learned_fraction"):
+        CollapseMonitor(learned_fraction=1)
     with pytest.raises(TypeError, match="collapse must be a CollapseMonitor"):
         SAILCallback(collapse="yes")
 

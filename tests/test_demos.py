@@ -16,6 +16,13 @@ def demos() -> Demonstrations:
     )
 
 
+def test_the_expert_return_is_the_recorded_evaluation_else_the_mean_return(demos):
+    assert demos.expert_return == 2.0
+    evaluated = Demonstrations.from_arrays(demos.obs, demos.acts, [60], returns=[1.0], metadata={"expert_return_mean": 7.5})
+    assert evaluated.expert_return == 7.5  # the demonstrator's evaluation over many episodes, not these few
+    assert Demonstrations.from_arrays(demos.obs, demos.acts, [60]).expert_return is None
+
+
 def test_npz_round_trip_keeps_boundaries_and_metadata(demos, tmp_path):
     path = tmp_path / "d.npz"
     demos.save(path)

@@ -198,7 +198,7 @@ def test_the_seeds_a_collapse_monitor_spoke_on_are_marked_and_kept_in_the_study(
     write_runs(runs, tmp_path / "bench")
     text = write_report(tmp_path / "bench", tmp_path / "out", reps=200).read_text()
     assert "| Hopper-v4 | GAIL | 0.30 | 0.13† |" in text
-    assert "† the run's collapse monitor reported during training" in text
+    assert "† the run's collapse monitor reported (" in text
     study = read_study(tmp_path / "out")
     assert [r["collapse"] for r in study.rows if r["method"] == "gail"] == ["", "support@210944"]
     # a study written before the column reads as one where nothing was reported

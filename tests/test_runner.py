@@ -1,4 +1,5 @@
 import json
+import warnings
 
 import numpy as np
 import pytest
@@ -186,6 +187,23 @@ def test_demonstrations_without_returns_finish_with_an_unknown_expert(cartpole_d
     assert "expert's score is unknown" in capsys.readouterr().out
     assert result["expert"] == {"mean": None, "std": None, "episodes": None}
     assert (tmp_path / "run" / "result.json").exists()
+
+
+def test_a_run_that_ends_unlearned_says_so_from_its_evaluations(demos_file, tmp_path):
+    from sb3_sail import CollapseWarning
+
+    # no cloned start: 1,024 steps of GAIL leave CartPole's pole falling within a few dozen steps
+    with pytest.warns(CollapseWarning, match="has not learned the task"):
+        result = train(tiny_spec(demos_file, "gail", bc_init=0, total_steps=1024), tmp_path / "run")
+    [report] = [r for r in result["collapse"] if r["kind"] == "unlearned"]
+    last, random = result["curve"][-1][1], result["random"]["mean"]
+    assert f"at {(last - random) / (500 - random):.2f} of the demonstrations' return" in report["message"]
+    assert report["at"] == 1024
+    # a cloned start balances the pole: nothing to say
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", CollapseWarning)
+        learned = train(tiny_spec(demos_file, "gail"), tmp_path / "cloned")
+    assert learned["curve"][-1][1] == 500 and learned["collapse"] == []
 
 
 def test_absorbing_from_the_command_line_reaches_the_run(lunar_demos, tmp_path):

@@ -187,6 +187,17 @@ class Demonstrations:
         return len(self.lengths)
 
     @property
+    def expert_return(self) -> float | None:
+        """
+        :return: the demonstrator's mean return: its evaluation in the metadata
+            (``expert_return_mean``, as ``collect_demos.py`` records it), else the mean of
+            ``returns``; ``None`` where the file has neither
+        """
+        if "expert_return_mean" in self.metadata:
+            return float(self.metadata["expert_return_mean"])
+        return None if self.returns is None else float(np.mean(self.returns))
+
+    @property
     def starts(self) -> np.ndarray:
         """:return: index of each trajectory's first pair, shape ``(n_traj,)``"""
         return np.concatenate([[0], np.cumsum(self.lengths)[:-1]]).astype(np.int64)

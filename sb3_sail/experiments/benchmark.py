@@ -319,6 +319,7 @@ _COLLAPSED = {
     "support": "the agent stayed off the expert's support",
     "reward": "the learned reward faded",
     "return": "the return fell after a peak",
+    "unlearned": "training ended below half the expert's return",
 }
 
 

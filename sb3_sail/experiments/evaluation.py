@@ -90,6 +90,8 @@ class EvalCurveCallback(BaseCallback):
     :param verbose: 1 prints each evaluation
     :param obs_transform: maps the evaluation environment's observations to the policy's
         (e.g. adds the absorbing-state indicator)
+    :param on_evaluation: called with ``(steps, mean)`` after each evaluation (e.g.
+        :meth:`~sb3_sail.CollapseMonitor.evaluation`)
     """
 
     def __init__(
@@ -103,8 +105,10 @@ class EvalCurveCallback(BaseCallback):
         best: float = -np.inf,
         verbose: int = 0,
         obs_transform: Callable[[np.ndarray], np.ndarray] | None = None,
+        on_evaluation: Callable[[int, float], None] | None = None,
     ) -> None:
         super().__init__(verbose)
+        self.on_evaluation = on_evaluation
         self.obs_transform = obs_transform
         self.make_env, self.every, self.episodes, self.seed = make_env, every, episodes, seed
         self.on_best = on_best
@@ -139,6 +143,8 @@ class EvalCurveCallback(BaseCallback):
         returns = evaluate(self.make_env, policy, self.episodes, self.seed)
         mean = float(np.mean(returns))
         self.curve.append([int(self.num_timesteps), mean, float(np.std(returns))])
+        if self.on_evaluation is not None:
+            self.on_evaluation(int(self.num_timesteps), mean)
         self.logger.record("eval/mean_reward", mean)
         if mean > self.best:
             self.best = mean

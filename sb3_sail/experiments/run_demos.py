@@ -85,4 +85,4 @@ def expert_return(demos: Demonstrations) -> dict[str, Any]:
         }
     if demos.returns is None:
         return {"mean": None, "std": None, "episodes": None}
-    return {"mean": float(np.mean(demos.returns)), "std": float(np.std(demos.returns)), "episodes": demos.n_trajectories}
+    return {"mean": demos.expert_return, "std": float(np.std(demos.returns)), "episodes": demos.n_trajectories}

@@ -168,24 +168,27 @@ def _train(
     expert = expert_return(demos)
     if expert["mean"] is None:
         print(f"{spec.demos} has no returns: the expert's score is unknown, results are not normalised")
+    make_env = env_maker(spec)
+    with make_env() as probe:  # the task's own bounds (UnclippedActions declares a wider space)
+        action_space = probe.unwrapped.action_space
+    # Before training too: the collapse monitor scores the policy's evaluations with it.
+    random = _summary(evaluate(make_env, random_policy(action_space, spec.seed), 10, _RANDOM_SEED + spec.seed))
     start = time.monotonic()
     outcome: dict[str, Any] | None
     if spec.method == "bc":
         outcome = _train_bc(spec, folder, used)
     else:
-        outcome = _train_rl(spec, folder, used, progress_bar, checkpoint_every_s, checkpoint_every_steps, callback)
+        scale = (expert["mean"], random["mean"])
+        outcome = _train_rl(spec, folder, used, scale, progress_bar, checkpoint_every_s, checkpoint_every_steps, callback)
     if outcome is None:
         return None
-    make_env = env_maker(spec)
-    with make_env() as probe:  # the task's own bounds (UnclippedActions declares a wider space)
-        action_space = probe.unwrapped.action_space
     result = {
         "spec": spec.to_dict(),
         "env_id": resolve_env_id(spec.task),
         "train_env_id": training_env_id(spec),
         "demo_pairs": len(used),
         "expert": expert,
-        "random": _summary(evaluate(make_env, random_policy(action_space, spec.seed), 10, _RANDOM_SEED + spec.seed)),
+        "random": random,
         "final": _summary(evaluate(make_env, load_run_policy(folder, "final"), spec.final_episodes, FINAL_SEED + spec.seed)),
         "best": _summary(evaluate(make_env, load_run_policy(folder, "best"), spec.final_episodes, FINAL_SEED + spec.seed)),
         "versions": package_versions(),
@@ -202,11 +205,13 @@ def _train_rl(
     spec: RunSpec,
     folder: Path,
     used: Demonstrations,
+    scale: tuple[float | None, float],
     progress_bar: bool,
     checkpoint_every_s: float,
     checkpoint_every_steps: int | None,
     callback: BaseCallback | None,
 ) -> dict[str, Any] | None:
+    """:param scale: the returns of the expert (``None``: unknown) and of a random policy, which score the run"""
     venv = make_vec_env(
         training_env_id(spec),
         n_envs=spec.n_envs,
@@ -255,6 +260,10 @@ def _train_rl(
             model.save_replay_buffer(f / REPLAY_BUFFER)
 
     best_at = [state["best_at"]]
+    monitor = CollapseMonitor(expert_return=scale[0], random_return=scale[1])
+    monitor.restore(state.get("collapse", []))
+    for steps, mean, _ in state["curve"]:
+        monitor.evaluation(int(steps), mean)
 
     def on_best(mean: float) -> None:
         best_at[0] = int(model.num_timesteps)
@@ -270,6 +279,7 @@ def _train_rl(
         best=state["best"] if state["best"] is not None else -np.inf,
         verbose=1,
         obs_transform=ordinary_observation if spec.absorbing else None,
+        on_evaluation=monitor.evaluation,
     )
     started, wall_before = time.monotonic(), state["train_wall_s"]
 
@@ -286,18 +296,12 @@ def _train_rl(
     checkpoints = RunCheckpointCallback(
         checkpoint, checkpoint_every_s, checkpoint_every_steps, extra=save_resumable, state=run_state
     )
-    monitor = CollapseMonitor()
-    monitor.restore(state.get("collapse", []))
     if sail is None:
         sail_callback: BaseCallback = SAILReplayCallback(reward_model, train_freq=spec.disc_every, collapse=monitor)
     else:
         sail_callback = sail.callback(train_freq=spec.n_g, rollouts=spec.disc_rollouts, collapse=monitor)
-    callbacks: list[BaseCallback] = [
-        sail_callback,
-        evaluations,
-        episodes,
-        checkpoints,
-    ]
+    # evaluations first: the one at the end of training comes before the SAIL callback's judgement of it
+    callbacks: list[BaseCallback] = [evaluations, sail_callback, episodes, checkpoints]
     if spec.bc_reg:  # its Adam state starts afresh on resuming: a few steps' difference, not saved
         callbacks.append(BCRegularizer(used, gradient_steps=spec.bc_reg, seed=spec.seed))
     callbacks += [callback] if callback is not None else []

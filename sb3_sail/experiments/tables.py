@@ -218,5 +218,5 @@ def seed_table(summaries: Mapping[str, Mapping[str, MethodSummary]], threshold: 
             count = f"{reached} of {len(s.seeds)}" if s.expert is not None and s.expert > s.random else ""
             lines.append(f"| {task} | {label} | " + " | ".join(cells) + f" | {s.normalized:.2f} | {count} |")
     if any(s.collapsed for by in summaries.values() for s in by.values()):
-        lines.append("\n† the run's collapse monitor reported during training (`sb3-sail status` says what, and when).")
+        lines.append("\n† the run's collapse monitor reported (`sb3-sail status` says what, and when).")
     return "\n".join(lines)
