@@ -153,10 +153,14 @@ class _CollapseWatch:
         self.monitor = monitor
         self.returns: list[float] = []
 
-    def start(self, demos: Demonstrations) -> None:
-        """Take the demonstrations' return, where the monitor was not told one, for the end-of-training condition."""
-        if self.monitor is not None and self.monitor.expert_return is None:
-            self.monitor.expert_return = demos.expert_return
+    def start(self, reward_model: SAILReward) -> None:
+        """Take the demonstrations' return and the method, where the monitor was not told them."""
+        if self.monitor is None:
+            return
+        if self.monitor.expert_return is None:
+            self.monitor.expert_return = reward_model.expert_demos.expert_return
+        if self.monitor.method is None:
+            self.monitor.method = reward_model.method
 
     def finish(self, callback: BaseCallback) -> None:
         if self.monitor is not None:
@@ -286,7 +290,7 @@ class SAILCallback(BaseCallback):
             self.wrapper = find_reward_wrapper(self.training_env)
             self.reward_model = self.wrapper.reward_model
         if _contains(self.training_env, self.wrapper):
-            self._watch.start(self.reward_model.expert_demos)
+            self._watch.start(self.reward_model)
             self.wrapper.start_recording()
             self.batches_rewards = (
                 self.batch_rewards
@@ -505,7 +509,7 @@ class SAILReplayCallback(BaseCallback):
                 f"the reward model has absorbing_state={self.reward_model.absorbing_state!r} (on-policy only)."
             )
         buffer.reward_model = self.reward_model
-        self._watch.start(self.reward_model.expert_demos)
+        self._watch.start(self.reward_model)
 
     def _on_training_end(self) -> None:
         self._watch.finish(self)

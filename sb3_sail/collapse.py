@@ -67,6 +67,8 @@ class CollapseMonitor:
     :param expert_return: the demonstrations' return; ``None``: unknown (the callbacks take it
         from their demonstrations' returns, where they have them)
     :param random_return: the return of a random policy, the score's zero
+    :param method: the reward's method (``"sail-b"``, ``"gail"``, ...), so that the end-of-training
+        advice names another; ``None``: unknown (the callbacks take it from their reward model)
     """
 
     def __init__(
@@ -82,6 +84,7 @@ class CollapseMonitor:
         learned_fraction: float = 0.5,
         expert_return: float | None = None,
         random_return: float = 0.0,
+        method: str | None = None,
     ) -> None:
         if not (0 <= reward_fraction < 1 and 0 <= return_fraction < 1):
             raise ValueError(
@@ -97,6 +100,7 @@ class CollapseMonitor:
         if not 0 <= learned_fraction < 1:
             raise ValueError(f"learned_fraction must be in [0, 1), got {learned_fraction}.")
         self.learned_fraction, self.expert_return, self.random_return = learned_fraction, expert_return, random_return
+        self.method = method
         #: ``(steps, mean return)`` of the policy's evaluations, as :meth:`evaluation` got them
         self.evaluations: list[tuple[int, float]] = []
         self.support_threshold, self.support_rise, self.support_after = support_threshold, support_rise, support_after
@@ -119,7 +123,7 @@ class CollapseMonitor:
 
     @property
     def reported(self) -> set[str]:
-        """:return: the kinds reported so far: ``"support"``, ``"reward"``, ``"return"``"""
+        """:return: the kinds reported so far: ``"support"``, ``"reward"``, ``"return"``, ``"unlearned"``"""
         return {report["kind"] for report in self.reports}
 
     def restore(self, reports: Iterable[dict[str, Any]]) -> None:
@@ -235,9 +239,16 @@ class CollapseMonitor:
             f"Training ended with the policy at {score:.2f} of the demonstrations' return: its latest evaluation "
             f"(at {at:,} steps) returned {last:.4g}, against the demonstrations' {self.expert_return:.4g} and a random "
             f"policy's {self.random_return:.4g}. It has not learned the task.{hint} Try another seed, more steps, or "
-            "another method (method='sail-b' or 'gail')."
+            f"{self._other_method()}."
         )
         return self._report("unlearned", num_timesteps, message)
+
+    def _other_method(self) -> str:
+        if self.method in ("gail", "gail-b"):
+            return "SAIL-b's reward (method='sail-b')"
+        if self.method is not None:
+            return "GAIL's reward (method='gail')"
+        return "another method (method='sail-b' or 'gail')"
 
     def _check_support(self, num_timesteps: int, support_mean: float) -> list[str]:
         self._supports.append(support_mean)

@@ -93,6 +93,19 @@ def test_training_that_ends_far_below_the_demonstrations_is_reported_once():
     never.evaluation(100, 10.0)
     [message] = never.finish(100)
     assert "has not learned the task" in message and "best evaluation" not in message
+    assert "another method (method='sail-b' or 'gail')" in message  # the monitor was not told which one runs
+
+
+@pytest.mark.parametrize(
+    ("method", "advice"),
+    [("sail-b", "GAIL's reward (method='gail')"), ("red", "GAIL's reward"), ("gail-b", "SAIL-b's reward")],
+)
+def test_the_end_of_training_advice_names_another_method_than_the_one_that_ran(method: str, advice: str):
+    monitor = CollapseMonitor(expert_return=1000.0, method=method)
+    monitor.evaluation(100, 10.0)
+    [message] = monitor.finish(100)
+    assert f"Try another seed, more steps, or {advice}" in message
+    assert f"method='{method}'" not in message
 
 
 @pytest.mark.parametrize(
@@ -157,10 +170,11 @@ def test_the_callback_says_when_training_ended_unlearned(cartpole_demos: Demonst
     )
     model = PPO("MlpPolicy", env, n_steps=64, batch_size=64, n_epochs=1, seed=0)
     model.set_logger(configure(str(tmp_path), ["csv", "log"]))
-    with pytest.warns(CollapseWarning, match="has not learned the task"):
+    with pytest.warns(CollapseWarning, match=r"has not learned the task.*SAIL-b's reward \(method='sail-b'\)"):
         model.learn(64 * 2 * 8, callback=[callback, evaluations])  # far too short to balance the pole
     monitor = callback.collapse_monitor
     assert monitor is not None and monitor.expert_return == 500.0  # from the demonstrations' returns
+    assert monitor.method == "gail"  # from the reward model
     assert [steps for steps, _ in monitor.evaluations] == [512, 1024]  # EvalCallback counts its own calls
     assert monitor.reported == {"unlearned"}
     assert "sail: Training ended with the policy at" in (tmp_path / "log.txt").read_text()
