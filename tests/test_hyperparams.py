@@ -68,6 +68,12 @@ def test_off_policy_settings_are_the_zoos_with_one_gradient_step_per_step():
     assert td3["buffer_size"] == 1_000_000 and td3["learning_rate"] == 1e-3 and td3["policy_kwargs"]["net_arch"] == [400, 300]
     with pytest.raises(ValueError, match="No off-policy settings"):
         off_policy_kwargs("trpo", 1000)
+    with pytest.raises(ValueError, match="No off-policy settings"):
+        off_policy_kwargs("tqc", 1000)  # sb3-contrib's TQC is not a runner algorithm; SBX's is
+    # SBX's algorithms take their SB3 counterparts' settings, TQC SAC's
+    assert off_policy_kwargs("sbx-sac", 300_000) == off_policy_kwargs("sbx-tqc", 300_000) == sac
+    assert off_policy_kwargs("sbx-crossq", 100_000) == off_policy_kwargs("crossq", 100_000)
+    assert off_policy_kwargs("crossq", 100_000)["policy_kwargs"]["net_arch"] == dict(pi=[256, 256], qf=[2048, 2048])
 
 
 def test_off_policy_reward_kwargs_put_dacs_defaults_under_the_users_settings():

@@ -358,6 +358,26 @@ def test_crossq_runs_where_sb3_contrib_has_it_and_is_refused_in_one_line_where_n
         tiny_sac_spec(pendulum_demos_file, "gail", algo="crossq")
 
 
+def test_sbx_crossq_trains_and_resumes_where_sbx_is_installed_and_is_refused_in_one_line_where_not(
+    pendulum_demos_file, tmp_path
+):
+    algo = "sbx-crossq"
+    try:
+        import sbx
+    except ImportError:  # imitation's pinned stack: CI's first stage
+        with pytest.raises(ValueError, match=r"is SBX's .* \(JAX\): pip install sbx-rl"):
+            tiny_sac_spec(pendulum_demos_file, "sail-b", algo=algo)
+        return
+    spec = tiny_sac_spec(pendulum_demos_file, "sail-b", algo=algo)
+    assert train(spec, tmp_path / "run", checkpoint_every_steps=300, callback=StopAt(300)) is None
+    result = train(spec, tmp_path / "run")  # resumed, its replay buffer and reward model with it
+    assert result["spec"]["algo"] == algo and result["steps"] == 600
+    assert result["disc_updates"] == 500  # a discriminator step per environment step from learning_starts
+    assert type(sbx.CrossQ.load(tmp_path / "run" / "best" / "model.zip")).__module__.startswith("sbx")
+    returns = evaluate(env_maker(RunSpec.from_dict(result["spec"])), load_run_policy(tmp_path / "run", "final"), 2, seed=0)
+    assert len(returns) == 2 and np.all(np.isfinite(returns))
+
+
 class LargestAction(BaseCallback):
     """The largest |action| the reward wrapper was given."""
 

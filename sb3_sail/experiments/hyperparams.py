@@ -19,7 +19,9 @@ __all__ = [
     "OFF_POLICY",
     "OFF_POLICY_GRAD_PENALTY",
     "PAPER_TRPO",
+    "SBX_ALGOS",
     "TASKS",
+    "algo_class",
     "is_mujoco",
     "off_policy_kwargs",
     "off_policy_reward_kwargs",
@@ -53,10 +55,13 @@ def paper_trpo_kwargs(n_envs: int, gamma: float = 0.99) -> dict[str, Any]:
     return dict(PAPER_TRPO, n_steps=PAPER_BATCH // n_envs, gamma=gamma, policy_kwargs=policy_kwargs)
 
 
+#: SBX's algorithms (JAX, ``pip install sbx-rl``) by the runner's names for them: the class in ``sbx``
+SBX_ALGOS = {"sbx-sac": "SAC", "sbx-tqc": "TQC", "sbx-crossq": "CrossQ"}
 #: Off-policy algorithms the runner trains through :class:`~sb3_sail.SAILReplayBuffer`.
-OFF_POLICY = ("sac", "td3", "crossq")
+OFF_POLICY = ("sac", "td3", "crossq", *SBX_ALGOS)
 
-#: the algorithm of each ``RunSpec.algo`` that this install has (sb3-contrib's CrossQ: >= 2.6)
+#: the algorithm of each ``RunSpec.algo`` that this install has (sb3-contrib's CrossQ: >= 2.6;
+#: SBX's are added by :func:`algo_class` when first asked for, so that JAX is imported only then)
 ALGO_CLASSES: dict[str, type[BaseAlgorithm]] = {"trpo": TRPO, "ppo": PPO, "sac": SAC, "td3": TD3}
 try:
     from sb3_contrib import CrossQ  # type: ignore[attr-defined,unused-ignore]
@@ -64,6 +69,34 @@ try:
     ALGO_CLASSES["crossq"] = CrossQ
 except ImportError:  # sb3-contrib < 2.6, as imitation pins it
     pass
+
+
+def algo_class(algo: str) -> type[BaseAlgorithm]:
+    """
+    :param algo: a ``RunSpec.algo``
+    :return: its class
+    :raises ValueError: in one line, saying what to install, where this install lacks it
+    """
+    if algo not in ALGO_CLASSES and algo in SBX_ALGOS:
+        try:
+            import sbx
+        except ImportError:
+            raise ValueError(
+                f"algo {algo} is SBX's {SBX_ALGOS[algo]} (JAX): pip install sbx-rl (it needs the newest stable-baselines3)."
+            ) from None
+        ALGO_CLASSES[algo] = getattr(sbx, SBX_ALGOS[algo])
+    if algo in ALGO_CLASSES:
+        return ALGO_CLASSES[algo]
+    if algo == "crossq":
+        import sb3_contrib
+
+        raise ValueError(
+            f"algo crossq is sb3-contrib's CrossQ, in sb3-contrib >= 2.6; this one is {sb3_contrib.__version__}: "
+            'pip install "sb3-contrib>=2.6" (imitation pins an older one).'
+        )
+    raise ValueError(f"Unknown algo {algo!r}; expected one of trpo, ppo, {', '.join(OFF_POLICY)}.")
+
+
 #: The discriminator's gradient penalty in off-policy runs (Discriminator-Actor-Critic's 10; the
 #: guide's "Off-policy" says why)
 OFF_POLICY_GRAD_PENALTY = 10.0
@@ -91,25 +124,27 @@ def off_policy_kwargs(algo: str, total_steps: int) -> dict[str, Any]:
     rate 1e-3, batch 256, one gradient step per step, Gaussian action noise 0.1 (the runner
     adds it: an object, not a setting) and 400 x 300 networks. DAC's TD3 was close to the latter.
     CrossQ (``hyperparams/crossq.yml``, ``Hopper-v4``): learning rate 1e-3, 5k random steps,
-    an actor update every 3 critic updates, 2 x 256 actor and 2 x 2048 critic.
+    an actor update every 3 critic updates, 2 x 256 actor and 2 x 2048 critic. TQC: SAC's.
+    SBX's algorithms (``"sbx-sac"``, ...) take the same settings as their SB3 counterparts.
 
-    :param algo: ``"sac"``, ``"td3"`` or ``"crossq"``
+    :param algo: one of :data:`OFF_POLICY`
     :param total_steps: the run's steps: the replay buffer holds all of them (at most 1M)
     """
+    base = algo.removeprefix("sbx-")
     # one gradient step per environment step, stated: TD3's own default was once once per episode
     kwargs: dict[str, Any] = dict(
         learning_starts=10_000, buffer_size=min(total_steps, 1_000_000), train_freq=1, gradient_steps=1
     )
-    if algo == "td3":
+    if base == "td3":
         kwargs.update(learning_rate=1e-3, batch_size=256, policy_kwargs=dict(net_arch=[400, 300]))
-    elif algo == "crossq":
+    elif base == "crossq":
         kwargs.update(
             learning_rate=1e-3,
             learning_starts=5_000,
             policy_delay=3,
             policy_kwargs=dict(net_arch=dict(pi=[256, 256], qf=[2048, 2048])),
         )
-    elif algo != "sac":
+    elif base not in ("sac", "tqc") or algo not in OFF_POLICY:
         raise ValueError(f"No off-policy settings for {algo!r}; expected one of {', '.join(OFF_POLICY)}.")
     return kwargs
 

@@ -36,7 +36,7 @@ from sb3_sail.compat import resolve_env_id
 from sb3_sail.demos.demonstrations import Demonstrations
 from sb3_sail.demos.rollouts import package_versions
 from sb3_sail.envs.vec_wrapper import VecSAILWrapper
-from sb3_sail.experiments.algorithms import ALGO_CLASSES, make_algo
+from sb3_sail.experiments.algorithms import make_algo
 from sb3_sail.experiments.checkpoint import (
     RunCheckpointCallback,
     atomic_json,
@@ -63,7 +63,7 @@ from sb3_sail.experiments.evaluation import (
     model_policy,
     random_policy,
 )
-from sb3_sail.experiments.hyperparams import off_policy_reward_kwargs
+from sb3_sail.experiments.hyperparams import algo_class, off_policy_reward_kwargs
 from sb3_sail.experiments.lock import run_folder_lock
 from sb3_sail.experiments.run_demos import check_demos_fit, expert_return, training_demos
 from sb3_sail.experiments.spec import RunSpec, uses_discriminator
@@ -239,7 +239,7 @@ def _train_rl(
     inner: Any = venv if sail is None else sail
     env: Any = VecNormalize(inner, norm_obs=True, norm_reward=False, gamma=spec.gamma) if spec.normalize else inner
     tb = str(folder / "tb")
-    model, state = resume_or_create(checkpoint, ALGO_CLASSES[spec.algo], env, lambda: make_algo(spec, env, tb), tb)
+    model, state = resume_or_create(checkpoint, algo_class(spec.algo), env, lambda: make_algo(spec, env, tb), tb)
     if state is not None:
         print(f"resuming {spec.name} from {model.num_timesteps} steps")
         if spec.off_policy:
@@ -390,7 +390,7 @@ def load_run_policy(folder: str | Path, which: str = "best") -> Policy:
     sub = folder / (BEST if which == "best" else CHECKPOINT)
     make_env = env_maker(spec)
     if spec.method != "bc":
-        return on_evaluation_env(spec, load_policy(sub, ALGO_CLASSES[spec.algo], training_env_maker(spec)))
+        return on_evaluation_env(spec, load_policy(sub, algo_class(spec.algo), training_env_maker(spec)))
     from sb3_sail.experiments.bc import make_bc_policy
 
     with make_env() as probe:

@@ -17,7 +17,7 @@ from typing import Any
 import yaml
 
 from sb3_sail.absorbing import check_absorbing_state
-from sb3_sail.experiments.hyperparams import ALGO_CLASSES, OFF_POLICY, is_mujoco, task_defaults
+from sb3_sail.experiments.hyperparams import OFF_POLICY, algo_class, is_mujoco, task_defaults
 from sb3_sail.rewards.discriminator import Discriminator
 from sb3_sail.rewards.methods import METHODS, PAPER_METHODS, REWARD_METHODS
 from sb3_sail.rewards.support import SupportEstimator
@@ -106,7 +106,8 @@ class RunSpec:
         environment step. On-policy, ``n_g`` and ``disc_rollouts`` set the schedule
     :param normalize: normalise the policy's observations (``VecNormalize``, reward untouched)
     :param algo: ``"trpo"`` (sb3-contrib, the paper's settings), ``"ppo"`` (SB3 defaults), or
-        off-policy ``"sac"`` or ``"td3"`` (rl-zoo's MuJoCo settings, rewards relabelled at
+        off-policy ``"sac"``, ``"td3"``, ``"crossq"`` (sb3-contrib >= 2.6), or SBX's ``"sbx-sac"``,
+        ``"sbx-tqc"``, ``"sbx-crossq"`` (``pip install sbx-rl``) (rl-zoo's MuJoCo settings, rewards relabelled at
         sampling time by :class:`~sb3_sail.SAILReplayBuffer`, the discriminator trained by
         :class:`~sb3_sail.SAILReplayCallback` with DAC's schedule; :meth:`for_task` gives them
         one environment, no observation normalisation and no cloned start)
@@ -221,13 +222,7 @@ class RunSpec:
             raise ValueError(f"reward_kwargs: disc_kwargs given, but {self.method} has no discriminator.")
         if self.algo not in ALGOS:
             raise ValueError(f"Unknown algo {self.algo!r}; expected one of {', '.join(ALGOS)}.")
-        if self.algo not in ALGO_CLASSES:
-            import sb3_contrib
-
-            raise ValueError(
-                f"algo {self.algo} is sb3-contrib's CrossQ, in sb3-contrib >= 2.6; this one is {sb3_contrib.__version__}: "
-                'pip install "sb3-contrib>=2.6" (imitation pins an older one).'
-            )
+        algo_class(self.algo)  # refuses, saying what to install, an algorithm this install lacks
         for name in _COUNT_FIELDS:
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}.")
@@ -283,7 +278,7 @@ class RunSpec:
 
     def _check_keyword_arguments(self) -> None:
         """Refuse a key the algorithm, discriminator or support estimator would not take, before anything is written."""
-        targets: list[tuple[str, Any, Any]] = [("algo_kwargs", self.algo_kwargs, ALGO_CLASSES.get(self.algo))]
+        targets: list[tuple[str, Any, Any]] = [("algo_kwargs", self.algo_kwargs, algo_class(self.algo))]
         for name, target in (("disc_kwargs", Discriminator), ("red_kwargs", SupportEstimator)):
             value = self.reward_kwargs.get(name) or {}
             if not isinstance(value, dict):
