@@ -207,6 +207,20 @@ def test_the_seeds_a_collapse_monitor_spoke_on_are_marked_and_kept_in_the_study(
     assert all(r["collapse"] == "" for r in read_study(tmp_path / "out").rows)
 
 
+def test_a_method_added_with_other_settings_gets_its_own_settings_line(tmp_path):
+    from sb3_sail.experiments.study import read_study
+
+    sail = [fake_result("sail-b", seed, [2900.0], [2900.0], [2900.0]) for seed in (0, 1)]
+    write_report(write_runs(sail, tmp_path / "sail"), tmp_path / "study", reps=200)
+    [alone] = read_study(tmp_path / "study").setup.values()
+    assert not alone.startswith("- ")  # one method: one unlabelled line
+    gail = [fake_result("gail", seed, [900.0], [900.0], [900.0]) for seed in (0, 1)]
+    write_report(write_runs(gail, tmp_path / "gail"), tmp_path / "study", reps=200, add=True)
+    [both] = read_study(tmp_path / "study").setup.values()
+    sail_line, gail_line = both.splitlines()
+    assert sail_line == f"- SAIL-b: {alone}" and gail_line.startswith("- GAIL: ") and "raw_actions" not in gail_line
+
+
 def test_runs_on_a_second_set_of_demonstrations_are_a_task_of_their_own(tmp_path):
     pytest.importorskip("rliable")
     from sb3_sail.experiments.aggregate import score_sets

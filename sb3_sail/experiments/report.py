@@ -37,6 +37,7 @@ from sb3_sail.experiments.study import (
     load_results,
     read_study,
     results_rows,
+    row_label,
     run_label,
     sort_rows,
     write_study,
@@ -150,16 +151,28 @@ def _run_key(row: Mapping[str, Any]) -> tuple[Any, ...]:
     return row["task"], row["variant"], row["method"], row["algo"], row["seed"], row.get("total_steps")
 
 
+def _by_method(text: str, rows: Sequence[Mapping[str, Any]], task: str) -> str:
+    """:return: the settings ``text`` of ``task`` labelled with the methods of its ``rows`` ("" where it has none)"""
+    if text.startswith("- "):  # labelled already
+        return text
+    methods = sorted({r["method"] for r in rows if row_label(r) == task})
+    return "\n".join(f"- {METHOD_LABELS.get(m, m)}: {text}" for m in methods)
+
+
 def merge_studies(kept: Study, new: Study) -> Study:
     """:return: ``kept`` with ``new``'s runs; of a run in both (same task, variant, method, algo, seed, steps): ``new``'s"""
     runs = {_run_key(r) for r in new.rows}
-    rows = [r for r in kept.rows if _run_key(r) not in runs] + new.rows
+    still = [r for r in kept.rows if _run_key(r) not in runs]
+    rows = still + new.rows
     # a curve row has no budget: match it on the rest of its run's key
     curve_runs = {k[:5] for k in runs}
     curves = [c for c in kept.curves if _run_key(c)[:5] not in curve_runs] + new.curves
     setup = dict(kept.setup)
     for task, text in new.setup.items():
-        setup[task] = text if setup.get(task, text) == text else setup[task] + "\n" + text
+        if setup.get(task, text) == text:
+            setup[task] = text
+        else:  # settings that differ: one line per method, as study_from_runs writes them
+            setup[task] = "\n".join(t for t in (_by_method(setup[task], still, task), _by_method(text, new.rows, task)) if t)
     return Study(rows=sort_rows(rows), curves=curves, title=kept.title, intro=kept.intro, setup=dict(sorted(setup.items())))
 
 
