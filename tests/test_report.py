@@ -240,3 +240,14 @@ def test_runs_on_a_second_set_of_demonstrations_are_a_task_of_their_own(tmp_path
     sail = score_sets(rows)["all tasks"]["sail-b"]
     assert sail.tasks == ("Hopper-v4", "Hopper-v4-demos-b")
     assert np.concatenate(sail.per_task) == pytest.approx([2900 / 3000, 2700 / 3000])
+
+
+def test_the_settings_line_names_each_off_policy_algorithm_and_its_discriminator_schedule():
+    from sb3_sail.experiments.report import describe_setup
+
+    for algo, name in (("sac", "SAC"), ("crossq", "CrossQ"), ("sbx-crossq", "SBX's CrossQ"), ("sbx-sac", "SBX's SAC")):
+        result = fake_result("sail-b", 0, [1.0], [1.0], [1.0], algo="sac", disc_every=10)
+        result["spec"]["algo"] = algo  # as an SBX run's result.json holds it, where SBX may not be installed
+        line = describe_setup(result)
+        assert line.startswith(f"{name}, 4 expert trajectories"), line
+        assert "discriminator: one gradient step every 10 environment steps, gradient penalty 10, no cloned start" in line

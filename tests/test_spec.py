@@ -135,3 +135,18 @@ def test_keyword_arguments_are_checked_against_what_takes_them():
         RunSpec.for_task("Hopper-v4", "sail-b", reward_kwargs={"red_kwargs": {"sigmaa": 1.0}})
     with pytest.raises(ValueError, match="seed must be >= 0"):
         RunSpec.for_task("Hopper-v4", "sail-b", seed=-1)
+
+
+def test_a_finished_runs_spec_reads_where_its_algorithm_is_not_installed(monkeypatch):
+    """A study of SBX runs is reported on a machine without SBX; only training refuses."""
+    from sb3_sail.experiments import hyperparams
+
+    monkeypatch.setitem(__import__("sys").modules, "sbx", None)  # as if not installed
+    monkeypatch.delitem(hyperparams.ALGO_CLASSES, "sbx-crossq", raising=False)
+    data = RunSpec.for_task("Pendulum-v1", "gail", demos="x.npz", algo="sac").to_dict() | {"algo": "sbx-crossq"}
+    with pytest.raises(ValueError, match="pip install sbx-rl"):
+        RunSpec.from_dict(data)
+    spec = RunSpec.from_dict(data, installed=False)
+    assert spec.algo == "sbx-crossq" and spec.name == "Pendulum-v1/gail-sbx-crossq/seed_0"
+    with pytest.raises(ValueError, match="pip install sbx-rl"):
+        RunSpec.from_dict(data)  # the check is back for the next spec

@@ -369,7 +369,7 @@ def grid_status(root: str | Path) -> list[tuple[str, str]]:
     root = Path(root)
     rows = []
     for data in _read_grid(root / "grid.json"):
-        spec = RunSpec.from_dict(data)
+        spec = RunSpec.from_dict(data, installed=False)
         folder = root / spec.name
         state = read_state(folder / "checkpoint")
         steps = read_progress(folder)

@@ -100,7 +100,7 @@ def _train(args: argparse.Namespace) -> int:
 def _result_line(result: dict[str, Any]) -> str:
     episodes = len(result["best"]["returns"])
     return (
-        f"{RunSpec.from_dict(result['spec']).name}: "
+        f"{RunSpec.from_dict(result['spec'], installed=False).name}: "
         f"best policy {result['best']['mean']:.1f} ± {result['best']['std']:.1f}, "
         f"final policy {result['final']['mean']:.1f} ± {result['final']['std']:.1f} ({episodes} episodes); "
         + (

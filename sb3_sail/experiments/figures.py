@@ -102,7 +102,7 @@ def plot_curves(
 
 
 def _run_label(result: Mapping[str, Any]) -> tuple[str, str, int]:
-    spec = RunSpec.from_dict(result["spec"])
+    spec = RunSpec.from_dict(result["spec"], installed=False)
     return run_label(result), spec.method_label, spec.seed
 
 

@@ -95,7 +95,7 @@ def goal_rewards(
 
     by_run = {}
     for result in results:
-        spec = RunSpec.from_dict(result["spec"])
+        spec = RunSpec.from_dict(result["spec"], installed=False)
         by_run[(run_label(result), spec.method_label, spec.seed)] = result
     out: dict[str, dict[str, list[float]]] = {}
     for task, by_method in summaries.items():

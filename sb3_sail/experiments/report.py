@@ -28,11 +28,12 @@ from sb3_sail.experiments.aggregate import (
 )
 from sb3_sail.experiments.checkpoint import atomic_text, read_json
 from sb3_sail.experiments.figures import plot_curves, plot_episode_lengths, plot_histograms, training_episodes
-from sb3_sail.experiments.hyperparams import off_policy_reward_kwargs
+from sb3_sail.experiments.hyperparams import OFF_POLICY, off_policy_reward_kwargs
 from sb3_sail.experiments.lunar_lander_report import goal_section, variant_section
 from sb3_sail.experiments.spec import RunSpec, uses_discriminator
 from sb3_sail.experiments.study import (
     Study,
+    algo_label,
     curve_rows,
     load_results,
     read_study,
@@ -60,11 +61,12 @@ def _schedule(spec: Mapping[str, Any]) -> str:
     reward_kwargs = dict(spec.get("reward_kwargs") or {})
     if uses_discriminator(spec["method"]):
         reward_kwargs.setdefault("disc_kwargs", {})
-    if spec.get("algo") in ("sac", "td3"):  # what the runner adds for an off-policy run
+    off_policy = spec.get("algo") in OFF_POLICY
+    if off_policy:  # what the runner adds for an off-policy run
         reward_kwargs = off_policy_reward_kwargs(reward_kwargs)
     penalty = (reward_kwargs.get("disc_kwargs") or {}).get("grad_penalty")
     penalised = f", gradient penalty {penalty:g}" if penalty else ""
-    if spec.get("algo") in ("sac", "td3"):
+    if off_policy:
         every = spec.get("disc_every", 1)
         steps = (
             "one gradient step per environment step (DAC's schedule)"
@@ -88,7 +90,7 @@ def describe_setup(result: Mapping[str, Any]) -> str:
     """:return: the settings of one run in words, for its task's section of the report"""
     spec = result["spec"]
     return (
-        f"{spec['algo'].upper()}, {spec['n_trajectories']} expert trajectories"
+        f"{algo_label(spec['algo'])}, {spec['n_trajectories']} expert trajectories"
         + (f" subsampled every {spec['subsample']}" if spec["subsample"] > 1 else " (full)")
         + f" ({result['demo_pairs']} pairs)"
         + ("; crash flag in the observation (the paper's numbers are without it)" if spec.get("crash_flag") else "")
@@ -104,7 +106,7 @@ def study_from_runs(results: Sequence[Mapping[str, Any]], title: str, intro: str
     :raises ValueError: where runs that a table would pool as seeds of one method (same task, method,
         algorithm and budget) differ in another setting, or share a seed
     """
-    specs = [RunSpec.from_dict(result["spec"]) for result in results]
+    specs = [RunSpec.from_dict(result["spec"], installed=False) for result in results]
     _check_poolable(results, specs)
     tasks = [run_label(result) for result in results]
     algos: dict[tuple[str, str], set[str]] = {}
@@ -114,7 +116,7 @@ def study_from_runs(results: Sequence[Mapping[str, Any]], title: str, intro: str
     for result, task, spec in zip(results, tasks, specs, strict=True):
         label = METHOD_LABELS.get(spec.method_label, spec.method_label)
         if len(algos[task, spec.method_label]) > 1:
-            label += f" ({spec.algo.upper()})"
+            label += f" ({algo_label(spec.algo)})"
         by_task.setdefault(task, {}).setdefault(label, describe_setup(result))
     setup = {}
     for task, by_method in sorted(by_task.items()):

@@ -6,6 +6,7 @@ benchmark, so another backend can execute the same specs.
 
 from __future__ import annotations
 
+import contextvars
 import dataclasses
 import inspect
 import json
@@ -55,6 +56,8 @@ def uses_discriminator(method: str) -> bool:
 
 VARIANTS = ("default", "no-terminal", "goal-terminal")  # sb3_sail.experiments.lunar_lander's, without importing Box2D
 ALGOS = ("trpo", "ppo", *OFF_POLICY)
+#: whether a spec made now refuses an algorithm this install lacks (:meth:`RunSpec.from_dict`'s ``installed``)
+_CHECK_INSTALLED: contextvars.ContextVar[bool] = contextvars.ContextVar("check_installed", default=True)
 _INT_FIELDS = (
     "seed",
     "n_trajectories",
@@ -222,7 +225,8 @@ class RunSpec:
             raise ValueError(f"reward_kwargs: disc_kwargs given, but {self.method} has no discriminator.")
         if self.algo not in ALGOS:
             raise ValueError(f"Unknown algo {self.algo!r}; expected one of {', '.join(ALGOS)}.")
-        algo_class(self.algo)  # refuses, saying what to install, an algorithm this install lacks
+        if _CHECK_INSTALLED.get():
+            algo_class(self.algo)  # refuses, saying what to install, an algorithm this install lacks
         for name in _COUNT_FIELDS:
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}.")
@@ -278,7 +282,9 @@ class RunSpec:
 
     def _check_keyword_arguments(self) -> None:
         """Refuse a key the algorithm, discriminator or support estimator would not take, before anything is written."""
-        targets: list[tuple[str, Any, Any]] = [("algo_kwargs", self.algo_kwargs, algo_class(self.algo))]
+        targets: list[tuple[str, Any, Any]] = [
+            ("algo_kwargs", self.algo_kwargs, algo_class(self.algo) if _CHECK_INSTALLED.get() else None)
+        ]
         for name, target in (("disc_kwargs", Discriminator), ("red_kwargs", SupportEstimator)):
             value = self.reward_kwargs.get(name) or {}
             if not isinstance(value, dict):
@@ -370,15 +376,24 @@ class RunSpec:
         return json.loads(json.dumps(dataclasses.asdict(self)))
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> RunSpec:
-        """:return: the spec of :meth:`to_dict`'s mapping; a ``ValueError`` for anything else"""
+    def from_dict(cls, data: dict[str, Any], installed: bool = True) -> RunSpec:
+        """
+        :param data: :meth:`to_dict`'s mapping
+        :param installed: refuse an algorithm this install lacks; ``False`` for a finished run's
+            spec read to report it (an SBX run reported where SBX is not installed)
+        :return: the spec; a ``ValueError`` for anything else
+        """
         if not isinstance(data, dict):
             raise ValueError(f"A run spec is a mapping of settings, got {type(data).__name__}.")
         fields = {f.name for f in dataclasses.fields(cls)}
         unknown, missing = sorted(set(data) - fields), sorted({"task", "method"} - set(data))
         if unknown or missing:
             raise ValueError(f"Not a run spec: unknown setting(s) {unknown}, missing {missing}.")
-        return cls(**data)
+        token = _CHECK_INSTALLED.set(installed)
+        try:
+            return cls(**data)
+        finally:
+            _CHECK_INSTALLED.reset(token)
 
 
 def parse_overrides(items: list[str]) -> dict[str, Any]:

@@ -31,6 +31,7 @@ __all__ = [
     "RESULTS_COLUMNS",
     "RESULTS_OPTIONAL",
     "Study",
+    "algo_label",
     "curve_rows",
     "demos_variant",
     "load_results",
@@ -58,6 +59,14 @@ METHOD_LABELS = dict(RUN_METHOD_LABELS)
 METHOD_LABELS.update({f"{m}+as": f"{label} + AS" for m, label in list(METHOD_LABELS.items()) if m != "bc"})
 #: Methods in the paper's order, then with absorbing states
 METHOD_ORDER = tuple(METHOD_LABELS)
+#: a results.csv algorithm's name in tables and settings lines
+ALGO_LABELS = {"crossq": "CrossQ", "sbx-sac": "SBX's SAC", "sbx-tqc": "SBX's TQC", "sbx-crossq": "SBX's CrossQ"}
+
+
+def algo_label(algo: str) -> str:
+    """:return: ``algo`` (a ``RunSpec.algo``) as tables name it: ``TRPO``, ``SAC``, ``SBX's CrossQ``"""
+    return ALGO_LABELS.get(algo, algo.upper())
+
 
 _INTS = ("seed", "total_steps", "step")
 _FLOATS = ("final_mean", "final_std", "best_mean", "best_std", "random_mean", "eval_mean", "eval_std")
@@ -82,7 +91,7 @@ def demos_variant(demos: str) -> str:
 
 
 def _key(result: Mapping[str, Any]) -> dict[str, Any]:
-    spec = RunSpec.from_dict(result["spec"])
+    spec = RunSpec.from_dict(result["spec"], installed=False)
     bc = spec.method == "bc"
     # runs on other demonstrations are another task of the study: their own table, their own rliable task
     variant = spec.variant

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from sb3_sail.experiments.aggregate import Interval
-from sb3_sail.experiments.study import METHOD_LABELS, METHOD_ORDER, method_rank, row_label
+from sb3_sail.experiments.study import METHOD_LABELS, METHOD_ORDER, algo_label, method_rank, row_label
 
 __all__ = [
     "METHOD_LABELS",
@@ -116,7 +116,7 @@ def _labels(keys: Sequence[tuple[str, str, str, int]]) -> dict[tuple[str, str, s
         same = [k for k in keys if k[:2] == (task, method)]
         label = METHOD_LABELS.get(method, method)
         if len({k[2] for k in same}) > 1:
-            label += f" ({algo.upper()})"
+            label += f" ({algo_label(algo)})"
         if len({k[3] for k in same if k[2] == algo}) > 1:
             label += f" ({steps:,} steps)"
         out[key] = label
