@@ -27,7 +27,7 @@ def make_algo(spec: RunSpec, env: Any, tensorboard_log: str) -> BaseAlgorithm:
             replay_buffer_class=SAILReplayBuffer,
             replay_buffer_kwargs=dict(absorbing=spec.absorbing),
         )
-        if spec.algo.removeprefix("sbx-") == "td3":
+        if spec.algo == "td3":
             n_actions = int(np.prod(env.action_space.shape))
             kwargs["action_noise"] = NormalActionNoise(np.zeros(n_actions), 0.1 * np.ones(n_actions))
     else:
