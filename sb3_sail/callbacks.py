@@ -570,7 +570,7 @@ class WatchEvaluations(BaseCallback):
 
         sail = env.callback()
         evaluations = EvalCallback(eval_env, callback_after_eval=WatchEvaluations(sail))
-        model.learn(1_000_000, callback=[sail, evaluations])
+        model.learn(1_000_000, callback=[evaluations, sail])
 
     :param watched: the :class:`SAILCallback` or :class:`SAILReplayCallback` (or a
         :class:`~sb3_sail.CollapseMonitor`) that takes the evaluations

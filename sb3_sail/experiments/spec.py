@@ -218,15 +218,14 @@ class RunSpec:
             raise ValueError(
                 f"reward_kwargs: unknown key(s) {', '.join(sorted(unknown_reward))}; expected {', '.join(known_reward)}."
             )
-        self._check_keyword_arguments()
+        if self.algo not in ALGOS:
+            raise ValueError(f"Unknown algo {self.algo!r}; expected one of {', '.join(ALGOS)}.")
+        # refuses, saying what to install, an algorithm this install lacks (not for a finished run's spec)
+        self._check_keyword_arguments(algo_class(self.algo) if _CHECK_INSTALLED.get() else None)
         if not uses_support(self.method) and self.reward_kwargs.get("red_kwargs"):
             raise ValueError(f"reward_kwargs: red_kwargs given, but {self.method} has no support estimator.")
         if not uses_discriminator(self.method) and self.reward_kwargs.get("disc_kwargs"):
             raise ValueError(f"reward_kwargs: disc_kwargs given, but {self.method} has no discriminator.")
-        if self.algo not in ALGOS:
-            raise ValueError(f"Unknown algo {self.algo!r}; expected one of {', '.join(ALGOS)}.")
-        if _CHECK_INSTALLED.get():
-            algo_class(self.algo)  # refuses, saying what to install, an algorithm this install lacks
         for name in _COUNT_FIELDS:
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}.")
@@ -280,11 +279,13 @@ class RunSpec:
             if self.off_policy and self.reward_kwargs["absorbing_state"] != "zeros":
                 raise ValueError(f"{self.algo}'s replay buffer stores DAC's absorbing state: absorbing_state 'zeros' only.")
 
-    def _check_keyword_arguments(self) -> None:
-        """Refuse a key the algorithm, discriminator or support estimator would not take, before anything is written."""
-        targets: list[tuple[str, Any, Any]] = [
-            ("algo_kwargs", self.algo_kwargs, algo_class(self.algo) if _CHECK_INSTALLED.get() else None)
-        ]
+    def _check_keyword_arguments(self, algo_cls: type | None) -> None:
+        """
+        Refuse a key the algorithm, discriminator or support estimator would not take, before anything is written.
+
+        :param algo_cls: the algorithm's class; ``None``: not checked
+        """
+        targets: list[tuple[str, Any, Any]] = [("algo_kwargs", self.algo_kwargs, algo_cls)]
         for name, target in (("disc_kwargs", Discriminator), ("red_kwargs", SupportEstimator)):
             value = self.reward_kwargs.get(name) or {}
             if not isinstance(value, dict):
