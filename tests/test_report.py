@@ -84,6 +84,7 @@ def test_a_study_keeps_its_title_and_introduction_when_its_runs_are_reported_aga
             "discriminator: 3 gradient steps every 3 iterations, gradient penalty 5; policy cloned first",
         ),
         (dict(task="LunarLander", bc_reg=10), "policy cloned first (1000 steps), 10 cloning steps after each policy update"),
+        (dict(bc_reg=10, bc_reg_decay=200_000), "10 cloning steps after each policy update (fading to none at 200,000 steps)"),
     ],
 )
 def test_report_says_what_settings_the_runs_had(tmp_path, spec, says):

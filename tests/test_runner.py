@@ -268,6 +268,11 @@ def test_bc_reg_clones_after_each_policy_update_but_the_first_rollout(demos_file
     monkeypatch.setattr(PolicyCloner, "fit", lambda self, steps, *args: fits.append(steps) or fit(self, steps, *args))
     train(tiny_spec(demos_file, "gail", total_steps=2048, eval_episodes=1, bc_reg=7), tmp_path / "pulled")
     assert fits == [1000, 7]  # the cloned start, then one pull between the two rollouts
+    fits.clear()
+    train(tiny_spec(demos_file, "gail", total_steps=2048, eval_episodes=1, bc_reg=7, bc_reg_decay=1024), tmp_path / "faded")
+    assert fits == [1000]  # the pull's learning rate reached 0 at the second rollout's 1024 steps
+    with pytest.raises(ValueError, match="bc_reg_decay needs bc_reg"):
+        tiny_spec(demos_file, "gail", bc_reg_decay=1000)
     with pytest.raises(ValueError, match="not BC or off-policy"):
         tiny_spec(demos_file, "bc", bc_reg=10)
     with pytest.raises(ValueError, match="bc_reg must be >= 0"):

@@ -303,7 +303,9 @@ def _train_rl(
     # evaluations first: the one at the end of training comes before the SAIL callback's judgement of it
     callbacks: list[BaseCallback] = [evaluations, sail_callback, episodes, checkpoints]
     if spec.bc_reg:  # its Adam state starts afresh on resuming: a few steps' difference, not saved
-        callbacks.append(BCRegularizer(used, gradient_steps=spec.bc_reg, seed=spec.seed))
+        callbacks.append(
+            BCRegularizer(used, gradient_steps=spec.bc_reg, decay_steps=spec.bc_reg_decay or None, seed=spec.seed)
+        )
     callbacks += [callback] if callback is not None else []
     finished = learn_remaining(model, spec.total_steps, callbacks, progress_bar, tb_log_name=spec.method)
     env.close()

@@ -73,9 +73,10 @@ _INT_FIELDS = (
     "bc_batches",
     "bc_init",
     "bc_reg",
+    "bc_reg_decay",
 )
 # the integer fields that count something: at least 1 (a seed may be 0, eval_every 0 means "20 per run")
-_COUNT_FIELDS = tuple(name for name in _INT_FIELDS if name not in ("seed", "eval_every", "bc_init", "bc_reg"))
+_COUNT_FIELDS = tuple(name for name in _INT_FIELDS if name not in ("seed", "eval_every", "bc_init", "bc_reg", "bc_reg_decay"))
 
 
 def task_label(task: str, variant: str) -> str:
@@ -128,6 +129,8 @@ class RunSpec:
         spec written without the field ran with
     :param bc_reg: gradient steps of behavioural cloning after each policy update
         (:class:`~sb3_sail.BCRegularizer`, its defaults otherwise); 0: none, the default
+    :param bc_reg_decay: environment steps over which ``bc_reg``'s learning rate falls linearly
+        to 0 (``BCRegularizer``'s ``decay_steps``); 0: it stays
     :param variant: LunarLander's terminal variant to train on: ``"default"``, ``"no-terminal"``
         or ``"goal-terminal"`` (:mod:`sb3_sail.experiments.lunar_lander`); evaluation always uses the default
     :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`); not with BC or no-terminal
@@ -171,6 +174,7 @@ class RunSpec:
     bc_batches: int = 10_000
     bc_init: int = 0
     bc_reg: int = 0
+    bc_reg_decay: int = 0
     variant: str = "default"
     absorbing: bool = False
     crash_flag: bool = False
@@ -248,6 +252,8 @@ class RunSpec:
             raise ValueError(f"bc_reg must be >= 0 (0: no cloning steps after the policy updates), got {self.bc_reg}.")
         if self.bc_reg and (self.off_policy or self.method == "bc"):
             raise ValueError("bc_reg pulls an on-policy adversarial run's policy to the demonstrations: not BC or off-policy.")
+        if self.bc_reg_decay < 0 or (self.bc_reg_decay and not self.bc_reg):
+            raise ValueError(f"bc_reg_decay needs bc_reg > 0 and is >= 0 (0: no decay), got {self.bc_reg_decay}.")
         if self.bc_init and self.method == "bc":
             raise ValueError("bc_init initialises an adversarial run's policy; BC itself has bc_batches.")
         if self.eval_every < 0:
