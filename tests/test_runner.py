@@ -271,7 +271,7 @@ def test_bc_reg_clones_after_each_policy_update_but_the_first_rollout(demos_file
     fits.clear()
     train(tiny_spec(demos_file, "gail", total_steps=2048, eval_episodes=1, bc_reg=7, bc_reg_decay=1024), tmp_path / "faded")
     assert fits == [1000]  # the pull's learning rate reached 0 at the second rollout's 1024 steps
-    with pytest.raises(ValueError, match="bc_reg_decay needs bc_reg"):
+    with pytest.raises(ValueError, match="bc_reg_decay must be >= 0 and needs bc_reg > 0"):
         tiny_spec(demos_file, "gail", bc_reg_decay=1000)
     with pytest.raises(ValueError, match="not BC or off-policy"):
         tiny_spec(demos_file, "bc", bc_reg=10)

@@ -253,7 +253,10 @@ class RunSpec:
         if self.bc_reg and (self.off_policy or self.method == "bc"):
             raise ValueError("bc_reg pulls an on-policy adversarial run's policy to the demonstrations: not BC or off-policy.")
         if self.bc_reg_decay < 0 or (self.bc_reg_decay and not self.bc_reg):
-            raise ValueError(f"bc_reg_decay needs bc_reg > 0 and is >= 0 (0: no decay), got {self.bc_reg_decay}.")
+            raise ValueError(
+                f"bc_reg_decay must be >= 0 and needs bc_reg > 0 (0: the pull does not fade), "
+                f"got bc_reg_decay={self.bc_reg_decay} with bc_reg={self.bc_reg}."
+            )
         if self.bc_init and self.method == "bc":
             raise ValueError("bc_init initialises an adversarial run's policy; BC itself has bc_batches.")
         if self.eval_every < 0:
