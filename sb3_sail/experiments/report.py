@@ -77,9 +77,8 @@ def _schedule(spec: Mapping[str, Any]) -> str:
     rollouts = spec.get("disc_rollouts", 1)
     steps = "one gradient step (the paper's)" if rollouts == 1 else f"{rollouts} gradient steps"
     cloned = f"; policy cloned first ({spec['bc_init']} steps)" if spec.get("bc_init") else "; no cloned start"
-    pulled = f", {spec['bc_reg']} cloning steps after each policy update" if spec.get("bc_reg") else ""
-    if spec.get("bc_reg") and spec.get("bc_reg_decay"):
-        pulled += f" (fading to none at {spec['bc_reg_decay']:,} steps)"
+    fading = f" (fading to none at {spec['bc_reg_decay']:,} steps)" if spec.get("bc_reg_decay") else ""
+    pulled = f", {spec['bc_reg']} cloning steps after each policy update{fading}" if spec.get("bc_reg") else ""
     return f"; discriminator: {steps} every {spec['n_g']} iterations{penalised}" + cloned + pulled
 
 
