@@ -18,7 +18,7 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.vec_env import VecNormalize
 
-from sb3_sail import UnclippedActions, VecSAILWrapper, load_demos, pretrain_policy
+from sb3_sail import BCRegularizer, UnclippedActions, VecSAILWrapper, load_demos, pretrain_policy
 
 parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 parser.add_argument("--steps", type=int, default=3_000_000, help="TRPO's environment steps")
@@ -43,8 +43,10 @@ net = dict(net_arch=dict(pi=[100, 100], vf=[100, 100]), activation_fn=th.nn.Tanh
 model = TRPO("MlpPolicy", venv, n_steps=128, target_kl=0.01, cg_max_steps=10, cg_damping=0.1, gae_lambda=0.97,
              n_critic_updates=5, learning_rate=1e-3, gamma=0.99, policy_kwargs=net, seed=args.seed)  # fmt: skip
 pretrain_policy(model, demos)  # start from a cloned policy (not in the paper; see the guide)
-# the callback trains the discriminator every 3 rollouts (the paper's n_G), on each of them
-model.learn(args.steps, callback=venv.callback(train_freq=3), progress_bar=True)
+# the callback trains the discriminator every 3 rollouts (the paper's n_G), on each of them; BCRegularizer
+# pulls the policy back to the clone after each update, less and less until 200k steps (not in the paper)
+pull = BCRegularizer(demos, gradient_steps=10, decay_steps=200_000, seed=args.seed)
+model.learn(args.steps, callback=[venv.callback(train_freq=3), pull], progress_bar=True)
 
 # the environment's own reward: Monitor sits below every wrapper; the normaliser is frozen
 eval_env = VecNormalize(make_vec_env("HalfCheetah-v4", n_envs=1, seed=args.seed + 1000, wrapper_class=UnclippedActions),

@@ -17,6 +17,23 @@ def test_for_task_takes_the_papers_defaults_then_overrides():
     assert spec.eval_interval == 50 and RunSpec.for_task("Ant-v4", "gail", eval_every=7).eval_interval == 7
 
 
+def test_runs_with_a_cloned_start_on_mujoco_are_pulled_back_to_the_clone_until_200k_steps():
+    for method in ("sail-b", "gail", "red"):
+        spec = RunSpec.for_task("Walker2d-v4", method)
+        assert (spec.bc_init, spec.bc_reg, spec.bc_reg_decay) == (1000, 10, 200_000)
+    assert RunSpec.for_task("Hopper-v4", "sail-b", bc_reg=3).bc_reg_decay == 200_000
+    # taking the pull out, or the clone it keeps, leaves a valid spec with neither
+    assert RunSpec.for_task("Hopper-v4", "sail-b", bc_reg=0).bc_reg_decay == 0
+    assert RunSpec.for_task("Hopper-v4", "sail-b", bc_init=0).bc_reg == 0
+    assert RunSpec.for_task("Hopper-v4", "sail-b", bc_reg_decay=0).bc_reg == 10  # a pull that stays
+    # not where the pull was not measured, nor where there is no clone to keep
+    assert RunSpec.for_task("LunarLander-v3", "sail-b").bc_reg == 0  # its studies set a pull that stays
+    assert RunSpec.for_task("Hopper-v4", "bc").bc_reg == 0
+    assert RunSpec.for_task("Hopper-v4", "sail-b", algo="sac").bc_reg == 0
+    # a spec written before the default reads as what it ran with
+    assert RunSpec.from_dict({"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz"}).bc_reg == 0
+
+
 def test_round_trip_through_json_types():
     spec = RunSpec.for_task("Hopper-v4", "sail", reward_kwargs={"red_kwargs": {"target_arch": (8, 8)}})
     again = RunSpec.from_dict(spec.to_dict())

@@ -128,9 +128,11 @@ class RunSpec:
         :meth:`for_task` gives adversarial methods 1000; the field's own default, 0, is what a
         spec written without the field ran with
     :param bc_reg: gradient steps of behavioural cloning after each policy update
-        (:class:`~sb3_sail.BCRegularizer`, its defaults otherwise); 0: none, the default
+        (:class:`~sb3_sail.BCRegularizer`, its defaults otherwise); 0: none. :meth:`for_task` gives
+        runs with a cloned start on the MuJoCo tasks 10; the field's own default is 0
     :param bc_reg_decay: environment steps over which ``bc_reg``'s learning rate falls linearly
-        to 0 (``BCRegularizer``'s ``decay_steps``); 0: it stays
+        to 0 (``BCRegularizer``'s ``decay_steps``); 0: it stays. :meth:`for_task` gives 200,000
+        where it gives ``bc_reg``
     :param variant: LunarLander's terminal variant to train on: ``"default"``, ``"no-terminal"``
         or ``"goal-terminal"`` (:mod:`sb3_sail.experiments.lunar_lander`); evaluation always uses the default
     :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`); not with BC or no-terminal
@@ -334,6 +336,11 @@ class RunSpec:
         adversarial = method != "bc"
         # a cloned start for on-policy adversarial runs (BC is cloning; DAC's setting has none)
         defaults["bc_init"] = 1000 if adversarial and not off_policy else 0
+        # and on the MuJoCo tasks a pull back to it after each update, fading to none at 200k steps:
+        # without it the clone fell early on Walker2d's second set (docs/results/robustness)
+        pulled = is_mujoco(task) and overrides.get("bc_init", defaults["bc_init"]) > 0
+        defaults["bc_reg"] = 10 if pulled else 0
+        defaults["bc_reg_decay"] = 200_000 if pulled and overrides.get("bc_reg", 10) > 0 else 0
         # the reward sees the sampled actions on the MuJoCo tasks, where it has a support term
         # (GAIL's discriminator alone did worse with them: CHANGELOG, 0.5.0), on-policy only
         defaults["raw_actions"] = is_mujoco(task) and uses_support(method) and not off_policy
