@@ -15,7 +15,8 @@ def test_write_report_from_run_folders(tmp_path):
     assert text.startswith("# Test") and "3 finished runs" in text and "## Hopper-v4" in text
     assert (
         "- GAIL: TRPO, 4 expert trajectories subsampled every 20 (200 pairs); "
-        "discriminator: 3 gradient steps every 3 iterations; policy cloned first (1000 steps); environment" in text
+        "discriminator: 3 gradient steps every 3 iterations; policy cloned first (1000 steps), 10 cloning steps "
+        "after each policy update (fading to none at 200,000 steps); environment" in text
     )
     for figure in ("curves.png", "histograms.png"):
         assert (tmp_path / "out" / figure).stat().st_size > 10_000
@@ -178,7 +179,7 @@ def test_runs_a_table_would_pool_must_share_their_settings(tmp_path):
 
     mixed = [fake_result("sail-b", 0, [1.0], [1.0], [1.0]), fake_result("sail-b", 1, [2.0], [2.0], [2.0], bc_reg=5)]
     with pytest.raises(
-        ValueError, match=r"Hopper-v4 sail-b \(trpo, 3,000 steps\) with seeds 0 and 1 differ in bc_reg \(0 and 5\)"
+        ValueError, match=r"Hopper-v4 sail-b \(trpo, 3,000 steps\) with seeds 0 and 1 differ in bc_reg \(10 and 5\)"
     ):
         study_from_runs(mixed, "t")
     twice = [fake_result("sail-b", 0, [1.0], [1.0], [1.0]), fake_result("sail-b", 0, [2.0], [2.0], [2.0])]
