@@ -288,3 +288,21 @@ def test_a_ray_address_where_nothing_listens_is_one_line_and_writes_nothing(tmp_
     assert main([*bench, "--out", str(tmp_path / "b"), "--backend", "ray", "--address", f"127.0.0.1:{port}"]) == 2
     assert f"No Ray cluster answered at 127.0.0.1:{port}" in _one_line_error(capsys, "benchmark")
     assert not (tmp_path / "b").exists()
+
+
+def test_report_csv_only_with_add_keeps_the_studys_other_runs_and_its_intro(tmp_path, capsys):
+    """``--csv-only --add`` once wrote the new runs alone over the study, its intro lost."""
+    from report_fixtures import fake_result, three_runs, write_runs
+
+    from sb3_sail.experiments.study import read_study, write_study
+
+    study_dir = tmp_path / "study"
+    assert main(["report", str(write_runs(three_runs(), tmp_path / "first")), "--out", str(study_dir), "--csv-only"]) == 0
+    kept = read_study(study_dir)
+    kept.intro = "How these runs were made."
+    write_study(kept, study_dir)
+    again = write_runs([fake_result("sail-b", 1, [3000.0], [3000.0], [3000.0])], tmp_path / "second")
+    assert main(["report", str(again), "--out", str(study_dir), "--csv-only", "--add"]) == 0
+    study = read_study(study_dir)
+    assert [(r["method"], r["seed"]) for r in study.rows] == [("gail", 0), ("gail", 1), ("sail-b", 0), ("sail-b", 1)]
+    assert study.intro == "How these runs were made." and "4 runs in" in capsys.readouterr().out

@@ -177,8 +177,8 @@ def _status(args: argparse.Namespace) -> int:
 
 
 def _report(args: argparse.Namespace) -> int:
-    from sb3_sail.experiments.report import study_from_runs, write_report
-    from sb3_sail.experiments.study import load_results, write_study
+    from sb3_sail.experiments.report import write_report, write_study_of_runs
+    from sb3_sail.experiments.study import load_results
 
     study_folder = (args.root / "results.csv").is_file() and not any(args.root.glob("**/result.json"))
     out = args.out or (args.root if study_folder else args.root / "report")
@@ -186,8 +186,8 @@ def _report(args: argparse.Namespace) -> int:
         results = load_results(args.root)
         if not results:
             raise FileNotFoundError(f"No finished runs (result.json) under {args.root}.")
-        write_study(study_from_runs(results, args.title or "Benchmark"), out)
-        print(f"{len(results)} runs written to {out / 'results.csv'}, {out / 'curves.csv'} and {out / 'study.yaml'}")
+        study = write_study_of_runs(results, out, args.title, args.add)
+        print(f"{len(study.rows)} runs in {out / 'results.csv'}, {out / 'curves.csv'} and {out / 'study.yaml'}")
         return 0
     path = write_report(args.root, out, title=args.title, reps=args.reps, add=args.add)
     print(f"report written to {path}")

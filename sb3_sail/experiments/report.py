@@ -179,6 +179,24 @@ def merge_studies(kept: Study, new: Study) -> Study:
     return Study(rows=sort_rows(rows), curves=curves, title=kept.title, intro=kept.intro, setup=dict(sorted(setup.items())))
 
 
+def write_study_of_runs(results: Sequence[Mapping[str, Any]], out: Path, title: str | None = None, add: bool = False) -> Study:
+    """
+    Write the study of finished runs to ``out``, keeping the title and introduction of one already there.
+
+    :param results: the runs' ``result.json`` contents
+    :param out: the study folder
+    :param title: the study's heading; default: the one in ``out``, else ``Benchmark``
+    :param add: add the runs to the study already in ``out`` (a run in both is replaced) instead of writing it anew
+    :return: the study written
+    """
+    kept = read_study(out) if (out / "study.yaml").is_file() else None
+    study = study_from_runs(results, title or (kept.title if kept else "Benchmark"), kept.intro if kept else "")
+    if add and kept is not None:
+        study = merge_studies(kept, study)
+    write_study(study, out)
+    return study
+
+
 def write_report(
     source: str | Path, out: str | Path | None = None, title: str | None = None, reps: int = REPS, add: bool = False
 ) -> Path:
@@ -199,11 +217,7 @@ def write_report(
     out = Path(out) if out is not None else source
     results = load_results(source)
     if results:
-        kept = read_study(out) if (out / "study.yaml").is_file() else None
-        study = study_from_runs(results, title or (kept.title if kept else "Benchmark"), kept.intro if kept else "")
-        if add and kept is not None:
-            study = merge_studies(kept, study)
-        write_study(study, out)
+        study = write_study_of_runs(results, out, title, add)
     elif (source / "results.csv").is_file():
         study = read_study(source)
         if title:
