@@ -340,7 +340,7 @@ class RunSpec:
         # without it the clone fell early on Walker2d's second set (docs/results/robustness)
         pulled = is_mujoco(task) and overrides.get("bc_init", defaults["bc_init"]) > 0
         defaults["bc_reg"] = 10 if pulled else 0
-        defaults["bc_reg_decay"] = 200_000 if pulled and overrides.get("bc_reg", 10) > 0 else 0
+        defaults["bc_reg_decay"] = 200_000 if pulled and overrides.get("bc_reg", defaults["bc_reg"]) > 0 else 0
         # the reward sees the sampled actions on the MuJoCo tasks, where it has a support term
         # (GAIL's discriminator alone did worse with them: CHANGELOG, 0.5.0), on-policy only
         defaults["raw_actions"] = is_mujoco(task) and uses_support(method) and not off_policy
