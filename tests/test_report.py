@@ -223,6 +223,20 @@ def test_a_method_added_with_other_settings_gets_its_own_settings_line(tmp_path)
     assert sail_line == f"- SAIL-b: {alone}" and gail_line.startswith("- GAIL: ") and "raw_actions" not in gail_line
 
 
+def test_adding_seeds_of_a_method_already_in_the_study_keeps_one_settings_line_per_method(tmp_path):
+    """Each ``--add`` of another seed once appended its method's line again."""
+    from sb3_sail.experiments.study import read_study
+
+    first = [fake_result("sail-b", 0, [2900.0], [2900.0], [2900.0]), fake_result("gail", 0, [900.0], [900.0], [900.0])]
+    write_report(write_runs(first, tmp_path / "first"), tmp_path / "study", reps=200)
+    [before] = read_study(tmp_path / "study").setup.values()
+    for method, seed in (("sail-b", 1), ("gail", 1), ("sail-b", 2)):  # one method at a time, as a queue of runs adds them
+        more = [fake_result(method, seed, [1000.0], [1000.0], [1000.0])]
+        write_report(write_runs(more, tmp_path / f"{method}{seed}"), tmp_path / "study", reps=200, add=True)
+    [after] = read_study(tmp_path / "study").setup.values()
+    assert after == before and sorted(line.split(":")[0] for line in after.splitlines()) == ["- GAIL", "- SAIL-b"]
+
+
 def test_runs_on_a_second_set_of_demonstrations_are_a_task_of_their_own(tmp_path):
     pytest.importorskip("rliable")
     from sb3_sail.experiments.aggregate import score_sets

@@ -119,12 +119,14 @@ def study_from_runs(results: Sequence[Mapping[str, Any]], title: str, intro: str
         if len(algos[task, spec.method_label]) > 1:
             label += f" ({algo_label(spec.algo)})"
         by_task.setdefault(task, {}).setdefault(label, describe_setup(result))
-    setup = {}
-    for task, by_method in sorted(by_task.items()):
-        texts = set(by_method.values())
-        # one line where every method of the task had the same settings, else one per method
-        setup[task] = texts.pop() if len(texts) == 1 else "\n".join(f"- {m}: {t}" for m, t in by_method.items())
+    setup = {task: _setup_text(by_method) for task, by_method in sorted(by_task.items())}
     return Study(rows=results_rows(results), curves=curve_rows(results), title=title, intro=intro, setup=setup)
+
+
+def _setup_text(by_method: Mapping[str, str]) -> str:
+    """:return: one line where every method of a task had the same settings, else one line per method"""
+    texts = set(by_method.values())
+    return texts.pop() if len(texts) == 1 else "\n".join(f"- {m}: {t}" for m, t in by_method.items())
 
 
 def _check_poolable(results: Sequence[Mapping[str, Any]], specs: Sequence[RunSpec]) -> None:
@@ -154,12 +156,12 @@ def _run_key(row: Mapping[str, Any]) -> tuple[Any, ...]:
     return row["task"], row["variant"], row["method"], row["algo"], row["seed"], row.get("total_steps")
 
 
-def _by_method(text: str, rows: Sequence[Mapping[str, Any]], task: str) -> str:
-    """:return: the settings ``text`` of ``task`` labelled with the methods of its ``rows`` ("" where it has none)"""
-    if text.startswith("- "):  # labelled already
-        return text
+def _by_method(text: str, rows: Sequence[Mapping[str, Any]], task: str) -> dict[str, str]:
+    """:return: the settings ``text`` of ``task``, per method label (of its ``rows`` where ``text`` names none)"""
+    if text.startswith("- "):  # one line per method already: "- LABEL: settings"
+        return dict(line[2:].split(": ", 1) for line in text.splitlines())
     methods = sorted({r["method"] for r in rows if row_label(r) == task})
-    return "\n".join(f"- {METHOD_LABELS.get(m, m)}: {text}" for m in methods)
+    return {METHOD_LABELS.get(m, m): text for m in methods}
 
 
 def merge_studies(kept: Study, new: Study) -> Study:
@@ -174,8 +176,8 @@ def merge_studies(kept: Study, new: Study) -> Study:
     for task, text in new.setup.items():
         if setup.get(task, text) == text:
             setup[task] = text
-        else:  # settings that differ: one line per method, as study_from_runs writes them
-            setup[task] = "\n".join(t for t in (_by_method(setup[task], still, task), _by_method(text, new.rows, task)) if t)
+        else:  # a method's new settings replace its old ones
+            setup[task] = _setup_text(_by_method(setup[task], still, task) | _by_method(text, new.rows, task))
     return Study(rows=sort_rows(rows), curves=curves, title=kept.title, intro=kept.intro, setup=dict(sorted(setup.items())))
 
 
