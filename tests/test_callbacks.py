@@ -301,14 +301,15 @@ def test_the_schedule_resumes_where_it_stopped(pendulum_env, pendulum_demos, rew
 
 
 def test_sac_imitates_a_pendulum_swing_up_from_the_learned_reward(pendulum_demos):
-    # measured with 0.11.0: -197, -206 and -209 after 4000 steps with SAC seeds 0, 1 and 2 (expert
-    # -180, random about -1200); small networks and batches because SAC's update per step is what
-    # this test's time goes to
+    # measured at 0.14.0: -187, -192, -198 and -191 after 6000 steps with SAC seeds 0-3 (expert
+    # -180, random about -1200); after 4000, -560, -198, -258 and -484: seed 0 swings up between
+    # 4000 and 5000 steps, later on some CPUs than others. Small networks and batches because
+    # SAC's update per step is what this test's time goes to
     env = gym.make("Pendulum-v1")
     demos = pendulum_demos.subsample(5, seed=0)
     reward = SAILReward(env.observation_space, env.action_space, demos, "sail-b", red_kwargs=FAST_RED, seed=0)
     model = sac(env, learning_rate=2e-3, batch_size=128, policy_kwargs={"net_arch": [64, 64]})
-    model.learn(4000, callback=SAILReplayCallback(reward, batch_size=128))
+    model.learn(6000, callback=SAILReplayCallback(reward, batch_size=128))
     evaluation = Monitor(gym.make("Pendulum-v1"))
     evaluation.reset(seed=0)
     mean, _ = evaluate_policy(model, evaluation, n_eval_episodes=10)
