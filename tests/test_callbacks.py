@@ -303,8 +303,9 @@ def test_the_schedule_resumes_where_it_stopped(pendulum_env, pendulum_demos, rew
 def test_sac_imitates_a_pendulum_swing_up_from_the_learned_reward(pendulum_demos):
     # measured at 0.14.0: -187, -192, -198 and -191 after 6000 steps with SAC seeds 0-3 (expert
     # -180, random about -1200); after 4000, -560, -198, -258 and -484: seed 0 swings up between
-    # 4000 and 5000 steps, later on some CPUs than others. Small networks and batches because
-    # SAC's update per step is what this test's time goes to
+    # 4000 and 5000 steps with torch's AVX2 and AVX-512 kernels, before 4000 with its plain ones
+    # (ATEN_CPU_CAPABILITY=default: -197). Small networks and batches because SAC's update per
+    # step is what this test's time goes to
     env = gym.make("Pendulum-v1")
     demos = pendulum_demos.subsample(5, seed=0)
     reward = SAILReward(env.observation_space, env.action_space, demos, "sail-b", red_kwargs=FAST_RED, seed=0)
