@@ -70,12 +70,13 @@ def test_a_zoo_file_trains_sail_b_and_evaluates_on_the_environments_return(demos
     # CartPole pays 1 per step: an episode's own return is its length, which a learned reward is not
     np.testing.assert_array_equal(evaluations["results"], evaluations["ep_lengths"])
     assert evaluations["results"].shape == (4, 3)
-    # enjoy makes the wrapper again, with an untrained reward model: it serves the environment's reward
+    # enjoy makes the wrapper again, with an untrained reward model: it serves the environment's reward.
+    # CartPole truncates at 500 steps, so 1,000 steps end at least 2 episodes however well the policy balances.
     out = zoo("rl_zoo3.enjoy", "--algo", "trpo", "--env", "CartPole-v1", "-f", logs, "--exp-id", 1,
-              "-n", 400, "--no-render", "--deterministic", cwd=tmp_path)  # fmt: skip
+              "-n", 1000, "--no-render", "--deterministic", cwd=tmp_path)  # fmt: skip
     rewards = [float(line.split(": ")[1]) for line in out.splitlines() if line.startswith("Episode Reward:")]
     lengths = [int(line.split()[-1]) for line in out.splitlines() if line.startswith("Episode Length")]
-    assert rewards and rewards == lengths
+    assert len(rewards) >= 2 and rewards == lengths
 
 
 def test_zoo_tuning_scores_each_trial_on_the_environments_return(demos, tmp_path):
