@@ -4,9 +4,9 @@
 #   sb3-sail report runs/mujoco --out docs/results/mujoco
 total_steps: 1000000
 grids:
-  - tasks: [Hopper-v4, Walker2d-v4]
+  - tasks: [Hopper-v4, Walker2d-v4, HalfCheetah-v4]
     methods: [sail-b, gail]
     seeds: [0, 1, 2, 3, 4, 5, 6, 7]
-  - tasks: [HalfCheetah-v4, Reacher-v4, Ant-v4]
+  - tasks: [Reacher-v4, Ant-v4]
     methods: [sail-b, gail]
     seeds: [0, 1, 2]
