@@ -10,7 +10,7 @@ from stable_baselines3.common.vec_env import unwrap_vec_wrapper
 from sb3_sail import Demonstrations, VecSAILWrapper
 from sb3_sail.experiments.environments import env_maker
 from sb3_sail.experiments.evaluation import evaluate
-from sb3_sail.experiments.runner import load_run_policy, read_result, train
+from sb3_sail.experiments.runner import load_run_policy, machine, read_result, train
 from sb3_sail.experiments.spec import ALL_METHODS, RunSpec
 
 
@@ -61,6 +61,8 @@ def test_train_then_evaluate_each_method(method, demos_file, tmp_path):
     result = train(tiny_spec(demos_file, method), folder)
     assert result == read_result(folder)
     assert result["demo_pairs"] == 200  # 2 trajectories of 500 pairs, every 5th
+    # what a seed's numbers depend on besides the settings and versions: other CPU kernels, another run
+    assert result["machine"] == machine() and result["machine"]["torch_cpu_capability"]
     for which in ("best", "final"):
         assert len(result[which]["returns"]) == 2
         # the runner's numbers are the environment's return: re-evaluating gives the same

@@ -17,6 +17,7 @@ A run folder holds:
 from __future__ import annotations
 
 import os
+import platform
 import time
 import warnings
 from pathlib import Path
@@ -71,7 +72,7 @@ from sb3_sail.experiments.threads import DEFAULT_THREADS, torch_threads
 from sb3_sail.pretrain import pretrain_policy
 from sb3_sail.rewards.model import SAILReward
 
-__all__ = ["load_run_policy", "read_result", "train"]
+__all__ = ["load_run_policy", "machine", "read_result", "train"]
 
 RESULT, SPEC, CHECKPOINT, BEST, REWARD = "result.json", "spec.json", "checkpoint", "best", "reward.pt"
 #: an off-policy run's replay buffer in its checkpoint (rewards are relabelled, so it is all raw transitions)
@@ -106,6 +107,20 @@ def _check_folder(folder: Path, spec: RunSpec) -> None:
     if changed or not (folder / SPEC).exists():
         folder.mkdir(parents=True, exist_ok=True)
         atomic_json(folder / SPEC, spec.to_dict())
+
+
+def machine() -> dict[str, str]:
+    """
+    :return: the platform, the CPU and torch's CPU kernels, on which a seed's numbers depend besides the
+        settings and the versions (docs/reproduce.md)
+    """
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as info:
+            cpu = next((line.split(":", 1)[1].strip() for line in info if line.startswith("model name")), cpu)
+    except OSError:
+        pass
+    return {"platform": platform.platform(), "cpu": cpu, "torch_cpu_capability": th.backends.cpu.get_cpu_capability()}
 
 
 def read_result(folder: str | Path) -> dict[str, Any] | None:
@@ -192,6 +207,7 @@ def _train(
         "final": _summary(evaluate(make_env, load_run_policy(folder, "final"), spec.final_episodes, FINAL_SEED + spec.seed)),
         "best": _summary(evaluate(make_env, load_run_policy(folder, "best"), spec.final_episodes, FINAL_SEED + spec.seed)),
         "versions": package_versions(),
+        "machine": machine(),
         **outcome,
     }
     result["best"]["at"] = outcome["best_at"]
