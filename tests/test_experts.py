@@ -72,3 +72,19 @@ def test_best_policy_is_kept_and_preferred(tmp_path):
     train_expert("Hopper-v4", tmp_path, total_steps=8192, eval_every=2048, eval_episodes=2)
     assert json.loads((tmp_path / "best" / "state.json").read_text())["eval_return_mean"] >= best["eval_return_mean"]
     assert expert_folder(tmp_path / "nothing") == tmp_path / "nothing" / "checkpoint"
+
+
+def test_offpolicy_expert_resumes_with_a_refilled_buffer(tmp_path, monkeypatch):
+    from sb3_sail.experiments import experts
+
+    monkeypatch.setitem(
+        experts.OFFPOLICY_EXPERT_HYPERPARAMS, "Pendulum-v1", dict(total_steps=0, kwargs=dict(learning_starts=50))
+    )
+    first = experts.train_offpolicy_expert("Pendulum-v1", tmp_path, 200, seed=0, eval_every=100, eval_episodes=1)
+    assert first.num_timesteps == 200
+    resumed = experts.train_offpolicy_expert("Pendulum-v1", tmp_path, 400, seed=0, refill_steps=80, eval_every=None)
+    # the refill's 80 steps of the policy count as steps of the run; the buffer holds them and what followed
+    assert resumed.num_timesteps == 400 and resumed.replay_buffer.size() == 200
+    assert (resumed.replay_buffer.actions[:80] <= 1).all() and (resumed.replay_buffer.actions[:80] >= -1).all()
+    policy = experts.load_expert(tmp_path, "Pendulum-v1")  # SAC, read from the checkpoint's state
+    assert policy(np.zeros(3, dtype=np.float32)).shape == (1,)
