@@ -168,10 +168,12 @@ class _CollapseWatch:
 
     @staticmethod
     def _say(callback: BaseCallback, monitor: CollapseMonitor, messages: list[str]) -> None:
+        unscored = {r["message"] for r in monitor.reports if r["kind"] == "unscored"}
         for message in messages:
-            warnings.warn(message, CollapseWarning, stacklevel=3)
+            # a run that cannot be scored has not collapsed: a plain UserWarning
+            warnings.warn(message, UserWarning if message in unscored else CollapseWarning, stacklevel=3)
             callback.logger.log(f"sail: {message}")
-        callback.logger.record("sail/collapsed", len(monitor.reported))
+        callback.logger.record("sail/collapsed", len(monitor.reported - {"unscored"}))
 
     def collect(self, infos: Any) -> None:
         if self.monitor is None or not infos:
@@ -572,16 +574,42 @@ class WatchEvaluations(BaseCallback):
         evaluations = EvalCallback(eval_env, callback_after_eval=WatchEvaluations(sail))
         model.learn(1_000_000, callback=[evaluations, sail])
 
+    Where the monitor was not given a random policy's return (the score's zero), the first
+    evaluation also measures it: as many episodes of uniformly random actions on the
+    ``EvalCallback``'s environment, logged as ``sail/random_return``.
+
     :param watched: the :class:`SAILCallback` or :class:`SAILReplayCallback` (or a
         :class:`~sb3_sail.CollapseMonitor`) that takes the evaluations
+    :param seed: seed of the random policy's actions
     """
 
-    def __init__(self, watched: SAILCallback | SAILReplayCallback | CollapseMonitor) -> None:
+    def __init__(self, watched: SAILCallback | SAILReplayCallback | CollapseMonitor, seed: int | None = 0) -> None:
         super().__init__()
         monitor = watched if isinstance(watched, CollapseMonitor) else watched.collapse_monitor
         if monitor is None:
             raise ValueError("That callback watches nothing (collapse=False): there is no monitor to give evaluations to.")
-        self.monitor = monitor
+        self.monitor, self.seed = monitor, seed
+
+    def _measure_random_return(self) -> None:
+        from stable_baselines3.common.evaluation import evaluate_policy
+
+        eval_env = self.parent.eval_env  # type: ignore[union-attr]
+        space = eval_env.action_space
+        space.seed(self.seed)
+
+        class RandomPolicy:
+            def predict(self, obs: Any, state: Any = None, episode_start: Any = None, deterministic: bool = False) -> Any:
+                return np.stack([space.sample() for _ in range(eval_env.num_envs)]), None
+
+        returns, _ = evaluate_policy(
+            RandomPolicy(),
+            eval_env,
+            n_eval_episodes=self.parent.n_eval_episodes,  # type: ignore[union-attr]
+            return_episode_rewards=True,
+        )
+        mean = float(np.mean(returns))
+        self.monitor.random_return = mean
+        self.logger.record("sail/random_return", mean)
 
     def _on_step(self) -> bool:
         mean = getattr(self.parent, "last_mean_reward", None)
@@ -590,6 +618,8 @@ class WatchEvaluations(BaseCallback):
                 "WatchEvaluations reads the evaluations of SB3's EvalCallback: pass it as "
                 "EvalCallback(..., callback_after_eval=WatchEvaluations(sail_callback))."
             )
+        if self.monitor.random_return is None:
+            self._measure_random_return()
         self.monitor.evaluation(self.num_timesteps, float(mean))
         return True
 

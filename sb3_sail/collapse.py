@@ -19,7 +19,10 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["CollapseMonitor", "CollapseWarning"]
+__all__ = ["COLLAPSE_KINDS", "CollapseMonitor", "CollapseWarning"]
+
+#: what :class:`CollapseMonitor` reports that is a collapse (``"unscored"``, a run it could not judge, is not)
+COLLAPSE_KINDS = ("support", "reward", "return", "unlearned")
 
 
 class CollapseWarning(UserWarning):
@@ -38,35 +41,46 @@ class CollapseMonitor:
       same on every task. A policy cloned from the demonstrations starts with its initial noise
       and is off the support at first: the condition waits for ``support_after`` steps;
     - **the learned reward has faded**: the median of the last ``window`` checks' mean reward on
-      the agent's pairs is below ``reward_fraction`` of the highest such median so far;
+      the agent's pairs is below ``reward_fraction`` of the highest such median so far (medians
+      from the third check on, so a reward that fades within the first window still has its
+      peak), or below ``reward_floor`` (a reward near 0 from the start). A signed reward
+      (``gail-s``, ``sail-s``, in ``[-1, 1]``) is measured from its floor of -1, where the
+      discriminator is sure every pair is the agent's: ``reward + 1``;
     - **the return has fallen after a peak**: the mean environment return of the last
       ``episodes`` episodes has lost more than ``1 - return_fraction`` of what it had gained, from
-      the first such mean to the best one.
+      the first such mean to the best one, and both the gain and the fall exceed ``return_noise``
+      standard errors of the difference of two such means (from the episodes' own spread): a
+      noisy return that never changed has peaks and troughs of its own.
 
     The last two must hold for ``patience`` environment steps in a row.
 
-    - **training ended without learning the task** (where the demonstrations' return is known and
-      the policy is evaluated, :meth:`evaluation`): when training ends (:meth:`finish`), the
-      latest evaluation scores below ``learned_fraction`` of the demonstrations, as
-      ``(R - random_return) / (expert_return - random_return)``. Evaluations, not training
-      episodes, because the policy a user keeps is the deterministic one: training returns come
-      from the noisy policy, and on some tasks from another environment (a goal that ends the
-      episode, say).
+    - **training ended without learning the task** (where the policy is evaluated,
+      :meth:`evaluation`): at each end of training (:meth:`finish`, which the callbacks call at
+      the end of every ``learn``, so a run trained in chunks is judged after each chunk that had
+      a new evaluation), the latest evaluation scores below ``learned_fraction`` of the
+      demonstrations, as ``(R - random_return) / (expert_return - random_return)``. Evaluations,
+      not training episodes, because the policy a user keeps is the deterministic one: training
+      returns come from the noisy policy, and on some tasks from another environment (a goal
+      that ends the episode, say). Where the score cannot be computed (either return unknown, or
+      the demonstrations no better than a random policy) it says so instead, once.
 
-    Each condition is reported once.
+    Each of the first three conditions is reported once.
 
     :param support_threshold: see above; 0 turns the support condition off
     :param support_rise: see above
     :param support_after: see above
     :param reward_fraction: see above; 0 turns the reward condition off
+    :param reward_floor: see above; 0 turns the floor off
     :param return_fraction: see above; 0 turns the return condition off
+    :param return_noise: see above
     :param patience: environment steps a condition must hold before it is reported
     :param window: checks (rollouts, on-policy) whose median is the reward's current level
     :param episodes: episodes whose mean is the return's current level
     :param learned_fraction: see above; 0 turns the end-of-training condition off
     :param expert_return: the demonstrations' return; ``None``: unknown (the callbacks take it
         from their demonstrations' returns, where they have them)
-    :param random_return: the return of a random policy, the score's zero
+    :param random_return: the return of a random policy, the score's zero; ``None``: unknown
+        (:class:`~sb3_sail.WatchEvaluations` measures it on the evaluation environment)
     :param method: the reward's method (``"sail-b"``, ``"gail"``, ...), so that the end-of-training
         advice names another; ``None``: unknown (the callbacks take it from their reward model)
     """
@@ -77,13 +91,15 @@ class CollapseMonitor:
         support_rise: float = 0.05,
         support_after: int = 200_000,
         reward_fraction: float = 0.1,
+        reward_floor: float = 1e-3,
         return_fraction: float = 0.5,
+        return_noise: float = 3.0,
         patience: int = 100_000,
         window: int = 10,
         episodes: int = 20,
         learned_fraction: float = 0.5,
         expert_return: float | None = None,
-        random_return: float = 0.0,
+        random_return: float | None = None,
         method: str | None = None,
     ) -> None:
         if not (0 <= reward_fraction < 1 and 0 <= return_fraction < 1):
@@ -97,6 +113,10 @@ class CollapseMonitor:
                 "Need support_threshold in [0, 1), support_rise >= 0, support_after >= 0; "
                 f"got {support_threshold}, {support_rise}, {support_after}."
             )
+        if not (0 <= reward_floor < 1 and 0 <= return_noise < math.inf):
+            raise ValueError(
+                f"Need reward_floor in [0, 1) and a finite return_noise >= 0; got {reward_floor}, {return_noise}."
+            )
         if not 0 <= learned_fraction < 1:
             raise ValueError(f"learned_fraction must be in [0, 1), got {learned_fraction}.")
         self.learned_fraction, self.expert_return, self.random_return = learned_fraction, expert_return, random_return
@@ -109,6 +129,9 @@ class CollapseMonitor:
         self._support_history: deque[tuple[int, float]] = deque()
         self.support_level = math.nan
         self.reward_fraction, self.return_fraction = reward_fraction, return_fraction
+        self.reward_floor, self.return_noise = reward_floor, return_noise
+        #: evaluations judged by the last :meth:`finish` (a later end judges only newer ones)
+        self._judged = 0
         self.patience, self.window, self.episodes = patience, window, episodes
         self._rewards: deque[float] = deque(maxlen=window)
         self._returns: deque[float] = deque(maxlen=episodes)
@@ -116,6 +139,8 @@ class CollapseMonitor:
         self.reward_peak, self.reward_level = -math.inf, math.nan
         #: the first, best and current mean return over ``episodes`` episodes
         self.return_start, self.return_peak, self.return_level = math.nan, -math.inf, math.nan
+        #: the standard error of a mean over ``episodes`` episodes, from their spread
+        self.return_error = math.nan
         #: per condition, the step since which it has held (``None``: it does not hold now)
         self._low_since: dict[str, int | None] = {}
         #: what has been reported: ``{"kind": "support", "reward" or "return", "at": steps, "message": ...}``
@@ -123,7 +148,10 @@ class CollapseMonitor:
 
     @property
     def reported(self) -> set[str]:
-        """:return: the kinds reported so far: ``"support"``, ``"reward"``, ``"return"``, ``"unlearned"``"""
+        """
+        :return: the kinds reported so far: ``"support"``, ``"reward"``, ``"return"``, ``"unlearned"``
+            (and ``"unscored"``: the end of training could not be judged, which is no collapse)
+        """
         return {report["kind"] for report in self.reports}
 
     def restore(self, reports: Iterable[dict[str, Any]]) -> None:
@@ -136,6 +164,14 @@ class CollapseMonitor:
         if not math.isfinite(self.reward_level) or self.reward_peak <= 0:
             return math.nan
         return self.reward_level / self.reward_peak
+
+    @property
+    def signed(self) -> bool:
+        """:return: whether the watched reward is signed (``gail-s``, ``sail-s``), so measured from its floor of -1"""
+        from sb3_sail.rewards.methods import REWARD_METHODS
+
+        method = REWARD_METHODS.get(self.method) if self.method is not None else None
+        return method is not None and method.signed
 
     @property
     def return_kept(self) -> float:
@@ -163,21 +199,27 @@ class CollapseMonitor:
         if support_mean is not None and math.isfinite(support_mean) and self.support_threshold > 0:
             messages += self._check_support(num_timesteps, float(support_mean))
         if reward_mean is not None and math.isfinite(reward_mean):
-            self._rewards.append(float(reward_mean))
-            if len(self._rewards) == self.window:
-                self.reward_level = float(np.median(self._rewards))
-                self.reward_peak = max(self.reward_peak, self.reward_level)
-        faded = self.reward_fraction > 0 and self.reward_ratio < self.reward_fraction
+            self._rewards.append(float(reward_mean) + (1.0 if self.signed else 0.0))
+            # the peak from the third check on: a reward that fades within the first window had one
+            if len(self._rewards) >= min(3, self.window):
+                level = float(np.median(self._rewards))
+                self.reward_peak = max(self.reward_peak, level)
+                if len(self._rewards) == self.window:
+                    self.reward_level = level
+        floored = self.reward_floor > 0 and self.reward_level < self.reward_floor
+        faded = self.reward_fraction > 0 and (self.reward_ratio < self.reward_fraction or floored)
         held = self._sustained("reward", num_timesteps, faded)
         if held is not None:
+            measured = " (measured from the signed reward's floor of -1: reward + 1)" if self.signed else ""
             messages += self._report(
                 "reward",
                 num_timesteps,
                 f"The learned reward on the agent's pairs has faded: its median over the last {self.window} "
-                f"updates is {self.reward_level:.3g}, {self.reward_ratio:.1%} of its peak of {self.reward_peak:.3g}, "
-                f"for {held:,} steps (at {num_timesteps:,} steps). The policy gets almost no reward to follow. "
-                "Try: demonstrations whose actions are those the environment executed (clipped to the bounds), "
-                "raw_actions off, or GAIL's reward (method='gail').",
+                f"updates is {self.reward_level:.3g}{measured}, {self.reward_ratio:.1%} of its peak of "
+                f"{self.reward_peak:.3g}, for {held:,} steps (at {num_timesteps:,} steps). The policy gets almost no "
+                "reward to follow. Try: demonstrations whose actions are those the environment executed (clipped "
+                "to the bounds; with UnclippedActions, give the reward the clipped actions), or GAIL's reward "
+                "(method='gail').",
             )
         for value in returns:
             self._returns.append(float(value))
@@ -186,8 +228,18 @@ class CollapseMonitor:
                 if math.isnan(self.return_start):
                     self.return_start = level
                 self.return_level, self.return_peak = level, max(self.return_peak, level)
+                spread = float(np.std(self._returns, ddof=1)) if self.episodes > 1 else 0.0
+                self.return_error = spread / math.sqrt(self.episodes)
         kept = self.return_kept
-        held = self._sustained("return", num_timesteps, self.return_fraction > 0 and kept < self.return_fraction)
+        # two means of `episodes` episodes differ by sqrt(2) standard errors by chance alone
+        noise = self.return_noise * math.sqrt(2) * self.return_error
+        fallen = (
+            self.return_fraction > 0
+            and kept < self.return_fraction
+            and self.return_peak - self.return_start > noise
+            and self.return_peak - self.return_level > noise
+        )
+        held = self._sustained("return", num_timesteps, fallen)
         if held is not None:
             messages += self._report(
                 "return",
@@ -201,9 +253,9 @@ class CollapseMonitor:
 
     def score(self, value: float) -> float:
         """:return: ``value`` as a share of the demonstrations' return over a random policy's (NaN where unknown)"""
-        if self.expert_return is None or not self.expert_return > self.random_return:
-            return math.nan
-        return (value - self.random_return) / (self.expert_return - self.random_return)
+        from sb3_sail.scores import normalised_score
+
+        return normalised_score(value, self.expert_return, self.random_return)
 
     def evaluation(self, num_timesteps: int, mean_return: float) -> None:
         """
@@ -215,18 +267,47 @@ class CollapseMonitor:
         """
         self.evaluations.append((int(num_timesteps), float(mean_return)))
 
+    def unscored_reason(self) -> str | None:
+        """:return: why an evaluation cannot be scored against the demonstrations, ``None`` if it can"""
+        if self.expert_return is None or not math.isfinite(self.expert_return):
+            return "the demonstrations' return is unknown (CollapseMonitor(expert_return=...))"
+        if self.random_return is None or not math.isfinite(self.random_return):
+            return (
+                "a random policy's return is unknown (CollapseMonitor(random_return=...), or WatchEvaluations "
+                "under SB3's EvalCallback, which measures it)"
+            )
+        if not self.expert_return > self.random_return:
+            return (
+                f"the demonstrations' return ({self.expert_return:.4g}) is not above a random policy's "
+                f"({self.random_return:.4g})"
+            )
+        return None
+
     def finish(self, num_timesteps: int) -> list[str]:
         """
-        Judge the end of training: the end-of-training condition.
+        Judge an end of training: the end-of-training condition, on the latest evaluation, if one
+        came since the last end that was judged (a run trained in several ``learn`` calls is
+        judged at the end of each).
 
         :param num_timesteps: the algorithm's environment steps so far
         :return: the message, if the condition is reported now
         """
-        if not self.evaluations or self.learned_fraction == 0 or "unlearned" in self.reported:
+        if len(self.evaluations) <= self._judged or self.learned_fraction == 0:
             return []
+        self._judged = len(self.evaluations)
         at, last = self.evaluations[-1]
+        reason = self.unscored_reason()
+        if reason is not None:
+            if "unscored" in self.reported:
+                return []
+            return self._report(
+                "unscored",
+                num_timesteps,
+                f"Training ended with a latest evaluation (at {at:,} steps) of {last:.4g}, which cannot be scored: "
+                f"{reason}. Whether the policy learned the task is not judged.",
+            )
         score = self.score(last)
-        if not score < self.learned_fraction:  # False for NaN: the demonstrations' return is unknown
+        if not score < self.learned_fraction:
             return []
         best_at, best = max(self.evaluations, key=lambda e: e[1])
         hint = (
@@ -273,7 +354,7 @@ class CollapseMonitor:
             f"the last {self.window} updates is {level:.3g} (the expert's unseen pairs mostly score 0.8 or more), "
             f"against {before:.3g} {num_timesteps - then:,} steps earlier (at {num_timesteps:,} steps). The learned reward "
             "has little to teach from here. Try: demonstrations whose actions are those the environment executed "
-            "(clipped to the bounds; the runner's demo_actions='executed'), raw_actions off, or GAIL's reward "
+            "(clipped to the bounds; with UnclippedActions, give the reward the clipped actions), or GAIL's reward "
             "(method='gail')."
         )
         return self._report("support", num_timesteps, message)

@@ -81,15 +81,15 @@ def test_a_return_that_rises_and_stays_or_never_rises_is_not_reported():
 
 
 def test_training_that_ends_far_below_the_demonstrations_is_reported_once():
-    monitor = CollapseMonitor(expert_return=1000.0)
+    monitor = CollapseMonitor(expert_return=1000.0, random_return=0.0)
     for steps, mean in ((100, 200.0), (200, 800.0), (300, 300.0)):
         monitor.evaluation(steps, mean)
     [message] = monitor.finish(300)
     assert "at 0.30 of the demonstrations' return" in message and "returned 300" in message
     assert "Its best evaluation had: 800 at 200 steps (0.80)" in message
-    assert monitor.reported == {"unlearned"} and monitor.finish(400) == []
+    assert monitor.reported == {"unlearned"} and monitor.finish(400) == []  # no evaluation since that end
     # a run that never got there has no better policy to point to
-    never = CollapseMonitor(expert_return=1000.0)
+    never = CollapseMonitor(expert_return=1000.0, random_return=0.0)
     never.evaluation(100, 10.0)
     [message] = never.finish(100)
     assert "has not learned the task" in message and "best evaluation" not in message
@@ -101,7 +101,7 @@ def test_training_that_ends_far_below_the_demonstrations_is_reported_once():
     [("sail-b", "GAIL's reward (method='gail')"), ("red", "GAIL's reward"), ("gail-b", "SAIL-b's reward")],
 )
 def test_the_end_of_training_advice_names_another_method_than_the_one_that_ran(method: str, advice: str):
-    monitor = CollapseMonitor(expert_return=1000.0, method=method)
+    monitor = CollapseMonitor(expert_return=1000.0, random_return=0.0, method=method)
     monitor.evaluation(100, 10.0)
     [message] = monitor.finish(100)
     assert f"Try another seed, more steps, or {advice}" in message
@@ -112,7 +112,6 @@ def test_the_end_of_training_advice_names_another_method_than_the_one_that_ran(m
     ("expert", "random", "last", "reported"),
     [
         (1000.0, 0.0, 600.0, False),  # learned enough
-        (None, 0.0, 10.0, False),  # the demonstrations' return is unknown
         (100.0, -100.0, 1.0, False),  # 0.505 of the way from a random policy to the expert
         (100.0, -100.0, -1.0, True),  # 0.495
     ],
@@ -254,3 +253,108 @@ def test_the_replay_callback_feeds_its_monitor_every_check_every_steps(pendulum_
     assert 0 < updates[-1][3] <= 1  # and its support term, r_red
     returns = [r for _, _, episode, _ in updates for r in episode]
     assert len(returns) == 3 and all(r < 0 for r in returns)  # Pendulum's own return (Monitor below), 200 steps each
+
+
+def test_a_reward_that_fades_within_the_first_window_is_reported():
+    # the guide's DAC-without-gradient-penalty pattern: 0.69, 0.3, 0.01, then 1e-5 every 1,000 steps
+    monitor = CollapseMonitor()
+    messages = feed(monitor, [0.69, 0.3, 0.01] + [1e-5] * 600, step=1000)
+    assert monitor.reported == {"reward"} and len(messages) == 1
+    assert monitor.reward_peak == pytest.approx(0.3) and monitor.reports[0]["at"] <= 120_000
+
+
+def test_a_reward_near_zero_from_the_start_is_reported():
+    monitor = CollapseMonitor()
+    [message] = feed(monitor, [1e-7] * 200)
+    assert monitor.reported == {"reward"} and "has faded: its median over the last 10 updates is 1e-07" in message
+    assert feed(CollapseMonitor(reward_floor=0), [1e-7] * 200) == []  # the floor turned off
+
+
+def test_a_signed_reward_is_measured_from_its_floor_of_minus_one():
+    falling = list(np.linspace(-0.05, -0.95, 30)) + [-0.95] * 100
+    monitor = CollapseMonitor(method="sail-s")
+    [message] = feed(monitor, falling)
+    assert monitor.signed and monitor.reported == {"reward"}
+    assert "measured from the signed reward's floor of -1" in message
+    # a signed reward that stays where it started has not faded
+    assert feed(CollapseMonitor(method="gail-s"), [-0.5] * 200) == []
+    # as an unsigned one it would never have a positive peak: the old blind spot
+    assert not CollapseMonitor(method="sail-b").signed
+
+
+def test_a_stationary_noisy_return_is_not_reported_as_a_fall():
+    # N(220, 60), 3 episodes per 1,024-step rollout, 1M steps: a run that never changed
+    for seed in range(20):
+        rng = np.random.default_rng(seed)
+        monitor = CollapseMonitor(reward_fraction=0)
+        for i in range(1, 1_000_000 // 1024 + 1):
+            monitor.update(i * 1024, None, rng.normal(220, 60, 3))
+        assert "return" not in monitor.reported, seed
+    # the same noise around a real fall, from 3,000 to 300, is still reported
+    rng = np.random.default_rng(0)
+    monitor = CollapseMonitor(reward_fraction=0)
+    for i in range(1, 600):
+        monitor.update(i * 1024, None, rng.normal(100 if i < 20 else 3000 if i < 200 else 300, 60, 3))
+    assert monitor.reported == {"return"}
+
+
+def test_each_end_of_training_with_a_new_evaluation_is_judged():
+    # learn() in chunks (reset_num_timesteps=False): every chunk's end is judged, on its own latest evaluation
+    monitor = CollapseMonitor(expert_return=500.0, random_return=20.0)
+    said = []
+    for steps, mean in ((1024, 100.0), (2048, 85.0), (3072, 90.0)):
+        monitor.evaluation(steps, mean)
+        said += monitor.finish(steps)
+    assert len(said) == 3 and "at 0.14 of the demonstrations' return" in said[1]
+    assert monitor.finish(4096) == []  # no evaluation since the last end
+
+
+@pytest.mark.parametrize(
+    ("expert", "random", "reason"),
+    [
+        (-716.0, None, "a random policy's return is unknown"),
+        (None, -1200.0, "the demonstrations' return is unknown"),
+        (-1300.0, -1200.0, "is not above a random policy's"),
+    ],
+)
+def test_an_end_of_training_that_cannot_be_scored_says_so_once(expert, random, reason):
+    monitor = CollapseMonitor(expert_return=expert, random_return=random)
+    monitor.evaluation(100, -900.0)
+    [message] = monitor.finish(100)
+    assert "cannot be scored" in message and reason in message and monitor.reported == {"unscored"}
+    monitor.evaluation(200, -800.0)
+    assert monitor.finish(200) == []
+
+
+def test_the_score_runs_from_the_measured_random_policy():
+    # expert 230, random -180: a policy at 100 is 0.68 of the way, not "0.43" as with a random return of 0
+    monitor = CollapseMonitor(expert_return=230.0, random_return=-180.0)
+    assert monitor.score(100.0) == pytest.approx(280 / 410)
+    monitor.evaluation(100, 100.0)
+    assert monitor.finish(100) == []
+
+
+def test_watch_evaluations_measures_a_random_policy_on_a_task_with_negative_returns(pendulum_demos, tmp_path):
+    import gymnasium as gym
+    from conftest import FAST_RED
+    from stable_baselines3.common.callbacks import EvalCallback
+    from stable_baselines3.common.env_util import make_vec_env
+
+    from sb3_sail import SAILWrapper
+
+    env = SAILWrapper(gym.make("Pendulum-v1"), pendulum_demos, "sail-b", red_kwargs=FAST_RED, seed=0)
+    sail = env.callback()
+    evaluations = EvalCallback(
+        make_vec_env("Pendulum-v1", n_envs=1, seed=1),
+        eval_freq=512,
+        n_eval_episodes=2,
+        callback_after_eval=WatchEvaluations(sail),
+    )
+    model = PPO("MlpPolicy", env, n_steps=256, batch_size=64, n_epochs=1, seed=0)
+    model.set_logger(configure(str(tmp_path), ["csv"]))
+    with pytest.warns(CollapseWarning, match="has not learned the task"):
+        model.learn(1024, callback=[evaluations, sail])
+    monitor = sail.collapse_monitor
+    assert monitor is not None and -1700 < monitor.random_return < -900  # Pendulum's random policy
+    assert monitor.expert_return > -300  # the scripted swing-up
+    assert "sail/random_return" in (tmp_path / "progress.csv").read_text().splitlines()[0]

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from sb3_sail.experiments.spec import task_label
+from sb3_sail.scores import normalised_score as _score
 
 __all__ = [
     "METRICS",
@@ -56,8 +57,7 @@ def normalised_score(row: Mapping[str, Any]) -> float | None:
     """:return: the expert-normalised final return of a ``results.csv`` row; ``None`` without the expert's return"""
     if row["expert_mean"] in ("", None):
         return None
-    expert, random = float(row["expert_mean"]), float(row["random_mean"])
-    return (float(row["final_mean"]) - random) / (expert - random)
+    return _score(float(row["final_mean"]), float(row["expert_mean"]), float(row["random_mean"]))
 
 
 @dataclass(frozen=True)

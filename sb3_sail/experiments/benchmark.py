@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from sb3_sail.collapse import COLLAPSE_KINDS
 from sb3_sail.experiments.checkpoint import atomic_json, read_json, read_state
 from sb3_sail.experiments.lock import lock_holder
 from sb3_sail.experiments.progress import GridProgress, ProgressFileCallback, read_progress
@@ -325,6 +326,7 @@ _COLLAPSED = {
 
 def collapse_note(reports: list[dict[str, Any]] | None) -> str:
     """:return: ``"; collapsed: ..."`` naming what a run's collapse monitor reported, and where (or "")"""
+    reports = [r for r in reports or [] if r["kind"] in COLLAPSE_KINDS]
     if not reports:
         return ""
     return "; collapsed: " + ", ".join(f"{_COLLAPSED[r['kind']]} (at {r['at']:,} steps)" for r in reports)

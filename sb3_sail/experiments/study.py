@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from sb3_sail.collapse import COLLAPSE_KINDS
 from sb3_sail.data import SHIPPED_PREFIX
 from sb3_sail.experiments.checkpoint import atomic_text, read_json
 from sb3_sail.experiments.spec import METHOD_LABELS as RUN_METHOD_LABELS
@@ -116,7 +117,9 @@ def results_rows(results: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
             final_mean=result["final"]["mean"], final_std=result["final"]["std"],
             best_mean=result["best"]["mean"], best_std=result["best"]["std"],
             expert_mean=result["expert"]["mean"], random_mean=result["random"]["mean"],
-            collapse=";".join(f"{r['kind']}@{r['at']}" for r in result.get("collapse") or []),
+            collapse=";".join(
+                f"{r['kind']}@{r['at']}" for r in result.get("collapse") or [] if r["kind"] in COLLAPSE_KINDS
+            ),
         )  # fmt: skip
         rows.append(row)
     return sorted(rows, key=_order)

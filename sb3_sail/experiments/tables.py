@@ -23,6 +23,7 @@ import numpy as np
 
 from sb3_sail.experiments.aggregate import Interval
 from sb3_sail.experiments.study import METHOD_LABELS, METHOD_ORDER, algo_label, method_rank, row_label
+from sb3_sail.scores import normalised_score
 
 __all__ = [
     "METHOD_LABELS",
@@ -124,8 +125,8 @@ def _labels(keys: Sequence[tuple[str, str, str, int]]) -> dict[tuple[str, str, s
 
 
 def normalise(value: float, expert: float | None, random: float) -> float:
-    """:return: ``(value - random) / (expert - random)``, NaN where the expert's return is unknown or the random policy's"""
-    return (value - random) / (expert - random) if expert is not None and expert != random else float("nan")
+    """:return: :func:`sb3_sail.scores.normalised_score`"""
+    return normalised_score(value, expert, random)
 
 
 def summarize(rows: Sequence[Mapping[str, Any]]) -> dict[str, dict[str, MethodSummary]]:
