@@ -1,4 +1,5 @@
 import json
+import shutil
 
 import gymnasium as gym
 import numpy as np
@@ -9,8 +10,10 @@ from stable_baselines3.common.vec_env import VecNormalize
 
 from sb3_sail.experiments.checkpoint import (
     RunCheckpointCallback,
+    complete_generation,
     load_policy,
     read_state,
+    recover,
     restore_normalizer,
     save_checkpoint,
 )
@@ -71,3 +74,29 @@ def test_run_missing_runs_only_what_the_file_lacks_and_keeps_each_result_at_once
     done = run_missing(path, {"a": job("a"), "b": job("b")}, show=lambda result: result["value"].upper())
     assert done == {"a": {"value": "a"}, "b": {"value": "b"}} and calls == ["a", "b", "b"]
     assert capsys.readouterr().out.splitlines()[-1] == "b: B"
+
+
+def _tree(folder):
+    return {p.relative_to(folder): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def test_readers_move_and_delete_nothing_of_a_swap_in_progress(tmp_path):
+    model = PPO("MlpPolicy", make_vec_env("Pendulum-v1", n_envs=1, seed=0), n_steps=64, batch_size=64, seed=0)
+    checkpoint = tmp_path / "checkpoint"
+    save_checkpoint(model, checkpoint, note="old")
+    # a trainer writing its next generation: checkpoint.new is half-written, checkpoint/ is complete
+    (tmp_path / "checkpoint.new").mkdir()
+    (tmp_path / "checkpoint.new" / "model.zip").write_bytes(b"half a model")
+    before = _tree(tmp_path)
+    assert read_state(checkpoint)["note"] == "old"
+    load_policy(checkpoint, PPO, lambda: gym.make("Pendulum-v1"))
+    assert _tree(tmp_path) == before  # the trainer's checkpoint.new is where it left it
+    # stopped between the two renames: only checkpoint.old is complete; readers find it there, move nothing
+    shutil.rmtree(tmp_path / "checkpoint.new")
+    (tmp_path / "checkpoint").rename(tmp_path / "checkpoint.old")
+    before = _tree(tmp_path)
+    assert read_state(checkpoint)["note"] == "old" and complete_generation(checkpoint) == tmp_path / "checkpoint.old"
+    load_policy(checkpoint, PPO, lambda: gym.make("Pendulum-v1"))
+    assert _tree(tmp_path) == before
+    recover(checkpoint)  # the trainer, under its lock, puts it back
+    assert (checkpoint / "state.json").exists() and not (tmp_path / "checkpoint.old").exists()

@@ -33,8 +33,25 @@ def test_train_evaluate_report(cartpole_demos, tmp_path, capsys):
     assert json.loads((run / "spec.json").read_text())["n_envs"] == 2
 
     assert main(["evaluate", str(run), "--episodes", "3", "--which", "final"]) == 0
-    saved = json.loads((run / "evaluation_final.json").read_text())
+    saved = json.loads((run / "evaluation_final_3ep_seed0.json").read_text())
     assert len(saved["returns"]) == 3 and f"{sum(saved['returns']) / 3:.1f} ±" in capsys.readouterr().out
+    # an evaluation of other settings sits beside the first, which is kept
+    assert main(["evaluate", str(run), "--episodes", "1", "--which", "final"]) == 0
+    assert len(json.loads((run / "evaluation_final_3ep_seed0.json").read_text())["returns"]) == 3
+    assert len(json.loads((run / "evaluation_final_1ep_seed0.json").read_text())["returns"]) == 1
+    # never over the run's own files, nor over another file without --force
+    result = (run / "result.json").read_bytes()
+    for own in ("result.json", "spec.json", "checkpoint/state.json", "best/model.zip"):
+        assert main(["evaluate", str(run), "--episodes", "1", "--out", str(run / own), "--force"]) == 2
+        assert "one of the run's own files" in capsys.readouterr().err
+    assert (run / "result.json").read_bytes() == result
+    other = tmp_path / "mine.json"
+    other.write_text("keep")
+    assert main(["evaluate", str(run), "--episodes", "1", "--out", str(other)]) == 2
+    assert "exists: give another file, or --force" in capsys.readouterr().err and other.read_text() == "keep"
+    assert main(["evaluate", str(run), "--episodes", "1", "--out", str(other), "--force"]) == 0
+    assert len(json.loads(other.read_text())["returns"]) == 1
+    assert main(train_args(str(demos), str(run), "gail-b", "--no-progress", *TINY)) == 0  # the run still reads
 
     assert main(["report", str(tmp_path / "bench"), "--out", str(tmp_path / "report")]) == 0
     assert "| GAIL-b |" in (tmp_path / "report" / "README.md").read_text()
@@ -306,3 +323,45 @@ def test_report_csv_only_with_add_keeps_the_studys_other_runs_and_its_intro(tmp_
     study = read_study(study_dir)
     assert [(r["method"], r["seed"]) for r in study.rows] == [("gail", 0), ("gail", 1), ("sail-b", 0), ("sail-b", 1)]
     assert study.intro == "How these runs were made." and "4 runs in" in capsys.readouterr().out
+
+
+def test_readers_beside_a_live_trainer_leave_every_byte_of_its_folder_unchanged(cartpole_demos, tmp_path, capsys):
+    """evaluate, status and report on a benchmark whose run trains in another process, caught mid-checkpoint."""
+    import os
+    import signal
+    import time
+
+    demos = tmp_path / "demos.npz"
+    cartpole_demos.save(demos)
+    root = tmp_path / "bench"
+    settings = [f"demos={demos}", "n_envs=2", "n_trajectories=2", "eval_every=1024", "eval_episodes=1", "final_episodes=1"]
+    command = [sys.executable, "-m", "sb3_sail", "benchmark", "--tasks", "CartPole-v1", "--methods", "gail", "--seeds", "0"]
+    command += ["--out", str(root), "--steps", "200000", "--checkpoint-every", "0", "--no-progress", "--set", *settings]
+    trainer = subprocess.Popen(command, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    run = root / "CartPole-v1" / "gail" / "seed_0"
+
+    def tree():
+        return {p.relative_to(root): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()}
+
+    try:
+        deadline, caught = time.monotonic() + 120, False
+        while time.monotonic() < deadline and not caught:
+            os.killpg(trainer.pid, signal.SIGSTOP)
+            # stopped inside a checkpoint, with an earlier one complete
+            caught = (run / "checkpoint" / "state.json").exists() and (run / "checkpoint.new").exists()
+            if not caught:
+                os.killpg(trainer.pid, signal.SIGCONT)
+                time.sleep(0.01)
+        assert caught, "the trainer was never caught writing a checkpoint"
+        before = tree()
+        capsys.readouterr()
+        assert main(["evaluate", str(run), "--episodes", "1"]) == 0
+        assert "is training (pid" in capsys.readouterr().out  # nothing written into a live run
+        assert main(["evaluate", str(run), "--episodes", "1", "--which", "final", "--out", str(tmp_path / "e.json")]) == 0
+        assert main(["status", str(root)]) == 0
+        assert "running on" in capsys.readouterr().out
+        main(["report", str(root), "--out", str(tmp_path / "report")])
+        assert tree() == before
+    finally:
+        os.killpg(trainer.pid, signal.SIGKILL)
+        trainer.wait()

@@ -17,7 +17,7 @@ import pytest
 import torch as th
 from test_runner import tiny_spec
 
-from sb3_sail.experiments.checkpoint import read_state
+from sb3_sail.experiments.checkpoint import read_state, recover
 from sb3_sail.experiments.runner import train
 
 ROLLOUT = 1024  # TRPO's batch in the runner
@@ -41,6 +41,7 @@ def spec_for(demos_file):
 
 def assert_one_generation(checkpoint):
     """Every file of the checkpoint is from the step its state.json names."""
+    recover(checkpoint)  # what the next train does first, under the run's lock (readers move nothing)
     state = read_state(checkpoint)
     if state is None:
         return

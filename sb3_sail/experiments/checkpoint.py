@@ -6,7 +6,10 @@ A checkpoint folder holds ``model.zip``, ``vecnormalize.npz`` (plain arrays, no 
 whatever else the caller writes (a reward model) and ``state.json``. A checkpoint is one
 generation: it is written whole into ``NAME.new/`` (``state.json`` last), which then replaces
 ``NAME/`` by renames, so no reader ever sees files of two generations side by side. A stop
-between the renames leaves ``NAME.new/`` or ``NAME.old/``, which :func:`read_state` puts back.
+between the renames leaves ``NAME.new/`` or ``NAME.old/``, which :func:`recover` puts back; only
+the process that trains the run (and holds its lock) recovers. Readers (:func:`read_state`,
+:func:`load_policy`) move and delete nothing: they read the newest complete generation where it
+lies (:func:`complete_generation`), so a reader beside a live trainer never touches its files.
 """
 
 from __future__ import annotations
@@ -31,6 +34,7 @@ __all__ = [
     "CheckpointWriteError",
     "RunCheckpointCallback",
     "atomic_json",
+    "complete_generation",
     "learn_remaining",
     "load_policy",
     "normalizer_stats",
@@ -110,11 +114,26 @@ def recover(folder: Path) -> None:
             shutil.rmtree(leftover)
 
 
+def complete_generation(folder: Path) -> Path | None:
+    """
+    :return: where the newest complete generation of checkpoint ``folder`` lies: ``folder``
+        itself, or (a swap stopped half-way) ``folder.new`` or ``folder.old``; ``None`` if none is
+        complete. Nothing is moved: a reader's view.
+    """
+    folder = Path(folder)
+    for candidate in (folder, _sibling(folder, ".new"), _sibling(folder, ".old")):
+        if (candidate / STATE).exists():
+            return candidate
+    return None
+
+
 def read_state(folder: Path) -> dict[str, Any] | None:
-    """:return: the ``state.json`` of a checkpoint folder, ``None`` if there is no complete checkpoint"""
-    recover(folder)
-    path = Path(folder) / STATE
-    return read_json(path) if path.exists() else None
+    """
+    :return: the ``state.json`` of a checkpoint folder's newest complete generation, ``None`` if
+        there is none; a reader: nothing is moved or deleted
+    """
+    complete = complete_generation(folder)
+    return read_json(complete / STATE) if complete is not None else None
 
 
 def normalizer_stats(venv: VecNormalize) -> dict[str, np.ndarray]:
@@ -275,6 +294,7 @@ def resume_or_create(
     :param tensorboard_log: the resumed algorithm's TensorBoard folder
     :return: the algorithm (its step count restored) and the checkpoint's ``state.json``, ``None`` if new
     """
+    recover(checkpoint)  # the trainer, the one writer, puts a half-finished swap right
     state = read_state(checkpoint)
     if state is None:
         return create(), None
@@ -316,9 +336,10 @@ def load_policy(
     """
     from stable_baselines3.common.vec_env import DummyVecEnv
 
-    folder = Path(folder)
-    if read_state(folder) is None:
+    complete = complete_generation(Path(folder))
+    if complete is None:
         raise FileNotFoundError(f"No complete checkpoint in {folder} (no {STATE}).")
+    folder = complete
     model = algo_cls.load(folder / MODEL, device="cpu")
     normalizer: VecNormalize | None = None
     if (folder / NORMALIZER).exists():

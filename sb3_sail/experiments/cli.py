@@ -112,20 +112,52 @@ def _result_line(result: dict[str, Any]) -> str:
     )
 
 
+def _evaluation_out(args: argparse.Namespace) -> Path | None:
+    """
+    Where ``evaluate`` writes: ``--out``, else a file in the run folder named after the settings
+    (so evaluations of other settings sit side by side); ``None`` where the run is training (a
+    reader writes nothing into a live run). Never over a run's own files, nor over another file
+    without ``--force``.
+    """
+    from sb3_sail.experiments.lock import lock_holder
+    from sb3_sail.experiments.runner import BEST, CHECKPOINT, RESULT, SPEC
+
+    run = args.run.resolve()
+    if args.out is None:
+        holder = lock_holder(args.run)
+        if holder is not None:
+            print(
+                f"{args.run} is training (pid {holder.get('pid')} on {holder.get('host')}): nothing is written into it; "
+                "pass --out FILE to keep the returns"
+            )
+            return None
+        return args.run / f"evaluation_{args.which}_{args.episodes}ep_seed{args.seed}.json"
+    out = args.out.resolve()
+    if out.parent == run and out.name in (RESULT, SPEC) or any(
+        out.is_relative_to(run / f"{sub}{suffix}") for sub in (CHECKPOINT, BEST) for suffix in ("", ".new", ".old")
+    ):
+        raise ValueError(f"--out {args.out} is one of the run's own files: give a file outside them.")
+    if args.out.exists() and not args.force:
+        raise FileExistsError(f"--out {args.out} exists: give another file, or --force to replace it.")
+    return args.out
+
+
 def _evaluate(args: argparse.Namespace) -> int:
+    from sb3_sail.experiments.checkpoint import atomic_json
     from sb3_sail.experiments.environments import env_maker
     from sb3_sail.experiments.evaluation import evaluate
     from sb3_sail.experiments.runner import load_run_policy
 
     spec = RunSpec.from_dict(read_json(_run_file(args.run, "spec.json")))
+    out = _evaluation_out(args)
     returns = evaluate(env_maker(spec), load_run_policy(args.run, args.which), args.episodes, args.seed)
-    out = args.out or args.run / f"evaluation_{args.which}.json"
-    out.write_text(
-        json.dumps({"which": args.which, "episodes": args.episodes, "seed": args.seed, "returns": returns.tolist()}, indent=2)
-    )
+    if out is not None:
+        if out.exists() and not args.force and args.out is None:
+            print(f"{out} exists and is replaced: the same settings, evaluated again")
+        atomic_json(out, {"which": args.which, "episodes": args.episodes, "seed": args.seed, "returns": returns.tolist()})
     print(
         f"{spec.name} ({args.which} policy): {np.mean(returns):.1f} ± "
-        f"{np.std(returns):.1f} over {args.episodes} episodes -> {out}"
+        f"{np.std(returns):.1f} over {args.episodes} episodes" + (f" -> {out}" if out is not None else "")
     )
     return 0
 
@@ -232,7 +264,13 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--episodes", type=_positive_int, default=50)
     evaluate.add_argument("--which", choices=("best", "final"), default="best")
     evaluate.add_argument("--seed", type=int, default=0)
-    evaluate.add_argument("--out", type=Path, help="JSON file of the returns (default: RUN/evaluation_<which>.json)")
+    evaluate.add_argument(
+        "--out",
+        type=Path,
+        help="JSON file of the returns (default: RUN/evaluation_<which>_<episodes>ep_seed<seed>.json; "
+        "none while the run trains)",
+    )
+    evaluate.add_argument("--force", action="store_true", help="replace an existing --out file")
     evaluate.set_defaults(func=_evaluate)
 
     bench = commands.add_parser("benchmark", help="a grid of tasks x methods x seeds in worker processes (resumable)")

@@ -41,10 +41,12 @@ from sb3_sail.experiments.algorithms import make_algo
 from sb3_sail.experiments.checkpoint import (
     RunCheckpointCallback,
     atomic_json,
+    complete_generation,
     learn_remaining,
     load_policy,
     read_json,
     read_state,
+    recover,
     resume_or_create,
     save_checkpoint,
 )
@@ -173,6 +175,8 @@ def _train(
     checkpoint_every_steps: int | None,
     callback: BaseCallback | None,
 ) -> dict[str, Any] | None:
+    for generation in (CHECKPOINT, BEST):  # under the lock: this process is the folder's one writer
+        recover(folder / generation)
     _check_folder(folder, spec)
     finished = read_result(folder)
     if finished is not None:
@@ -413,5 +417,8 @@ def load_run_policy(folder: str | Path, which: str = "best") -> Policy:
 
     with make_env() as probe:
         policy = make_bc_policy(probe.observation_space, probe.action_space)
-    policy.load_state_dict(th.load(sub / "policy.pt", map_location="cpu", weights_only=True))
+    complete = complete_generation(sub)
+    if complete is None:
+        raise FileNotFoundError(f"No complete checkpoint in {sub}.")
+    policy.load_state_dict(th.load(complete / "policy.pt", map_location="cpu", weights_only=True))
     return model_policy(policy)
