@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import errno
-import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -133,7 +132,7 @@ def _evaluation_out(args: argparse.Namespace) -> Path | None:
             return None
         return args.run / f"evaluation_{args.which}_{args.episodes}ep_seed{args.seed}.json"
     out = args.out.resolve()
-    if out.parent == run and out.name in (RESULT, SPEC) or any(
+    if (out.parent == run and out.name in (RESULT, SPEC)) or any(
         out.is_relative_to(run / f"{sub}{suffix}") for sub in (CHECKPOINT, BEST) for suffix in ("", ".new", ".old")
     ):
         raise ValueError(f"--out {args.out} is one of the run's own files: give a file outside them.")
