@@ -230,3 +230,62 @@ def test_minari_dataset_round_trip(tmp_path, monkeypatch):
         np.testing.assert_array_equal(demos.obs[: expected[0][0]], np.asarray(buffers[0].observations[:-1]))
         assert demos.returns.tolist() == [float(n) for n, _ in expected]  # CartPole pays 1 per step
     assert any(not t for _, t in expected) and any(t for _, t in expected)  # truncated and terminated both seen
+
+
+@pytest.mark.parametrize(("bad", "message"), [(np.nan, "NaN or inf: trajectory 1 has nan"), (np.inf, "trajectory 1 has inf")])
+def test_returns_that_are_not_finite_are_refused(demos, tmp_path, bad, message):
+    with pytest.raises(ValueError, match=message):
+        Demonstrations.from_arrays(demos.obs, demos.acts, demos.lengths, returns=[1.0, bad, 3.0])
+    path = tmp_path / "d.npz"
+    np.savez(path, obs=demos.obs, acts=demos.acts, lengths=demos.lengths, returns=np.array([1.0, bad, 3.0]))
+    with pytest.raises(ValueError, match=f"d.npz: returns contain NaN or inf: .*{message[-18:]}"):
+        load_demos(path)
+
+
+def test_returns_that_are_not_numbers_and_metadata_that_is_not_an_object_are_one_line_errors(demos, tmp_path):
+    path = tmp_path / "d.npz"
+    arrays = dict(obs=demos.obs, acts=demos.acts, lengths=demos.lengths)
+    np.savez(path, **arrays, returns=np.array(["1", "2", "3"]))
+    with pytest.raises(ValueError, match=r"d\.npz: returns must be real numbers"):
+        load_demos(path)
+    np.savez(path, **arrays, metadata=np.array("[1, 2]"))
+    with pytest.raises(ValueError, match=r"d\.npz: metadata must be a JSON object, got list"):
+        load_demos(path)
+    np.savez(path, **arrays, metadata=np.array("{not json"))
+    with pytest.raises(ValueError, match=r"d\.npz: metadata is not JSON"):
+        load_demos(path)
+    np.savez(path, **arrays, metadata=np.array('{"expert_return_mean": NaN}'))
+    with pytest.raises(ValueError, match=r"metadata\['expert_return_mean'\] must be a finite number, got nan"):
+        load_demos(path)
+    np.savez(path, **arrays, metadata=np.array('{"expert_return_mean": 12.5}'))  # its std is optional
+    assert load_demos(path).expert_return == 12.5
+
+
+def test_demonstrations_of_another_task_are_named(demos):
+    from sb3_sail.demos.demonstrations import check_demos_task
+
+    check_demos_task(demos, "CartPole-v0")  # another version of the same task
+    lander = Demonstrations.from_arrays(demos.obs, demos.acts, demos.lengths, metadata={"env_id": "LunarLander-v2"})
+    check_demos_task(lander, "LunarLanderNoTerminal-v0")  # a variant of it
+    with pytest.warns(UserWarning, match=r"recorded on CartPole-v1, but are used on Acrobot-v1"):
+        check_demos_task(demos, "Acrobot-v1")
+    with pytest.raises(ValueError, match=r"recorded on CartPole-v1, but are used on Acrobot-v1"):
+        check_demos_task(demos, "Acrobot-v1", refuse=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_demos_task(Demonstrations.from_arrays(demos.obs, demos.acts, demos.lengths), "Acrobot-v1")  # no env_id
+
+
+def test_out_of_bounds_actions_are_counted_against_the_real_bounds(pendulum_env):
+    from sb3_sail import UnclippedActions
+
+    rng = np.random.default_rng(0)
+    demos = Demonstrations.from_arrays(rng.normal(size=(50, 3)), rng.uniform(-200, 200, (50, 1)), [50])
+    wide = UnclippedActions(pendulum_env).action_space
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        demos.validate(pendulum_env.observation_space, wide)  # float32's range: nothing is outside it
+    with pytest.warns(
+        UserWarning, match=r"outside the action space's bounds \(Box\(-2.0, 2.0.*the reward sees them as recorded"
+    ):
+        demos.validate(pendulum_env.observation_space, wide, real_bounds=pendulum_env.action_space)

@@ -169,7 +169,7 @@ def test_a_corrupt_reward_file_is_refused(random_box_demos, pendulum_env, tmp_pa
     payload = th.load(path, weights_only=True)
     payload["disc"]["net.0.weight"][0, 0] += 1e-3  # one changed weight, as a flipped bit would
     th.save(payload, path)
-    with pytest.raises(ValueError, match="do not match their checksum"):
+    with pytest.raises(ValueError, match="does not match its checksum"):
         SAILReward.load(path)
     path.write_bytes(b"")
     with pytest.raises(ValueError, match=r"reward\.pt: cannot read the reward model"):
@@ -219,3 +219,43 @@ def test_call_gives_the_components_reward_for_a_few_pairs_and_for_a_replay_batch
     reward = model(obs, acts)
     assert reward.shape == (n,) and reward.dtype == np.float32
     np.testing.assert_allclose(reward, model.components(obs, acts)["reward"], rtol=2e-4, atol=1e-6)
+
+
+def test_the_checksum_covers_every_field_not_only_the_tensors(random_box_demos, pendulum_env, tmp_path):
+    from sb3_sail.rewards.model import _checksum
+
+    model = make("sail-b", random_box_demos, pendulum_env)
+    path = tmp_path / "reward.pt"
+    model.save(path)
+    payload = th.load(path, weights_only=True)
+    payload["method"] = "sail-s"  # one edited setting: the rewards on expert pairs would change silently
+    th.save(payload, path)
+    with pytest.raises(ValueError, match="does not match its checksum"):
+        SAILReward.load(path)
+    # a file of an earlier version, its checksum over the tensors only, still loads
+    payload["method"] = "sail-b"
+    del payload["checksum_all"]
+    payload["checksum"] = _checksum(payload, every_field=False)
+    th.save(payload, path)
+    assert SAILReward.load(path).method == "sail-b"
+
+
+def test_a_saved_reward_knows_its_task_and_the_experts_return(random_box_demos, pendulum_env, tmp_path):
+    import dataclasses
+    import warnings
+
+    from sb3_sail import SAILWrapper
+
+    demos = dataclasses.replace(random_box_demos, returns=np.full(random_box_demos.n_trajectories, -150.0))
+    demos.metadata.update(env_id="Pendulum-v1", expert_return_mean=-140.0, expert_return_std=5.0)
+    model = make("sail-b", demos, pendulum_env)
+    model.save(tmp_path / "reward.pt")
+    loaded = SAILReward.load(tmp_path / "reward.pt")
+    assert loaded.expert_demos.expert_return == -140.0 and loaded.expert_demos.metadata["env_id"] == "Pendulum-v1"
+    np.testing.assert_array_equal(loaded.expert_demos.returns, demos.returns)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        SAILWrapper(gym.make("Pendulum-v1"), reward_model=loaded)  # its own task: nothing to say
+    loaded.expert_demos.metadata["env_id"] = "HalfCheetah-v4"  # as a reward made for another task of the same shapes
+    with pytest.warns(UserWarning, match="were recorded on HalfCheetah-v4, but are used on Pendulum-v1"):
+        SAILWrapper(gym.make("Pendulum-v1"), reward_model=loaded)

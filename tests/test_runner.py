@@ -441,3 +441,33 @@ def test_the_expert_actions_are_clipped_to_what_the_environment_ran_unless_asked
     # without raw_actions the reward clips both sides itself: the file's actions are passed on
     _, plain = training_demos(RunSpec.for_task("Pendulum-v1", "sail-b", **{**settings, "raw_actions": False}))
     np.testing.assert_array_equal(plain.acts, recorded.acts)
+
+
+def test_every_check_runs_on_all_the_demonstrations_before_any_is_cut_or_clipped(pendulum_demos, tmp_path):
+    import dataclasses
+
+    from sb3_sail.experiments.run_demos import training_demos
+
+    def spec_of(demos, **overrides):
+        path = tmp_path / "d.npz"
+        demos.save(path)
+        settings = dict(demos=str(path), n_trajectories=2, subsample=1, raw_actions=True, demo_actions="executed")
+        return RunSpec.for_task("Pendulum-v1", "gail", seed=0, **{**settings, **overrides})
+
+    # actions 100x too large: warned about before they are clipped to the bounds
+    scaled = dataclasses.replace(pendulum_demos, acts=pendulum_demos.acts * 100)
+    with pytest.warns(UserWarning, match=r"outside the action space's bounds \(Box\(-2.0, 2.0"):
+        _, used = training_demos(spec_of(scaled))
+    assert np.abs(used.acts).max() <= 2.0
+    # another task's demonstrations: refused by name; of another shape: refused before the clipping reshapes them
+    other = dataclasses.replace(pendulum_demos, metadata={**pendulum_demos.metadata, "env_id": "HalfCheetah-v4"})
+    with pytest.raises(ValueError, match="recorded on HalfCheetah-v4, but are used on Pendulum-v1"):
+        training_demos(spec_of(other))
+    wide = dataclasses.replace(pendulum_demos, acts=np.repeat(pendulum_demos.acts, 3, axis=1))
+    with pytest.raises(ValueError, match=r"does not fit Pendulum-v1: .*actions have shape \(3,\) per pair"):
+        training_demos(spec_of(wide))
+    # a NaN in a trajectory the run does not use is still found
+    broken = pendulum_demos.obs.copy()
+    broken[-1, 0] = np.nan
+    with pytest.raises(ValueError, match="observations contain NaN"):
+        training_demos(spec_of(dataclasses.replace(pendulum_demos, obs=broken)))

@@ -130,3 +130,30 @@ def test_outside_training_the_environments_reward_on_request(reward_model, vecto
     np.testing.assert_allclose(after, [[info["env_reward"] for info in step] for step in infos], rtol=1e-6)
     with pytest.raises(ValueError, match="outside_training must be 'learned' or 'env'"):
         VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=1), reward_model=reward_model, outside_training="true")
+
+
+def test_under_unclipped_actions_demonstrations_beyond_the_real_bounds_warn_once(pendulum_demos):
+    import dataclasses
+    import warnings
+
+    from stable_baselines3.common.env_util import make_vec_env
+
+    from sb3_sail import UnclippedActions
+
+    venv = make_vec_env("Pendulum-v1", n_envs=2, seed=0, wrapper_class=UnclippedActions)
+    scaled = dataclasses.replace(pendulum_demos, acts=pendulum_demos.acts * 100)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        VecSAILWrapper(venv, scaled, "gail", seed=0)
+    said = [str(w.message) for w in caught if "outside the action space's bounds" in str(w.message)]
+    assert len(said) == 1 and "Box(-2.0, 2.0, (1,), float32)" in said[0] and "the reward sees them as recorded" in said[0]
+
+
+def test_demonstrations_of_another_task_warn_through_the_wrapper(pendulum_demos):
+    import dataclasses
+
+    from stable_baselines3.common.env_util import make_vec_env
+
+    other = dataclasses.replace(pendulum_demos, metadata={**pendulum_demos.metadata, "env_id": "HalfCheetah-v4"})
+    with pytest.warns(UserWarning, match="recorded on HalfCheetah-v4, but are used on Pendulum-v1"):
+        VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=1, seed=0), other, "gail", seed=0)

@@ -109,3 +109,11 @@ def test_reward_model_with_settings_of_its_own_is_refused(cartpole_demos):
     with pytest.raises(ValueError, match="red_kwargs given with a reward_model"):
         SAILWrapper(gym.make("CartPole-v1"), reward_model=model, red_kwargs={"sigma": 1.0})
     assert SAILWrapper(gym.make("CartPole-v1"), method="gail", reward_model=model).reward_model is model
+
+
+def test_demonstrations_of_another_task_warn(pendulum_demos):
+    import dataclasses
+
+    other = dataclasses.replace(pendulum_demos, metadata={**pendulum_demos.metadata, "env_id": "HalfCheetah-v4"})
+    with pytest.warns(UserWarning, match="recorded on HalfCheetah-v4, but are used on Pendulum-v1"):
+        SAILWrapper(gym.make("Pendulum-v1"), other, "gail", seed=0)

@@ -20,11 +20,13 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import os
+import re
 import warnings
 import zipfile
 import zlib
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Union
 
@@ -33,7 +35,7 @@ from gymnasium import spaces
 
 from sb3_sail.data import SHIPPED_PREFIX, shipped_demos
 
-__all__ = ["Demonstrations", "load_demos"]
+__all__ = ["Demonstrations", "check_demos_task", "load_demos"]
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -87,9 +89,19 @@ class Demonstrations:
         terminal = np.zeros(len(lengths), bool) if self.terminal is None else np.asarray(self.terminal, bool)
         if terminal.shape != lengths.shape:
             raise ValueError(f"terminal has shape {terminal.shape}, expected {lengths.shape} (one per trajectory).")
-        returns = None if self.returns is None else np.asarray(self.returns, np.float64)
-        if returns is not None and returns.shape != lengths.shape:
-            raise ValueError(f"returns has shape {returns.shape}, expected {lengths.shape} (one per trajectory).")
+        returns = None if self.returns is None else np.asarray(self.returns)
+        if returns is not None:
+            if not np.issubdtype(returns.dtype, np.number) or np.issubdtype(returns.dtype, np.complexfloating):
+                raise ValueError(f"returns must be real numbers, one per trajectory; got dtype {returns.dtype}.")
+            returns = returns.astype(np.float64)
+            if returns.shape != lengths.shape:
+                raise ValueError(f"returns has shape {returns.shape}, expected {lengths.shape} (one per trajectory).")
+            if not np.isfinite(returns).all():
+                bad = int(np.argmax(~np.isfinite(returns)))
+                raise ValueError(f"returns contain NaN or inf: trajectory {bad} has {returns[bad]}.")
+        if not isinstance(self.metadata, Mapping):
+            raise ValueError(f"metadata must be a JSON object (a dict), got {type(self.metadata).__name__}.")
+        _check_expert_return(self.metadata)
         for name, value in (
             ("obs", obs),
             ("acts", acts),
@@ -276,7 +288,9 @@ class Demonstrations:
         return dataclasses.replace(self, acts=clipped, metadata={**self.metadata, "actions_clipped": True})
 
     # ------------------------------------------------------------------ checks
-    def validate(self, observation_space: spaces.Space, action_space: spaces.Space) -> Demonstrations:
+    def validate(
+        self, observation_space: spaces.Space, action_space: spaces.Space, real_bounds: spaces.Box | None = None
+    ) -> Demonstrations:
         """
         Check the pairs against an environment's spaces. Every place where demonstrations meet a
         model (the reward wrappers, :class:`~sb3_sail.SAILReward`, :func:`~sb3_sail.pretrain_policy`,
@@ -287,6 +301,11 @@ class Demonstrations:
         :attr:`OUT_OF_BOUNDS_WARNING` of the pairs have one: demonstrations in other units would
         otherwise read as actions always at the bound.
 
+        :param observation_space: the environment's
+        :param action_space: the environment's, as the reward wrapper sees it
+        :param real_bounds: the environment's own action bounds where ``action_space`` declares
+            wider ones (:class:`~sb3_sail.UnclippedActions`): out-of-bounds actions are counted
+            against these
         :raises ValueError: naming the demonstrations, the field and both shapes or spaces: shape,
             dtype, NaN or inf, Discrete action out of range or not an integer
         :return: ``self``, for chaining
@@ -342,6 +361,8 @@ class Demonstrations:
                     f"{action_space.shape} ({action_space})."
                 )
             self._warn_out_of_bounds(action_space)
+            if real_bounds is not None:
+                self._warn_out_of_bounds(real_bounds, clipped=False)
         else:
             raise TypeError(f"Only Box and Discrete action spaces are supported, got {action_space}.")
         return self
@@ -349,7 +370,7 @@ class Demonstrations:
     #: the share of pairs with a Box action outside the bounds above which :meth:`validate` warns
     OUT_OF_BOUNDS_WARNING = 0.05
 
-    def _warn_out_of_bounds(self, action_space: spaces.Box) -> None:
+    def _warn_out_of_bounds(self, action_space: spaces.Box, clipped: bool = True) -> None:
         acts = self.acts.reshape(len(self.acts), -1).astype(np.float64)
         low, high = action_space.low.reshape(-1).astype(np.float64), action_space.high.reshape(-1).astype(np.float64)
         slack = 1e-6 * np.maximum(np.abs(low), np.abs(high)).clip(1.0, None)  # float32 rounding at the bound
@@ -358,8 +379,14 @@ class Demonstrations:
         if share > self.OUT_OF_BOUNDS_WARNING:
             warnings.warn(
                 f"{_capitalised(self.describe())}: {share:.0%} of the pairs have an action outside the action space's bounds "
-                f"({action_space}; the actions span [{acts.min():.3g}, {acts.max():.3g}]). They are clipped to the bounds, "
-                "as the environment executes them; if the demonstrations are in other units, rescale them first.",
+                f"({action_space}; the actions span [{acts.min():.3g}, {acts.max():.3g}]). "
+                + (
+                    "They are clipped to the bounds, as the environment executes them"
+                    if clipped
+                    else "The environment executes them clipped to those bounds, but with UnclippedActions below the "
+                    "reward wrapper the reward sees them as recorded"
+                )
+                + "; if the demonstrations are in other units, rescale them first.",
                 UserWarning,
                 stacklevel=3,
             )
@@ -421,15 +448,65 @@ class Demonstrations:
         missing = {"obs", "acts"} - set(arrays)
         if missing:
             raise ValueError(f"{path}: missing key(s) {sorted(missing)}; found {sorted(arrays)}.")
-        metadata = json.loads(str(arrays["metadata"])) if "metadata" in arrays else {}
-        return cls.from_arrays(
-            arrays["obs"],
-            arrays["acts"],
-            arrays.get("lengths"),
-            terminal=arrays.get("terminal"),
-            returns=arrays.get("returns"),
-            metadata=metadata,
-        )
+        try:
+            metadata = json.loads(str(arrays["metadata"])) if "metadata" in arrays else {}
+        except json.JSONDecodeError as error:
+            raise ValueError(f"{path}: metadata is not JSON ({error}).") from error
+        if not isinstance(metadata, dict):
+            raise ValueError(f"{path}: metadata must be a JSON object, got {type(metadata).__name__}.")
+        try:
+            return cls.from_arrays(
+                arrays["obs"],
+                arrays["acts"],
+                arrays.get("lengths"),
+                terminal=arrays.get("terminal"),
+                returns=arrays.get("returns"),
+                metadata=metadata,
+            )
+        except ValueError as error:
+            raise ValueError(f"{path}: {error}") from error
+
+
+def _check_expert_return(metadata: Mapping[str, Any]) -> None:
+    """:raises ValueError: where the metadata's evaluation of the expert is not a finite number (and std >= 0)"""
+    for key in ("expert_return_mean", "expert_return_std"):
+        if key not in metadata:
+            continue
+        value = metadata[key]
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise ValueError(f"metadata[{key!r}] must be a finite number, got {value!r}.")
+    if metadata.get("expert_return_std", 0) < 0:
+        raise ValueError(f"metadata['expert_return_std'] must be >= 0, got {metadata['expert_return_std']!r}.")
+
+
+def _task_name(env_id: str) -> str:
+    """:return: an environment id without its namespace and version: ``"ALE/Pong-v5"`` -> ``"Pong"``"""
+    return re.sub(r"-v\d+$", "", env_id.rsplit("/", 1)[-1])
+
+
+def check_demos_task(demos: Demonstrations, env_id: str | None, refuse: bool = False) -> None:
+    """
+    Compare the task the demonstrations were recorded on (``metadata["env_id"]``) with the one
+    they are used on; versions and variants of one task (``Hopper-v4``, ``Hopper-v5``;
+    ``LunarLander-v2``, ``LunarLanderNoTerminal-v0``) match.
+
+    :param demos: the demonstrations
+    :param env_id: the environment's id (``None``: unknown, nothing to compare)
+    :param refuse: raise a ``ValueError`` instead of warning
+    """
+    recorded = demos.metadata.get("env_id")
+    if not isinstance(recorded, str) or env_id is None:
+        return
+    mine, theirs = _task_name(env_id), _task_name(recorded)
+    if mine.startswith(theirs) or theirs.startswith(mine):
+        return
+    message = (
+        f"{_capitalised(demos.describe())} were recorded on {recorded}, but are used on {env_id}: "
+        "record demonstrations of this task (collect_demos), or give the task they were recorded on."
+    )
+    if refuse:
+        raise ValueError(message)
+    warnings.warn(message, UserWarning, stacklevel=3)
 
 
 def _capitalised(text: str) -> str:

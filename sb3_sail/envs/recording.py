@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Iterable
 from typing import Any, Union
 
@@ -11,6 +12,7 @@ from gymnasium import spaces
 
 from sb3_sail.callbacks import SAILCallback
 from sb3_sail.demos import Demonstrations, load_demos
+from sb3_sail.demos.demonstrations import check_demos_task
 from sb3_sail.envs.pairs import PairBuffer
 from sb3_sail.rewards import SAILReward
 
@@ -28,12 +30,19 @@ def build_reward_model(
     expert_demos: DemosLike | None,
     method: str | None,
     reward_model: SAILReward | None,
+    env_id: str | None = None,
+    real_bounds: spaces.Box | None = None,
     **reward_kwargs: Any,
 ) -> SAILReward:
     """
     Use ``reward_model`` if given (it must match the spaces; ``method`` and the reward's
     settings are its own, so they may not be given with it), else build one from the demos
     (``method`` ``None``: ``"sail-b"``).
+
+    :param env_id: the environment's id, checked against the task the demonstrations (or the
+        reward model's) were recorded on: a warning where they differ
+    :param real_bounds: the environment's own action bounds, where :class:`~sb3_sail.UnclippedActions`
+        declares wider ones: the demonstrations' actions are checked against these
     """
     if reward_model is not None:
         if reward_model.observation_space.shape != observation_space.shape or reward_model.action_space != action_space:
@@ -41,6 +50,14 @@ def build_reward_model(
                 f"reward_model was made for {reward_model.observation_space} x {reward_model.action_space}, "
                 f"but the environment has {observation_space} x {action_space}."
             )
+        if reward_model.observation_space != observation_space:
+            warnings.warn(
+                f"reward_model was made for observations in {reward_model.observation_space}, "
+                f"but the environment's are in {observation_space}.",
+                UserWarning,
+                stacklevel=3,
+            )
+        check_demos_task(reward_model.expert_demos, env_id)
         if method is not None and method != reward_model.method:
             raise ValueError(
                 f"method={method!r} was given with a reward_model of method {reward_model.method!r}; give one or the other."
@@ -57,8 +74,12 @@ def build_reward_model(
         return reward_model
     if expert_demos is None:
         raise ValueError("Pass expert_demos (a path, Demonstrations or imitation trajectories) or a reward_model.")
+    demos = load_demos(expert_demos)
+    check_demos_task(demos, env_id)
+    if real_bounds is not None:  # the declared space is wider: count what lies beyond the real one
+        demos.validate(observation_space, action_space, real_bounds=real_bounds)
     # SAILReward validates the demonstrations against the spaces.
-    return SAILReward(observation_space, action_space, load_demos(expert_demos), method=method or "sail-b", **reward_kwargs)
+    return SAILReward(observation_space, action_space, demos, method=method or "sail-b", **reward_kwargs)
 
 
 def check_absorbing_states(env_states: Iterable[str], reward_model: SAILReward) -> None:

@@ -16,6 +16,7 @@ from stable_baselines3.common.vec_env import (
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
 
 from sb3_sail.absorbing import AbsorbingStateWrapper
+from sb3_sail.envs.actions import UnclippedActions
 from sb3_sail.envs.recording import ENV_REWARD_KEY, DemosLike, PairRecorder, build_reward_model, check_absorbing_states
 from sb3_sail.rewards import SAILReward
 
@@ -84,8 +85,21 @@ class VecSAILWrapper(PairRecorder, VecEnvWrapper):
         if unwrap_vec_wrapper(venv, VecMonitor) is None and not all(venv.env_is_wrapped(Monitor)):
             venv = VecMonitor(venv)
         super().__init__(venv)
+        spec = venv.get_attr("spec", [0])[0]
+        real_bounds = None
+        if all(venv.env_is_wrapped(UnclippedActions)):  # the reward sees sampled actions: the real bounds count
+            real_bounds = venv.env_method("get_wrapper_attr", "bounds", indices=[0])[0]
         self._init_recording(
-            build_reward_model(venv.observation_space, venv.action_space, expert_demos, method, reward_model, **reward_kwargs),
+            build_reward_model(
+                venv.observation_space,
+                venv.action_space,
+                expert_demos,
+                method,
+                reward_model,
+                env_id=spec.id if spec is not None else None,
+                real_bounds=real_bounds,
+                **reward_kwargs,
+            ),
             outside_training,
         )
         if absorbing:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any, SupportsFloat
+from typing import Any, SupportsFloat, TypeVar
 
 import gymnasium as gym
 import numpy as np
@@ -10,10 +10,22 @@ from stable_baselines3.common.env_util import is_wrapped
 from stable_baselines3.common.monitor import Monitor
 
 from sb3_sail.absorbing import AbsorbingStateWrapper
+from sb3_sail.envs.actions import UnclippedActions
 from sb3_sail.envs.recording import ENV_REWARD_KEY, DemosLike, PairRecorder, build_reward_model, check_absorbing_states
 from sb3_sail.rewards import SAILReward
 
+WrapperT = TypeVar("WrapperT", bound=gym.Wrapper)
+
 __all__ = ["SAILWrapper"]
+
+
+def _find_wrapper(env: gym.Env, kind: type[WrapperT]) -> WrapperT | None:
+    """:return: the outermost wrapper of type ``kind`` in ``env``'s chain, ``None`` if there is none"""
+    while isinstance(env, gym.Wrapper):
+        if isinstance(env, kind):
+            return env
+        env = env.env
+    return None
 
 
 def _absorbing_wrapper(env: gym.Env) -> AbsorbingStateWrapper:
@@ -81,8 +93,18 @@ class SAILWrapper(PairRecorder, gym.Wrapper):
                 env = AbsorbingStateWrapper(env, absorbing_state=state)
             reward_kwargs.update(absorbing=True, max_episode_steps=_absorbing_wrapper(env).max_episode_steps)
         super().__init__(env)
+        unclipped = _find_wrapper(env, UnclippedActions)
         self._init_recording(
-            build_reward_model(env.observation_space, env.action_space, expert_demos, method, reward_model, **reward_kwargs),
+            build_reward_model(
+                env.observation_space,
+                env.action_space,
+                expert_demos,
+                method,
+                reward_model,
+                env_id=env.spec.id if env.spec is not None else None,
+                real_bounds=unclipped.bounds if unclipped is not None else None,
+                **reward_kwargs,
+            ),
             outside_training,
         )
         if absorbing:

@@ -103,7 +103,8 @@ def _result_line(result: dict[str, Any]) -> str:
         f"best policy {result['best']['mean']:.1f} ± {result['best']['std']:.1f}, "
         f"final policy {result['final']['mean']:.1f} ± {result['final']['std']:.1f} ({episodes} episodes); "
         + (
-            f"expert {result['expert']['mean']:.1f} ± {result['expert']['std']:.1f}"
+            f"expert {result['expert']['mean']:.1f}"
+            + (f" ± {result['expert']['std']:.1f}" if result["expert"].get("std") is not None else "")
             if result["expert"]["mean"] is not None
             else "expert unknown"
         )

@@ -6,10 +6,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from gymnasium import spaces
 
 from sb3_sail.compat import resolve_env_id
 from sb3_sail.data import SHIPPED_PREFIX
-from sb3_sail.demos.demonstrations import Demonstrations, load_demos
+from sb3_sail.demos.demonstrations import Demonstrations, check_demos_task, load_demos
 from sb3_sail.experiments.environments import env_maker
 from sb3_sail.experiments.spec import RunSpec
 
@@ -27,11 +28,21 @@ def demos_source(demos: str) -> str:
     return demos
 
 
-def check_demos_fit(spec: RunSpec, used: Demonstrations) -> None:
-    """Refuse, before any training, demonstrations whose shapes are not the task's (naming both)."""
+def check_demos_fit(spec: RunSpec, demos: Demonstrations) -> None:
+    """
+    Refuse, before any training, demonstrations whose shapes are not the task's (naming both), or
+    that were recorded on another task; warn about actions beyond the task's own bounds. Run on
+    every pair the user gave, before any is cut or clipped.
+    """
     with env_maker(spec)() as env:
+        check_demos_task(demos, env.spec.id if env.spec is not None else None, refuse=True)
+        space, real = env.action_space, env.unwrapped.action_space
+        real_bounds = real if isinstance(real, spaces.Box) and real != space else None  # UnclippedActions
         try:
-            used.validate(env.observation_space, env.action_space)
+            if real_bounds is not None and spec.demo_actions == "executed":  # they are clipped to the real bounds
+                demos.validate(env.observation_space, real_bounds)
+            else:
+                demos.validate(env.observation_space, space, real_bounds=real_bounds)
         except ValueError as error:
             hint = ""
             if spec.task.endswith("-v5") and spec.demos.startswith(SHIPPED_PREFIX):
@@ -46,6 +57,11 @@ def check_demos_fit(spec: RunSpec, used: Demonstrations) -> None:
 def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
     """:return: all demonstrations of the file, and those the run learns from (first ``n_trajectories``, subsampled)"""
     demos = load_demos(demos_source(spec.demos))
+    if spec.crash_flag:
+        from sb3_sail.experiments.lunar_lander import add_crash_flag
+
+        demos = add_crash_flag(demos)
+    check_demos_fit(spec, demos)
     if spec.n_trajectories > demos.n_trajectories:
         raise ValueError(
             f"{spec.demos} has {demos.n_trajectories} trajectories; the run asks for n_trajectories={spec.n_trajectories}."
@@ -59,10 +75,6 @@ def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
         )
     factor = spec.subsample // stored
     used = used.subsample(factor, seed=spec.subsample_seed) if factor > 1 else used
-    if spec.crash_flag:
-        from sb3_sail.experiments.lunar_lander import add_crash_flag
-
-        demos, used = add_crash_flag(demos), add_crash_flag(used)
     if spec.raw_actions and spec.demo_actions == "executed":
         with env_maker(spec)() as env:  # the task's own bounds (UnclippedActions declares a wider space)
             bounds = env.unwrapped.action_space
@@ -77,10 +89,10 @@ def expert_return(demos: Demonstrations) -> dict[str, Any]:
         (the format makes ``returns`` optional), so scores are not normalised
     """
     meta = demos.metadata
-    if "expert_return_mean" in meta:
+    if "expert_return_mean" in meta:  # checked to be a finite number when the demonstrations were made
         return {
-            "mean": meta["expert_return_mean"],
-            "std": meta["expert_return_std"],
+            "mean": float(meta["expert_return_mean"]),
+            "std": meta.get("expert_return_std"),
             "episodes": meta.get("expert_eval_episodes"),
         }
     if demos.returns is None:

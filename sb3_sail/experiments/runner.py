@@ -68,7 +68,7 @@ from sb3_sail.experiments.evaluation import (
 )
 from sb3_sail.experiments.hyperparams import algo_class, off_policy_reward_kwargs
 from sb3_sail.experiments.lock import run_folder_lock
-from sb3_sail.experiments.run_demos import check_demos_fit, expert_return, training_demos
+from sb3_sail.experiments.run_demos import expert_return, training_demos
 from sb3_sail.experiments.spec import RunSpec, uses_discriminator
 from sb3_sail.experiments.threads import DEFAULT_THREADS, torch_threads
 from sb3_sail.pretrain import pretrain_policy
@@ -181,8 +181,7 @@ def _train(
     finished = read_result(folder)
     if finished is not None:
         return finished
-    demos, used = training_demos(spec)
-    check_demos_fit(spec, used)
+    demos, used = training_demos(spec)  # checked whole, before any is cut or clipped
     # Known before training, so a file without returns cannot fail the run at its end.
     expert = expert_return(demos)
     if expert["mean"] is None:

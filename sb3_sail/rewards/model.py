@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import json
 import os
 import pickle
 from typing import Any
@@ -52,10 +53,15 @@ def _space_from_dict(data: dict[str, Any]) -> spaces.Space:
     return spaces.Box(low=low, high=high, dtype=low.dtype)
 
 
-def _checksum(payload: dict[str, Any]) -> str:
+#: the payload's keys of the two checksums: of every field (files written since 0.15), of the tensors only (before)
+_CHECKSUM, _TENSOR_CHECKSUM = "checksum_all", "checksum"
+
+
+def _checksum(payload: dict[str, Any], every_field: bool = True) -> str:
     """
-    :return: SHA-256 of every tensor of a saved reward model and of where it is (so a changed bit or a swapped
-        tensor shows)
+    :return: SHA-256 of every field of a saved reward model and of where it is (so a changed bit, a
+        swapped tensor or an edited setting shows); ``every_field=False``: of its tensors only, as
+        files before 0.15 were summed
     """
     digest = hashlib.sha256()
 
@@ -65,8 +71,14 @@ def _checksum(payload: dict[str, Any]) -> str:
             digest.update(value.detach().cpu().contiguous().numpy().tobytes())
         elif isinstance(value, dict):
             for key in sorted(value, key=str):
-                if where or key != "checksum":
+                if where or key not in (_CHECKSUM, _TENSOR_CHECKSUM):
                     visit(value[key], f"{where}/{key}")
+        elif isinstance(value, (list, tuple)) and every_field:
+            digest.update(f"{where}:{type(value).__name__}{len(value)}".encode())
+            for i, item in enumerate(value):
+                visit(item, f"{where}[{i}]")
+        elif every_field:
+            digest.update(f"{where}={value!r}".encode())
 
     visit(payload, "")
     return digest.hexdigest()
@@ -309,6 +321,9 @@ class SAILReward:
                 "acts": th.as_tensor(self.expert_demos.acts),
                 "lengths": th.as_tensor(self.expert_demos.lengths),
                 "terminal": th.as_tensor(self.expert_demos.terminal),
+                "returns": None if self.expert_demos.returns is None else th.as_tensor(self.expert_demos.returns),
+                # the task they were recorded on and the expert's evaluation, for the checks of a resumed run
+                "metadata": json.dumps(self.expert_demos.metadata, default=str),
             },
             "red": None if self.red is None else self.red.state_dict(),
             "disc": None if self.disc is None else self.disc.state_dict(),
@@ -317,7 +332,7 @@ class SAILReward:
             "n_rollouts": self.n_rollouts,
             "rng": self.rng.bit_generator.state,
         }
-        payload["checksum"] = _checksum(payload)
+        payload[_CHECKSUM] = _checksum(payload)
         path = os.fspath(path)
         tmp = path + ".tmp"
         th.save(payload, tmp)
@@ -337,8 +352,11 @@ class SAILReward:
             ) from error
         if not isinstance(payload, dict) or payload.get("format") != _FORMAT:
             raise ValueError(f"{path} is not an sb3-sail reward model (format {_FORMAT}).")
-        # files of earlier versions have no checksum; every file written since has one
-        if "checksum" in payload and payload["checksum"] != _checksum(payload):
+        # files of the first versions have no checksum, those before 0.15 one of their tensors only
+        if _CHECKSUM in payload:
+            if payload[_CHECKSUM] != _checksum(payload):
+                raise ValueError(f"{path}: the reward model does not match its checksum: the file is corrupt.")
+        elif _TENSOR_CHECKSUM in payload and payload[_TENSOR_CHECKSUM] != _checksum(payload, every_field=False):
             raise ValueError(f"{path}: the reward model's weights do not match their checksum: the file is corrupt.")
         expert = payload["expert"]
         demos = Demonstrations(
@@ -346,6 +364,8 @@ class SAILReward:
             acts=expert["acts"].numpy(),
             lengths=expert["lengths"].numpy(),
             terminal=expert["terminal"].numpy(),
+            returns=None if expert.get("returns") is None else expert["returns"].numpy(),
+            metadata=json.loads(expert.get("metadata", "{}")),
         )
         model = cls(
             _space_from_dict(payload["observation_space"]),
