@@ -7,6 +7,7 @@ discriminator of a reward wrapper from an on-policy algorithm's rollouts,
 
 from __future__ import annotations
 
+import math
 import warnings
 from typing import Any, Protocol
 
@@ -657,10 +658,15 @@ class BCRegularizer(BaseCallback):
         verbose: int = 0,
     ) -> None:
         super().__init__(verbose)
-        if gradient_steps < 1:
-            raise ValueError(f"Need gradient_steps >= 1, got {gradient_steps}.")
-        if decay_steps is not None and decay_steps < 1:
-            raise ValueError(f"Need decay_steps >= 1 or None, got {decay_steps}.")
+        for name, value in (("gradient_steps", gradient_steps), ("batch_size", batch_size)):
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+                raise ValueError(f"Need {name} an integer >= 1, got {value!r}.")
+        if isinstance(learning_rate, bool) or not isinstance(learning_rate, (int, float)) or not 0 < learning_rate < math.inf:
+            raise ValueError(f"Need a finite learning_rate > 0, got {learning_rate!r}.")
+        if decay_steps is not None and (
+            isinstance(decay_steps, bool) or not isinstance(decay_steps, (int, float)) or not 1 <= decay_steps < math.inf
+        ):
+            raise ValueError(f"Need decay_steps a finite number >= 1, or None (no decay), got {decay_steps!r}.")
         self.demos, self.gradient_steps, self.batch_size = demos, gradient_steps, batch_size
         self.learning_rate, self.decay_steps, self.seed = learning_rate, decay_steps, seed
         self.cloner: PolicyCloner | None = None

@@ -470,10 +470,21 @@ def test_box_policy_mean_moves_and_its_log_std_does_not(pendulum_env, random_box
 
 
 def test_bad_input_is_refused(cartpole_demos, pendulum_env, random_box_demos):
-    with pytest.raises(ValueError, match="gradient_steps >= 1"):
+    with pytest.raises(ValueError, match="gradient_steps an integer >= 1"):
         BCRegularizer(cartpole_demos, gradient_steps=0)
-    with pytest.raises(ValueError, match="decay_steps >= 1"):
+    with pytest.raises(ValueError, match="decay_steps a finite number >= 1"):
         BCRegularizer(cartpole_demos, decay_steps=0)
+    # each would have been taken, then failed at the first update or made no cloning step without a word
+    for bad in (dict(decay_steps=float("nan")), dict(decay_steps=float("inf"))):
+        with pytest.raises(ValueError, match="decay_steps a finite number"):
+            BCRegularizer(cartpole_demos, **bad)
+    for name in ("gradient_steps", "batch_size"):
+        for value in (2.5, float("nan"), "10"):
+            with pytest.raises(ValueError, match=f"{name} an integer >= 1"):
+                BCRegularizer(cartpole_demos, **{name: value})
+    for value in (float("nan"), 0.0, -1e-3):
+        with pytest.raises(ValueError, match="finite learning_rate > 0"):
+            BCRegularizer(cartpole_demos, learning_rate=value)
     with pytest.raises(ValueError, match="BCRegularizer needs an actor-critic policy"):
         SAC("MlpPolicy", pendulum_env).learn(10, callback=BCRegularizer(random_box_demos))
     with pytest.raises(

@@ -100,3 +100,13 @@ def test_readers_move_and_delete_nothing_of_a_swap_in_progress(tmp_path):
     assert _tree(tmp_path) == before
     recover(checkpoint)  # the trainer, under its lock, puts it back
     assert (checkpoint / "state.json").exists() and not (tmp_path / "checkpoint.old").exists()
+
+
+def test_a_truncated_normaliser_file_is_one_value_error(tmp_path):
+    venv = VecNormalize(make_vec_env("Pendulum-v1", n_envs=1, seed=0))
+    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=64, seed=0)
+    save_checkpoint(model, tmp_path / "checkpoint")
+    path = tmp_path / "checkpoint" / "vecnormalize.npz"
+    path.write_bytes(path.read_bytes()[:100])
+    with pytest.raises(ValueError, match=r"vecnormalize\.npz: cannot read the normaliser's statistics: .*truncated"):
+        restore_normalizer(venv, tmp_path / "checkpoint")

@@ -365,3 +365,25 @@ def test_readers_beside_a_live_trainer_leave_every_byte_of_its_folder_unchanged(
     finally:
         os.killpg(trainer.pid, signal.SIGKILL)
         trainer.wait()
+
+
+def test_a_run_that_diverges_is_one_line_and_its_folder_takes_corrected_settings(cartpole_demos, tmp_path, capsys):
+    demos = tmp_path / "demos.npz"
+    cartpole_demos.save(demos)
+    run = tmp_path / "run"
+    tiny = [*TINY[:1], "2048", *TINY[2:]]  # an evaluation (best/) comes before the first checkpoint
+    diverging = [*train_args(demos, run, "gail", "--no-progress"), *tiny, "algo_kwargs={target_kl: -1}"]
+    assert main(diverging) == 2
+    err = _one_line_error(capsys, "train")
+    assert len(err) <= 450 and "tensor(" not in err and "invalid values" in err, err  # torch's NaN policy
+    assert main([*train_args(demos, run, "gail", "--no-progress"), *tiny]) == 0  # the corrected settings are taken
+    assert "best policy" in capsys.readouterr().out
+
+
+def test_a_broken_symlink_as_the_run_folder_is_one_line(cartpole_demos, tmp_path, capsys):
+    demos = tmp_path / "demos.npz"
+    cartpole_demos.save(demos)
+    (tmp_path / "link").symlink_to(tmp_path / "nowhere")
+    assert main([*train_args(demos, tmp_path / "link", "gail", "--no-progress"), *TINY]) == 2
+    err = _one_line_error(capsys, "train")
+    assert "is a symbolic link to" in err and "nowhere, which does not exist" in err

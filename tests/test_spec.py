@@ -167,3 +167,11 @@ def test_a_finished_runs_spec_reads_where_its_algorithm_is_not_installed(monkeyp
     assert spec.algo == "sbx-crossq" and spec.name == "Pendulum-v1/gail-sbx-crossq/seed_0"
     with pytest.raises(ValueError, match="pip install sbx-rl"):
         RunSpec.from_dict(data)  # the check is back for the next spec
+
+
+def test_an_off_policy_run_too_short_to_pass_learning_starts_is_refused():
+    short = RunSpec.for_task("Pendulum-v1", "sail-b", algo="sac", demos="d.npz", total_steps=1500)  # read: fine
+    with pytest.raises(ValueError, match=r"total_steps=1,500 does not pass sac's learning_starts=10,000"):
+        short.check_budget()
+    settings = dict(algo="sac", demos="d.npz", total_steps=1500, algo_kwargs={"learning_starts": 500})
+    RunSpec.for_task("Pendulum-v1", "sail-b", **settings).check_budget()

@@ -18,6 +18,8 @@ import json
 import os
 import shutil
 import time
+import zipfile
+import zlib
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -161,17 +163,23 @@ def restore_normalizer(venv: VecNormalize, folder: Path) -> bool:
     if not path.exists():
         return False
     assert isinstance(venv.obs_rms, RunningMeanStd)
-    with np.load(path, allow_pickle=False) as stats:
-        venv.obs_rms.mean, venv.obs_rms.var, venv.obs_rms.count = (
-            stats["obs_mean"],
-            stats["obs_var"],
-            float(stats["obs_count"]),
-        )
-        venv.ret_rms.mean, venv.ret_rms.var, venv.ret_rms.count = (
-            stats["ret_mean"],
-            stats["ret_var"],
-            float(stats["ret_count"]),
-        )
+    try:
+        with np.load(path, allow_pickle=False) as stats:
+            venv.obs_rms.mean, venv.obs_rms.var, venv.obs_rms.count = (
+                stats["obs_mean"],
+                stats["obs_var"],
+                float(stats["obs_count"]),
+            )
+            venv.ret_rms.mean, venv.ret_rms.var, venv.ret_rms.count = (
+                stats["ret_mean"],
+                stats["ret_var"],
+                float(stats["ret_count"]),
+            )
+    except (OSError, EOFError, KeyError, ValueError, zipfile.BadZipFile, zlib.error) as error:
+        raise ValueError(
+            f"{path}: cannot read the normaliser's statistics: the file is empty, truncated or corrupt "
+            f"({type(error).__name__}: {error}). Delete the checkpoint folder to start the run again."
+        ) from error
     return True
 
 

@@ -337,8 +337,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ValueError, ImportError, OSError) as error:
         if args.debug or (isinstance(error, OSError) and not _users_os_error(error)):
             raise
-        print(f"sb3-sail {args.command}: error: {error}", file=sys.stderr)
+        print(f"sb3-sail {args.command}: error: {_one_line(error)}", file=sys.stderr)
         return 2
+
+
+def _one_line(error: BaseException, limit: int = 400) -> str:
+    """:return: an error's first line, cut at ``limit`` characters (torch's messages carry whole tensors after it)"""
+    lines = [line.strip() for line in str(error).splitlines() if line.strip()]
+    text = lines[0] if lines else type(error).__name__
+    return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
 def _users_os_error(error: OSError) -> bool:

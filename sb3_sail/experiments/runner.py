@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import os
 import platform
+import shutil
 import time
 import warnings
 from pathlib import Path
@@ -103,9 +104,13 @@ def changed_settings(folder: str | Path, spec: RunSpec) -> list[str]:
 def _check_folder(folder: Path, spec: RunSpec) -> None:
     changed = changed_settings(folder, spec)
     # A folder whose attempt failed before its first checkpoint holds nothing to keep: it takes the new settings.
-    started = read_state(folder / CHECKPOINT) is not None or (folder / RESULT).exists() or (folder / BEST).exists()
+    # (a best policy without a checkpoint cannot be resumed: an attempt that failed before its first checkpoint)
+    started = read_state(folder / CHECKPOINT) is not None or (folder / RESULT).exists()
     if changed and started:
         raise ValueError(f"{folder} holds a run with other settings ({', '.join(changed)}); use another folder or delete it.")
+    if changed:
+        for suffix in ("", ".new", ".old"):  # the failed attempt's best policy was made with the old settings
+            shutil.rmtree(folder / (BEST + suffix), ignore_errors=True)
     if changed or not (folder / SPEC).exists():
         folder.mkdir(parents=True, exist_ok=True)
         atomic_json(folder / SPEC, spec.to_dict())
@@ -161,8 +166,13 @@ def train(
     """
     folder = Path(folder)
     check_environment(spec)  # a bad id or a missing dependency: stopped before anything is written
+    spec.check_budget()
     if folder.exists() and not folder.is_dir():
         raise NotADirectoryError(f"{folder} is a file, not a run folder: give another folder.")
+    if folder.is_symlink() and not folder.exists():
+        raise FileNotFoundError(
+            f"{folder} is a symbolic link to {os.readlink(folder)}, which does not exist: create it, or give another folder."
+        )
     with torch_threads(threads), run_folder_lock(folder):
         return _train(spec, folder, progress_bar, checkpoint_every_s, checkpoint_every_steps, callback)
 

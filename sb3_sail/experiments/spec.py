@@ -18,7 +18,7 @@ from typing import Any
 import yaml
 
 from sb3_sail.absorbing import check_absorbing_state
-from sb3_sail.experiments.hyperparams import OFF_POLICY, algo_class, is_mujoco, task_defaults
+from sb3_sail.experiments.hyperparams import OFF_POLICY, algo_class, is_mujoco, off_policy_kwargs, task_defaults
 from sb3_sail.rewards.discriminator import Discriminator
 from sb3_sail.rewards.methods import METHODS, PAPER_METHODS, REWARD_METHODS
 from sb3_sail.rewards.support import SupportEstimator
@@ -289,6 +289,23 @@ class RunSpec:
                 raise ValueError("reward_kwargs: absorbing_state given, but the run has no absorbing states (absorbing).")
             if self.off_policy and self.reward_kwargs["absorbing_state"] != "zeros":
                 raise ValueError(f"{self.algo}'s replay buffer stores DAC's absorbing state: absorbing_state 'zeros' only.")
+
+    def check_budget(self) -> None:
+        """
+        Refuse, before a run starts, an off-policy run too short to pass its random steps (a spec
+        that is only read, of a run made before, is not checked).
+
+        :raises ValueError: naming the steps, ``learning_starts`` and the fix
+        """
+        if not self.off_policy:
+            return
+        starts = self.algo_kwargs.get("learning_starts", off_policy_kwargs(self.algo, self.total_steps)["learning_starts"])
+        if self.total_steps <= starts:
+            raise ValueError(
+                f"total_steps={self.total_steps:,} does not pass {self.algo}'s learning_starts={starts:,}: the run "
+                "would make no policy or discriminator update. Give more steps, or fewer random ones first "
+                "(--set 'algo_kwargs={learning_starts: N}')."
+            )
 
     def _check_keyword_arguments(self, algo_cls: type | None) -> None:
         """
