@@ -267,3 +267,20 @@ def test_the_settings_line_names_each_off_policy_algorithm_and_its_discriminator
         line = describe_setup(result)
         assert line.startswith(f"{name}, 4 expert trajectories"), line
         assert "discriminator: one gradient step every 10 environment steps, gradient penalty 10, no cloned start" in line
+
+
+def test_runs_of_several_budgets_get_an_iqm_each_and_a_header_that_lists_them(tmp_path):
+    import json
+
+    pytest.importorskip("rliable")
+    root = tmp_path / "bench"
+    for steps, final in ((1024, 300.0), (2048, 1500.0), (40960, 2700.0)):
+        result = fake_result("gail", 0, [final], [final], [final], total_steps=steps)
+        folder = root / f"budget_{steps}" / "seed_0"
+        folder.mkdir(parents=True)
+        (folder / "result.json").write_text(json.dumps(result))
+    text = write_report(root, tmp_path / "out", reps=200).read_text()
+    assert "Runs of 1,024, 2,048 and 40,960 environment steps" in text
+    for steps, score in ((1024, "0.10"), (2048, "0.50"), (40960, "0.90")):
+        # each budget's IQM is its own run's score, not the last budget's
+        assert f"| GAIL ({steps:,} steps) | " in text and f"| {score} [{score}, {score}] |" in text

@@ -78,8 +78,9 @@ class Scores:
         return np.stack(self.per_task, axis=1) if self.rectangular else list(self.per_task)
 
 
-def _method_key(row: Mapping[str, Any], several_algos: bool) -> str:
-    return f"{row['method']} ({row['algo']})" if several_algos else str(row["method"])
+def _method_key(row: Mapping[str, Any], several_algos: bool, several_budgets: bool = False) -> str:
+    key = f"{row['method']} ({row['algo']})" if several_algos else str(row["method"])
+    return f"{key} ({int(row['total_steps']):,} steps)" if several_budgets else key
 
 
 def score_sets(rows: Sequence[Mapping[str, Any]], per_task: bool = False) -> dict[str, dict[str, Scores]]:
@@ -88,15 +89,19 @@ def score_sets(rows: Sequence[Mapping[str, Any]], per_task: bool = False) -> dic
     :param per_task: one set per task instead of one over all of a method's tasks
     :return: ``{group: {method: scores}}``; the group is ``"all tasks"`` or, with ``per_task``,
         the task. A method is keyed ``"method (algo)"`` when the rows hold several on-policy or
-        off-policy algorithms. Rows without the expert's return are left out.
+        off-policy algorithms, and ``"method (N steps)"`` (after the algorithm) when they hold
+        runs of several budgets, which are not seeds of one another. Rows without a score (the
+        expert's return unknown) are left out.
     """
-    scored = [(row, score) for row in rows if (score := normalised_score(row)) is not None]
+    scored = [(row, score) for row in rows if (score := normalised_score(row)) is not None and np.isfinite(score)]
     several_algos = len({row["algo"] for row, _ in scored if row["algo"] != "bc"}) > 1
+    several_budgets = len({int(row["total_steps"]) for row, _ in scored if row["algo"] != "bc"}) > 1
     by_group: dict[str, dict[str, dict[str, dict[int, float]]]] = {}
     for row, score in scored:
         task = task_label(str(row["task"]), str(row["variant"]))
         group = task if per_task else "all tasks"
-        cell = by_group.setdefault(group, {}).setdefault(_method_key(row, several_algos), {}).setdefault(task, {})
+        key = _method_key(row, several_algos, several_budgets and row["algo"] != "bc")
+        cell = by_group.setdefault(group, {}).setdefault(key, {}).setdefault(task, {})
         cell[int(row["seed"])] = score
     out: dict[str, dict[str, Scores]] = {}
     for group, by_method in by_group.items():

@@ -283,8 +283,9 @@ def _iqm_by_label(by_method: Mapping[str, MethodSummary], iqm: Mapping[str, Inte
     out = {}
     for label, s in by_method.items():
         for key in (s.method, f"{s.method} ({s.algo})"):
-            if key in iqm:
-                out[label] = iqm[key]
+            for keyed in (key, f"{key} ({s.steps:,} steps)"):
+                if keyed in iqm:
+                    out[label] = iqm[keyed]
     return out
 
 
@@ -293,13 +294,17 @@ def _task_sections(
 ) -> list[str]:
     parts: list[str] = []
     for task, by_method in summaries.items():
-        steps = max(s.steps for s in by_method.values())
+        budgets = sorted({s.steps for s in by_method.values() if s.algo != "bc"} or {0})
         setup = study.setup.get(task)
         parts += [
             "",
             f"## {task}",
             "",
-            f"{steps:,} environment steps per run"
+            (
+                f"{budgets[0]:,} environment steps per run"
+                if len(budgets) == 1
+                else "Runs of " + ", ".join(f"{b:,}" for b in budgets[:-1]) + f" and {budgets[-1]:,} environment steps"
+            )
             + (":\n\n" + setup if setup and setup.startswith("- ") else f"; {setup}." if setup else "."),
             "",
             markdown_table(by_method, None if iqm is None else _iqm_by_label(by_method, iqm.get(task, {}))),
