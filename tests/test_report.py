@@ -284,3 +284,25 @@ def test_runs_of_several_budgets_get_an_iqm_each_and_a_header_that_lists_them(tm
     for steps, score in ((1024, "0.10"), (2048, "0.50"), (40960, "0.90")):
         # each budget's IQM is its own run's score, not the last budget's
         assert f"| GAIL ({steps:,} steps) | " in text and f"| {score} [{score}, {score}] |" in text
+
+
+def test_report_compares_each_method_with_the_baseline_per_task_and_across_tasks(tmp_path, capsys):
+    from sb3_sail.experiments.cli import main
+
+    walker = [
+        fake_result(m, s, [f], [f], [f], task="Walker2d-v4")
+        for m, s, f in (("gail", 0, 600.0), ("gail", 1, 2400.0), ("sail-b", 0, 2700.0), ("sail-b", 1, 2850.0))
+    ]
+    write_runs(three_runs() + walker, tmp_path / "bench")
+    assert (
+        main(["report", str(tmp_path / "bench"), "--out", str(tmp_path / "out"), "--baseline", "gail", "--reps", "500"]) == 0
+    )
+    printed = capsys.readouterr().out
+    text = (tmp_path / "out" / "README.md").read_text()
+    for where in (printed, text):
+        assert "### SAIL-b against GAIL" in where and "| SAIL-b − GAIL [95% CI] | P(SAIL-b > GAIL) [95% CI] |" in where
+        # Walker2d: 0.9, 0.95 against 0.2, 0.8; across tasks the mean of the tasks' differences
+        assert "| Walker2d-v4 | +0.425 [" in where and "| all tasks | " in where
+    assert (tmp_path / "out" / "performance_profile.png").stat().st_size > 5_000
+    assert main(["report", str(tmp_path / "out"), "--baseline", "red"]) == 2
+    assert "--baseline 'red' has no runs here" in capsys.readouterr().err

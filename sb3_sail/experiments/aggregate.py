@@ -31,6 +31,7 @@ __all__ = [
     "METRICS",
     "Interval",
     "Scores",
+    "episode_error",
     "import_rliable",
     "interval_estimates",
     "normalised_score",
@@ -83,7 +84,31 @@ def _method_key(row: Mapping[str, Any], several_algos: bool, several_budgets: bo
     return f"{key} ({int(row['total_steps']):,} steps)" if several_budgets else key
 
 
-def score_sets(rows: Sequence[Mapping[str, Any]], per_task: bool = False) -> dict[str, dict[str, Scores]]:
+def episode_error(row: Mapping[str, Any]) -> float | None:
+    """
+    :return: the standard error of a ``results.csv`` row's score from its final evaluation's
+        episodes, ``final_std / sqrt(episodes) / (expert - random)``; ``None`` without a score.
+        The episodes are the row's ``final_episodes``, else the runner's default, which studies
+        written before that column used.
+    """
+    score = normalised_score(row)
+    if score is None or not np.isfinite(score):
+        return None
+    import dataclasses
+
+    from sb3_sail.experiments.spec import RunSpec
+
+    default: Any = next(f.default for f in dataclasses.fields(RunSpec) if f.name == "final_episodes")
+    episodes = row.get("final_episodes") or default
+    scale = float(row["expert_mean"]) - float(row["random_mean"])
+    return float(row["final_std"]) / float(np.sqrt(float(episodes))) / scale
+
+
+def score_sets(
+    rows: Sequence[Mapping[str, Any]],
+    per_task: bool = False,
+    value: Callable[[Mapping[str, Any]], float | None] | None = None,
+) -> dict[str, dict[str, Scores]]:
     """
     :param rows: ``results.csv`` rows (BC's too: its ``algo`` is ``bc``, and the method names it)
     :param per_task: one set per task instead of one over all of a method's tasks
@@ -92,8 +117,12 @@ def score_sets(rows: Sequence[Mapping[str, Any]], per_task: bool = False) -> dic
         off-policy algorithms, and ``"method (N steps)"`` (after the algorithm) when they hold
         runs of several budgets, which are not seeds of one another. Rows without a score (the
         expert's return unknown) are left out.
+    :param value: what each run gives instead of its score, laid out as the scores are (the
+        same runs): :func:`episode_error`, say
     """
     scored = [(row, score) for row in rows if (score := normalised_score(row)) is not None and np.isfinite(score)]
+    if value is not None:
+        scored = [(row, float(value(row))) for row, _ in scored]  # type: ignore[arg-type]
     several_algos = len({row["algo"] for row, _ in scored if row["algo"] != "bc"}) > 1
     several_budgets = len({int(row["total_steps"]) for row, _ in scored if row["algo"] != "bc"}) > 1
     by_group: dict[str, dict[str, dict[str, dict[int, float]]]] = {}

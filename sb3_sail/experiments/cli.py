@@ -209,8 +209,8 @@ def _status(args: argparse.Namespace) -> int:
 
 
 def _report(args: argparse.Namespace) -> int:
-    from sb3_sail.experiments.report import write_report, write_study_of_runs
-    from sb3_sail.experiments.study import load_results
+    from sb3_sail.experiments.report import comparison_section, write_report, write_study_of_runs
+    from sb3_sail.experiments.study import load_results, read_study
 
     study_folder = (args.root / "results.csv").is_file() and not any(args.root.glob("**/result.json"))
     out = args.out or (args.root if study_folder else args.root / "report")
@@ -221,7 +221,9 @@ def _report(args: argparse.Namespace) -> int:
         study = write_study_of_runs(results, out, args.title, args.add)
         print(f"{len(study.rows)} runs in {out / 'results.csv'}, {out / 'curves.csv'} and {out / 'study.yaml'}")
         return 0
-    path = write_report(args.root, out, title=args.title, reps=args.reps, add=args.add)
+    path = write_report(args.root, out, title=args.title, reps=args.reps, add=args.add, baseline=args.baseline)
+    lines = comparison_section(read_study(out).rows, args.baseline, args.reps)
+    print("\n".join(line for line in lines[3:] if not line.startswith("Each method against")).strip())
     print(f"report written to {path}")
     return 0
 
@@ -315,6 +317,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     report.add_argument(
         "--add", action="store_true", help="add ROOT's runs to the study already in OUT (a run in both: ROOT's)"
+    )
+    report.add_argument(
+        "--baseline", help="compare every method with this one (a method, e.g. gail; default: every pair of methods)"
     )
     report.set_defaults(func=_report)
     return parser

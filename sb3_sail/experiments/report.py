@@ -16,17 +16,21 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from sb3_sail.experiments.aggregate import (
     METRICS,
     REPS,
     Interval,
     Scores,
+    episode_error,
     import_rliable,
     interval_estimates,
     plot_intervals,
     score_sets,
 )
 from sb3_sail.experiments.checkpoint import atomic_text, read_json
+from sb3_sail.experiments.compare import compare, method_pairs
 from sb3_sail.experiments.figures import plot_curves, plot_episode_lengths, plot_histograms, training_episodes
 from sb3_sail.experiments.hyperparams import OFF_POLICY, off_policy_reward_kwargs
 from sb3_sail.experiments.lunar_lander_report import goal_section, variant_section
@@ -200,7 +204,12 @@ def write_study_of_runs(results: Sequence[Mapping[str, Any]], out: Path, title: 
 
 
 def write_report(
-    source: str | Path, out: str | Path | None = None, title: str | None = None, reps: int = REPS, add: bool = False
+    source: str | Path,
+    out: str | Path | None = None,
+    title: str | None = None,
+    reps: int = REPS,
+    add: bool = False,
+    baseline: str | None = None,
 ) -> Path:
     """
     Write ``out/README.md`` (one table per task, the seeds' normalised scores, the aggregate
@@ -213,6 +222,8 @@ def write_report(
     :param reps: bootstrap replications of the confidence intervals
     :param add: add the runs under ``source`` to the study already in ``out`` (a run in both is replaced) instead
         of writing the study anew
+    :param baseline: the method the comparisons compare every other with (:func:`comparison_section`); ``None``:
+        every pair
     :return: the Markdown file
     """
     source = Path(source)
@@ -247,6 +258,7 @@ def write_report(
     parts += _task_sections(study, summaries, stats[0] if stats else None)
     parts += ["", "## Seeds", "", "Expert-normalised final return of each seed.", "", seed_table(summaries)]
     parts += _aggregate_section(stats[1] if stats else None, out / "aggregate.png", reps)
+    parts += comparison_section(study.rows, baseline, reps)
     parts += variant_section(summaries)
     if study.curves:
         plot_curves(summaries, study.curves, out / "curves.png")
@@ -319,6 +331,7 @@ def _aggregate_section(sets: dict[str, Scores] | None, figure: Path, reps: int) 
         return []
     estimates = interval_estimates(sets, reps)
     plot_intervals(estimates, figure, METHOD_ORDER, METHOD_LABELS)
+    profile = plot_performance_profile(sets, figure.with_name("performance_profile.png"), METHOD_LABELS)
     parts = [
         "",
         "## Across tasks",
@@ -341,7 +354,108 @@ def _aggregate_section(sets: dict[str, Scores] | None, figure: Path, reps: int) 
             "Tasks with different numbers of seeds: the IQM pools every run; the median, mean and optimality gap "
             "are over the tasks' means, so a task with more seeds does not weigh more.",
         ]
-    return [*parts, "", f"![aggregate metrics]({figure.name})"]
+    return [*parts, "", f"![aggregate metrics]({figure.name})", "", f"![performance profile]({profile.name})"]
+
+
+def comparison_section(
+    rows: Sequence[Mapping[str, Any]], baseline: str | None = None, reps: int = REPS, delta: float = 0.05
+) -> list[str]:
+    """
+    The comparisons of methods (:func:`~sb3_sail.experiments.compare.compare`): per pair, on
+    each task both have runs on and across those tasks, the difference of their normalised scores
+    and the probability of improvement with their intervals, the verdict, the part of the
+    interval from the evaluation episodes and the seeds that would tell a difference of ``delta``.
+
+    :param rows: a study's rows
+    :param baseline: compare every method with this one (a ``results.csv`` method); ``None``: every pair
+    :return: Markdown lines (none where the study has fewer than two methods)
+    """
+    per_task = score_sets(rows, per_task=True)
+    errors = score_sets(rows, per_task=True, value=episode_error)
+    methods = sorted({m for sets in per_task.values() for m in sets})
+    if len(methods) < 2:
+        if baseline is not None:
+            raise ValueError(f"--baseline {baseline!r}: the study has {len(methods)} method, nothing to compare it with.")
+        return []
+    parts = [
+        "",
+        "## Comparisons",
+        "",
+        "Each method against another on the tasks both ran: the difference of their mean expert-normalised final "
+        "returns and the probability that a run of the first scores above one of the second, "
+        f"P(first > second), with 95% stratified bootstrap intervals ({reps:,} replications, the runs of each method "
+        "resampled within each task). Across tasks: the mean over tasks of the differences, and of the probabilities. "
+        "A method is *ahead* or *behind* only where the difference's interval excludes 0. *Episodes*: the part of "
+        "the difference's variance that comes from the final evaluation's episodes rather than from the seeds; "
+        f"*seeds for {delta}*: the seeds per method at which a true difference of {delta} would be resolved 80% of "
+        "the time, from the spread measured here.",
+    ]
+    for first, second in method_pairs(methods, baseline, METHOD_ORDER):
+        tasks = [t for t in per_task if first in per_task[t] and second in per_task[t]]
+        if not tasks:
+            continue
+        name = {m: _method_label(m) for m in (first, second)}
+        parts += [
+            "",
+            f"### {name[first]} against {name[second]}",
+            "",
+            f"| task | {name[first]} − {name[second]} [95% CI] | P({name[first]} > {name[second]}) [95% CI] | verdict "
+            f"| seeds | episodes | seeds for {delta} |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        cells = [(t, [t]) for t in tasks] + ([("all tasks", tasks)] if len(tasks) > 1 else [])
+        for label, group in cells:
+            result = compare(
+                [per_task[t][first].per_task[0] for t in group],
+                [per_task[t][second].per_task[0] for t in group],
+                reps=reps,
+                errors_first=[errors[t][first].per_task[0] for t in group],
+                errors_second=[errors[t][second].per_task[0] for t in group],
+            )
+            seeds = ", ".join(f"{a}/{b}" for a, b in result.seeds) if len(group) == 1 else f"{len(group)} tasks"
+            share = "-" if np.isnan(result.episode_share) else f"{result.episode_share:.0%}"
+            parts.append(
+                f"| {label} | {result} | {result.improvement} | {result.verdict} | {seeds} | {share} "
+                f"| {result.seeds_needed(delta)} |"
+            )
+    return parts
+
+
+def _method_label(key: str) -> str:
+    """:return: a score set's method key as tables name it: ``"sail-b (sac)"`` -> ``"SAIL-b (sac)"``"""
+    method, _, rest = key.partition(" ")
+    return f"{METHOD_LABELS.get(method, method)} {rest}".strip()
+
+
+def plot_performance_profile(sets: Mapping[str, Scores], path: Path, labels: Mapping[str, str]) -> Path:
+    """
+    rliable's performance profile: for each method, the share of its runs whose normalised score
+    exceeds each threshold (each task weighing the same, whatever its number of seeds).
+
+    :param sets: ``{method: scores}`` over all tasks (:func:`~sb3_sail.experiments.aggregate.score_sets`)
+    :return: ``path``
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from rliable import plot_utils
+
+    taus = np.linspace(-0.25, 1.25, 121)
+    methods = [m for m in METHOD_ORDER if m in sets] + sorted(m for m in sets if m not in METHOD_ORDER)
+
+    def profile(scores: Scores) -> np.ndarray:
+        return np.array([np.mean([(a > tau).mean() for a in scores.per_task]) for tau in taus])
+
+    profiles = {labels.get(m, _method_label(m)): profile(sets[m]) for m in methods}
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    plot_utils.plot_performance_profiles(
+        profiles, taus, xlabel=r"expert-normalised final return $\tau$", ylabel=r"share of runs with score > $\tau$", ax=ax
+    )
+    ax.legend(loc="lower left", fontsize="small")
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return path
 
 
 def _episodes_section(results: Sequence[Mapping[str, Any]], figure: Path) -> list[str]:
