@@ -14,6 +14,8 @@ import json
 import re
 from pathlib import Path
 
+from sb3_sail.experiments.aggregate import score_sets
+from sb3_sail.experiments.compare import compare
 from sb3_sail.experiments.study import read_study
 from sb3_sail.experiments.tables import summarize
 
@@ -22,18 +24,37 @@ STUDIES = ("docs/results/mujoco", "docs/results/offpolicy", "docs/results/lunar_
 EXAMPLE = ROOT / "benchmarks" / "results" / "lunar_lander_example.json"
 
 
+def _against_gail(rows: list[dict]) -> dict[str, str]:
+    """:return: per task, SAIL-b − GAIL with its interval and what it resolves, where the study has both"""
+    per_task = score_sets(rows, per_task=True)
+    cells = {}
+    for task, sets in per_task.items():
+        if "sail-b" in sets and "gail" in sets:
+            result = compare(sets["sail-b"].per_task[0], sets["gail"].per_task[0])
+            cells[task] = f"{result}: {result.verdict}"
+    return cells
+
+
 def results_table(threshold: float = 0.9) -> str:
-    """:return: per task and method of the current studies: the normalised final return over seeds, seeds near the expert"""
+    """
+    :return: per task and method of the current studies: the normalised final return over seeds, seeds near the
+        expert, and on SAIL-b's row its difference from GAIL's where the study has both (``compare``)
+    """
     lines = [
-        "| task | method | algorithm, steps | normalised return, mean over seeds | seeds at >= 0.9 |",
-        "|---|---|---|---|---|",
+        "| task | method | algorithm, steps | normalised return, mean over seeds | seeds at >= 0.9 | SAIL-b − GAIL [95% CI] |",
+        "|---|---|---|---|---|---|",
     ]
     for folder in STUDIES:
-        for task, by_method in summarize(read_study(ROOT / folder).rows).items():
+        rows = read_study(ROOT / folder).rows
+        against = _against_gail(rows)
+        for task, by_method in summarize(rows).items():
             for s in by_method.values():
                 reached = sum(n >= threshold for n in s.normalized_seeds)
                 budget = f"{s.algo.upper()}, {s.steps / 1e6:g}M"
-                lines.append(f"| {task} | {s.label} | {budget} | {s.normalized:.2f} | {reached} of {len(s.seeds)} |")
+                versus = against.get(task, "-") if s.method == "sail-b" else ""
+                lines.append(
+                    f"| {task} | {s.label} | {budget} | {s.normalized:.2f} | {reached} of {len(s.seeds)} | {versus} |"
+                )
     return "\n".join(lines)
 
 
