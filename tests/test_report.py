@@ -125,6 +125,18 @@ def test_goal_state_figure_from_reward_snapshots(lunar_demos, tmp_path):
     assert "## LunarLander-no-terminal" in text and "| LunarLander-no-terminal | RED |" in text
     assert "-39.3 ± 24.4" in text  # the paper's no-terminal RED
     assert (tmp_path / "out" / "goal_rewards.png").stat().st_size > 10_000
+    # kept as data: the study's own report draws it again without the run folders or their reward models
+    import shutil
+
+    row = "| LunarLander-no-terminal | RED | 0 | "
+    assert row in text and (tmp_path / "out" / "goal_rewards.csv").is_file()
+    shutil.rmtree(tmp_path / "bench")
+    (tmp_path / "out" / "goal_rewards.png").unlink()
+    again = write_report(tmp_path / "out", tmp_path / "again", reps=200).read_text()
+    assert [line for line in again.splitlines() if line.startswith(row)] == [
+        line for line in text.splitlines() if line.startswith(row)
+    ]
+    assert (tmp_path / "again" / "goal_rewards.png").stat().st_size > 10_000
 
 
 def test_report_gives_iqm_and_intervals_from_its_results_csv(tmp_path):

@@ -33,7 +33,13 @@ from sb3_sail.experiments.checkpoint import atomic_text, read_json
 from sb3_sail.experiments.compare import compare, method_pairs
 from sb3_sail.experiments.figures import plot_curves, plot_episode_lengths, plot_histograms, training_episodes
 from sb3_sail.experiments.hyperparams import OFF_POLICY, off_policy_reward_kwargs
-from sb3_sail.experiments.lunar_lander_report import goal_section, variant_section
+from sb3_sail.experiments.lunar_lander_report import (
+    goal_rewards,
+    goal_section,
+    read_goal_rewards,
+    variant_section,
+    write_goal_rewards,
+)
 from sb3_sail.experiments.spec import RunSpec, uses_discriminator
 from sb3_sail.experiments.study import (
     Study,
@@ -237,6 +243,7 @@ def write_report(
             study.title = title
         if out != source:
             write_study(study, out)
+            write_goal_rewards(read_goal_rewards(source), out)
     else:
         raise FileNotFoundError(f"No finished runs (result.json) and no results.csv under {source}.")
     if not study.rows:
@@ -268,7 +275,10 @@ def write_report(
         plot_histograms(at_hand, results, out / "histograms.png")
         parts += ["", "![return histograms](histograms.png)"]
         parts += _episodes_section(results, out / "episode_lengths.png")
-        parts += goal_section(at_hand, results, out / "goal_rewards.png")
+        at_goal = goal_rewards(at_hand, results)
+        if at_goal:
+            write_goal_rewards(at_goal, out)  # kept as data, so that the study's report draws it again
+    parts += goal_section(read_goal_rewards(out), out / "goal_rewards.png")
     path = out / "README.md"
     atomic_text(path, "\n".join(parts) + "\n")
     return path
