@@ -471,3 +471,13 @@ def test_every_check_runs_on_all_the_demonstrations_before_any_is_cut_or_clipped
     broken[-1, 0] = np.nan
     with pytest.raises(ValueError, match="observations contain NaN"):
         training_demos(spec_of(dataclasses.replace(pendulum_demos, obs=broken)))
+
+
+def test_the_experts_evaluation_without_its_std_is_read(pendulum_demos):
+    import dataclasses
+
+    from sb3_sail.experiments.run_demos import expert_return
+
+    meta = {k: v for k, v in pendulum_demos.metadata.items() if k != "expert_return_std"}
+    demos = dataclasses.replace(pendulum_demos, metadata={**meta, "expert_return_mean": -150.0})
+    assert expert_return(demos) == {"mean": -150.0, "std": None, "episodes": meta.get("expert_eval_episodes")}
