@@ -29,7 +29,10 @@ def test_train_evaluate_report(cartpole_demos, tmp_path, capsys):
     cartpole_demos.save(demos)
     run = tmp_path / "bench" / "CartPole-v1" / "gail-b" / "seed_0"
     assert main(train_args(str(demos), str(run), "gail-b", "--no-progress", *TINY)) == 0
-    assert "CartPole-v1/gail-b/seed_0: best policy" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "CartPole-v1/gail-b/seed_0: best policy" in out
+    # what the run learns from, said before it trains: 2 of the 6 trajectories, every 5th pair
+    assert "CartPole-v1/gail-b/seed_0: 200 expert pairs of 3,000 (2 of 6 trajectories, subsampled every 5)" in out
     assert json.loads((run / "spec.json").read_text())["n_envs"] == 2
 
     assert main(["evaluate", str(run), "--episodes", "3", "--which", "final"]) == 0
@@ -387,3 +390,10 @@ def test_a_broken_symlink_as_the_run_folder_is_one_line(cartpole_demos, tmp_path
     assert main([*train_args(demos, tmp_path / "link", "gail", "--no-progress"), *TINY]) == 2
     err = _one_line_error(capsys, "train")
     assert "is a symbolic link to" in err and "nowhere, which does not exist" in err
+
+
+def test_benchmark_takes_demos_as_train_does():
+    from sb3_sail.experiments.cli import _command_line_settings, build_parser
+
+    args = build_parser().parse_args(["benchmark", "--tasks", "CartPole-v1", "--demos", "mine.npz", "--out", "b"])
+    assert _command_line_settings(args)["demos"] == "mine.npz"

@@ -481,3 +481,19 @@ def test_the_experts_evaluation_without_its_std_is_read(pendulum_demos):
     meta = {k: v for k, v in pendulum_demos.metadata.items() if k != "expert_return_std"}
     demos = dataclasses.replace(pendulum_demos, metadata={**meta, "expert_return_mean": -150.0})
     assert expert_return(demos) == {"mean": -150.0, "std": None, "episodes": meta.get("expert_eval_episodes")}
+
+
+def test_a_task_without_a_paper_setting_learns_from_every_pair_it_was_given(pendulum_demos, tmp_path, capsys):
+    from sb3_sail.experiments.run_demos import training_demos
+
+    path = tmp_path / "mine.npz"
+    pendulum_demos.save(path)
+    spec = RunSpec.for_task("Pendulum-v1", "sail-b", 0, demos=str(path))
+    assert (spec.n_trajectories, spec.subsample) == (0, 1)  # not the paper's 4 trajectories, every 20th pair
+    demos, used = training_demos(spec)
+    assert len(used) == len(demos) == 2000
+    # the paper's protocol stays on the paper's tasks
+    hopper = RunSpec.for_task("Hopper-v4", "sail-b", 0)
+    assert (hopper.n_trajectories, hopper.subsample) == (4, 20)
+    with pytest.raises(ValueError, match="n_trajectories must be >= 0"):
+        RunSpec.for_task("Pendulum-v1", "sail-b", 0, demos=str(path), n_trajectories=-1)

@@ -282,6 +282,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--variants", nargs="+", choices=VARIANTS, help="LunarLander variants (default: default)")
     bench.add_argument("--absorbing", choices=("no", "yes", "both"), help="absorbing states, where they apply (default: no)")
     bench.add_argument("--out", type=Path, required=True, help="benchmark folder")
+    bench.add_argument("--demos", help="demonstrations file of every run (default: each task's shipped set)")
     bench.add_argument(
         "--workers", type=int, default=2, help="runs at a time on this machine (default: %(default)s; ray: a local Ray's size)"
     )

@@ -163,8 +163,9 @@ TASKS: dict[str, dict[str, Any]] = {
     # The paper gives no LunarLander budget or subsampling; 10 full episodes and 400k steps are ours.
     "LunarLander": dict(total_steps=400_000, n_trajectories=10, subsample=1, normalize=False, demos="shipped:LunarLander"),
 }
-#: a task the table does not know: the MuJoCo budget, no shipped demonstrations
-GENERIC_TASK: dict[str, Any] = dict(total_steps=3_000_000)
+#: a task the table does not know: the MuJoCo budget, no shipped demonstrations, and every pair of
+#: the user's (the paper's 4 trajectories and every 20th pair are its experiment on its tasks)
+GENERIC_TASK: dict[str, Any] = dict(total_steps=3_000_000, n_trajectories=0, subsample=1)
 
 
 def _known(task: str) -> str | None:

@@ -101,7 +101,7 @@ def describe_setup(result: Mapping[str, Any]) -> str:
     """:return: the settings of one run in words, for its task's section of the report"""
     spec = result["spec"]
     return (
-        f"{algo_label(spec['algo'])}, {spec['n_trajectories']} expert trajectories"
+        f"{algo_label(spec['algo'])}, {spec['n_trajectories'] or 'all'} expert trajectories"
         + (f" subsampled every {spec['subsample']}" if spec["subsample"] > 1 else " (full)")
         + f" ({result['demo_pairs']} pairs)"
         + ("; crash flag in the observation (the paper's numbers are without it)" if spec.get("crash_flag") else "")

@@ -55,7 +55,10 @@ def check_demos_fit(spec: RunSpec, demos: Demonstrations) -> None:
 
 
 def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
-    """:return: all demonstrations of the file, and those the run learns from (first ``n_trajectories``, subsampled)"""
+    """
+    :return: all demonstrations of the file, and those the run learns from (the first
+        ``n_trajectories``, all of them for 0, subsampled)
+    """
     demos = load_demos(demos_source(spec.demos))
     if spec.crash_flag:
         from sb3_sail.experiments.lunar_lander import add_crash_flag
@@ -66,7 +69,7 @@ def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
         raise ValueError(
             f"{spec.demos} has {demos.n_trajectories} trajectories; the run asks for n_trajectories={spec.n_trajectories}."
         )
-    used = demos.take(spec.n_trajectories)
+    used = demos.take(spec.n_trajectories or demos.n_trajectories)
     # Files too large in full (Humanoid) are stored subsampled already: subsample what is left.
     stored = int(demos.metadata.get("subsample_every", 1))
     if spec.subsample % stored:

@@ -192,6 +192,10 @@ def _train(
     if finished is not None:
         return finished
     demos, used = training_demos(spec)  # checked whole, before any is cut or clipped
+    print(
+        f"{spec.name}: {len(used):,} expert pairs of {len(demos):,} ({used.n_trajectories} of {demos.n_trajectories} "
+        f"trajectories" + (f", subsampled every {spec.subsample}" if spec.subsample > 1 else "") + f") from {spec.demos}"
+    )
     # Known before training, so a file without returns cannot fail the run at its end.
     expert = expert_return(demos)
     if expert["mean"] is None:

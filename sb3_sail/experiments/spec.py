@@ -76,7 +76,9 @@ _INT_FIELDS = (
     "bc_reg_decay",
 )
 # the integer fields that count something: at least 1 (a seed may be 0, eval_every 0 means "20 per run")
-_COUNT_FIELDS = tuple(name for name in _INT_FIELDS if name not in ("seed", "eval_every", "bc_init", "bc_reg", "bc_reg_decay"))
+_COUNT_FIELDS = tuple(
+    name for name in _INT_FIELDS if name not in ("seed", "eval_every", "bc_init", "bc_reg", "bc_reg_decay", "n_trajectories")
+)
 
 
 def task_label(task: str, variant: str) -> str:
@@ -94,7 +96,7 @@ class RunSpec:
     :param seed: seed of the demonstrations' subsampling (unless ``demo_seed`` is set), the reward model, the environments
         and the algorithm
     :param demos: the demonstrations file
-    :param n_trajectories: use the first ``n_trajectories`` trajectories of ``demos``
+    :param n_trajectories: use the first ``n_trajectories`` trajectories of ``demos``; 0: all of them
     :param subsample: keep every ``subsample``-th pair (random offset per trajectory)
     :param demo_seed: seed of those offsets, to hold the demonstrations fixed while ``seed``
         varies (or the other way round); ``None``: ``seed``
@@ -261,6 +263,8 @@ class RunSpec:
             )
         if self.bc_init and self.method == "bc":
             raise ValueError("bc_init initialises an adversarial run's policy; BC itself has bc_batches.")
+        if self.n_trajectories < 0:
+            raise ValueError(f"n_trajectories must be >= 0 (0: every trajectory of the file), got {self.n_trajectories}.")
         if self.eval_every < 0:
             raise ValueError(f"eval_every must be >= 0 (0: every total_steps / 20 steps), got {self.eval_every}.")
         if not self.demos:
