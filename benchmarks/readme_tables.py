@@ -31,7 +31,9 @@ def _against_gail(rows: list[dict]) -> dict[str, str]:
     for task, sets in per_task.items():
         if "sail-b" in sets and "gail" in sets:
             result = compare(sets["sail-b"].per_task[0], sets["gail"].per_task[0])
-            cells[task] = f"{result}: {result.verdict}"
+            d = result.difference
+            verdict = result.verdict if result.resolved else "none resolved"
+            cells[task] = f"{d.point:+.2f} [{d.low:+.2f}, {d.high:+.2f}] {verdict}"
     return cells
 
 
@@ -41,7 +43,7 @@ def results_table(threshold: float = 0.9) -> str:
         expert, and on SAIL-b's row its difference from GAIL's where the study has both (``compare``)
     """
     lines = [
-        "| task | method | algorithm, steps | normalised return, mean over seeds | seeds at >= 0.9 | SAIL-b − GAIL [95% CI] |",
+        "| task | method | algorithm, steps | normalised return, mean over seeds | seeds at >= 0.9 | SAIL-b − GAIL |",
         "|---|---|---|---|---|---|",
     ]
     for folder in STUDIES:
@@ -51,10 +53,8 @@ def results_table(threshold: float = 0.9) -> str:
             for s in by_method.values():
                 reached = sum(n >= threshold for n in s.normalized_seeds)
                 budget = f"{s.algo.upper()}, {s.steps / 1e6:g}M"
-                versus = against.get(task, "-") if s.method == "sail-b" else ""
-                lines.append(
-                    f"| {task} | {s.label} | {budget} | {s.normalized:.2f} | {reached} of {len(s.seeds)} | {versus} |"
-                )
+                versus = against.get(task, "") if s.method == "sail-b" else ""
+                lines.append(f"| {task} | {s.label} | {budget} | {s.normalized:.2f} | {reached}/{len(s.seeds)} | {versus} |")
     return "\n".join(lines)
 
 

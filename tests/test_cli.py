@@ -397,3 +397,19 @@ def test_benchmark_takes_demos_as_train_does():
 
     args = build_parser().parse_args(["benchmark", "--tasks", "CartPole-v1", "--demos", "mine.npz", "--out", "b"])
     assert _command_line_settings(args)["demos"] == "mine.npz"
+
+
+def test_help_answers_without_importing_torch_or_stable_baselines3():
+    code = (
+        "import sys\n"
+        "from sb3_sail.experiments.cli import main\n"
+        "for argv in (['--help'], ['train', '--help'], ['benchmark', '--help']):\n"
+        "    try:\n"
+        "        main(argv)\n"
+        "    except SystemExit:\n"
+        "        pass\n"
+        "print(sorted(m for m in ('torch', 'stable_baselines3', 'sb3_contrib', 'matplotlib', 'pandas') if m in sys.modules))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip().splitlines()[-1] == "[]"
+    assert "--method {bc,red,gail" in out  # the choices are there all the same

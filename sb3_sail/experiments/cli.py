@@ -22,15 +22,17 @@ from typing import Any
 
 import numpy as np
 
-from sb3_sail.experiments.benchmark import GRID_KEYS, grid_from_config, grid_status, run_benchmark, score_note
-from sb3_sail.experiments.checkpoint import CheckpointWriteError, read_json
-from sb3_sail.experiments.spec import ALL_METHODS, VARIANTS, RunSpec, load_yaml, parse_overrides
+# Light imports only: `sb3-sail --help` answers without torch or Stable-Baselines3; each command
+# imports what it runs.
+from sb3_sail.experiments.choices import ALL_METHODS, VARIANTS
 
 __all__ = ["main"]
 
 
 def _settings(args: argparse.Namespace) -> dict[str, Any]:
     """Settings from --config, then the command line's (grid keys stay in the config)."""
+    from sb3_sail.experiments.spec import load_yaml
+
     return {**(load_yaml(args.config) if args.config else {}), **_command_line_settings(args)}
 
 
@@ -40,6 +42,8 @@ def _run_settings(settings: dict[str, Any]) -> dict[str, Any]:
     to ``--task`` and ``--seed``, but ``absorbing`` is also a run's setting and is kept when it
     is one value (``--set absorbing=true``).
     """
+    from sb3_sail.experiments.benchmark import GRID_KEYS
+
     kept = {k: v for k, v in settings.items() if k not in GRID_KEYS}
     absorbing = settings.get("absorbing")
     if isinstance(absorbing, list) and len(absorbing) == 1:
@@ -53,6 +57,8 @@ def _run_settings(settings: dict[str, Any]) -> dict[str, Any]:
 
 def _command_line_settings(args: argparse.Namespace) -> dict[str, Any]:
     """Settings of --demos, --steps, then --set."""
+    from sb3_sail.experiments.spec import parse_overrides
+
     settings: dict[str, Any] = {}
     if getattr(args, "demos", None):
         settings["demos"] = str(args.demos)
@@ -81,6 +87,7 @@ def _add_settings(parser: argparse.ArgumentParser) -> None:
 
 def _train(args: argparse.Namespace) -> int:
     from sb3_sail.experiments.runner import train
+    from sb3_sail.experiments.spec import RunSpec
 
     settings = _run_settings(_settings(args))
     spec = RunSpec.for_task(args.task, args.method, args.seed, **settings)
@@ -97,6 +104,9 @@ def _train(args: argparse.Namespace) -> int:
 
 
 def _result_line(result: dict[str, Any]) -> str:
+    from sb3_sail.experiments.benchmark import score_note
+    from sb3_sail.experiments.spec import RunSpec
+
     episodes = len(result["best"]["returns"])
     return (
         f"{RunSpec.from_dict(result['spec'], installed=False).name}: "
@@ -143,10 +153,11 @@ def _evaluation_out(args: argparse.Namespace) -> Path | None:
 
 
 def _evaluate(args: argparse.Namespace) -> int:
-    from sb3_sail.experiments.checkpoint import atomic_json
+    from sb3_sail.experiments.checkpoint import atomic_json, read_json
     from sb3_sail.experiments.environments import env_maker
     from sb3_sail.experiments.evaluation import evaluate
     from sb3_sail.experiments.runner import load_run_policy
+    from sb3_sail.experiments.spec import RunSpec
 
     spec = RunSpec.from_dict(read_json(_run_file(args.run, "spec.json")))
     out = _evaluation_out(args)
@@ -163,6 +174,9 @@ def _evaluate(args: argparse.Namespace) -> int:
 
 
 def _benchmark(args: argparse.Namespace) -> int:
+    from sb3_sail.experiments.benchmark import grid_from_config, run_benchmark
+    from sb3_sail.experiments.spec import load_yaml
+
     config = load_yaml(args.config) if args.config else {}
     absorbing = {"no": [False], "yes": [True], "both": [False, True]}
     given = {"tasks": args.tasks, "methods": args.methods, "seeds": args.seeds, "variants": args.variants}
@@ -198,6 +212,8 @@ def _benchmark(args: argparse.Namespace) -> int:
 
 
 def _status(args: argparse.Namespace) -> int:
+    from sb3_sail.experiments.benchmark import grid_status
+
     rows = grid_status(args.root)
     if not rows:
         raise FileNotFoundError(f"{args.root} has no grid.json: not a benchmark folder.")
@@ -356,5 +372,7 @@ def _one_line(error: BaseException, limit: int = 400) -> str:
 
 def _users_os_error(error: OSError) -> bool:
     """:return: whether an ``OSError`` is the user's (a full disk, a path), not a bug"""
+    from sb3_sail.experiments.checkpoint import CheckpointWriteError
+
     return isinstance(error, (CheckpointWriteError, ConnectionError, FileNotFoundError, IsADirectoryError, NotADirectoryError,
                               FileExistsError, PermissionError)) or error.errno in (errno.ENOSPC, errno.EDQUOT)  # fmt: skip

@@ -18,9 +18,10 @@ from typing import Any
 import yaml
 
 from sb3_sail.absorbing import check_absorbing_state
+from sb3_sail.experiments.choices import ALL_METHODS, VARIANTS
 from sb3_sail.experiments.hyperparams import OFF_POLICY, algo_class, is_mujoco, off_policy_kwargs, task_defaults
 from sb3_sail.rewards.discriminator import Discriminator
-from sb3_sail.rewards.methods import METHODS, PAPER_METHODS, REWARD_METHODS
+from sb3_sail.rewards.methods import PAPER_METHODS, REWARD_METHODS
 from sb3_sail.rewards.support import SupportEstimator
 
 __all__ = [
@@ -35,8 +36,6 @@ __all__ = [
     "uses_support",
 ]
 
-#: BC (imitation's, no reward) and the reward methods, the paper's first in its order
-ALL_METHODS = ("bc", *METHODS)
 #: how the reward sees the expert's Box actions under ``raw_actions`` (:class:`RunSpec`'s ``demo_actions``)
 DEMO_ACTIONS = ("executed", "recorded")
 #: the methods the paper compares: what a benchmark without ``methods`` runs
@@ -54,7 +53,6 @@ def uses_discriminator(method: str) -> bool:
     return method in REWARD_METHODS and REWARD_METHODS[method].uses_discriminator
 
 
-VARIANTS = ("default", "no-terminal", "goal-terminal")  # sb3_sail.experiments.lunar_lander's, without importing Box2D
 ALGOS = ("trpo", "ppo", *OFF_POLICY)
 #: whether a spec made now refuses an algorithm this install lacks (:meth:`RunSpec.from_dict`'s ``installed``)
 _CHECK_INSTALLED: contextvars.ContextVar[bool] = contextvars.ContextVar("check_installed", default=True)

@@ -34,11 +34,12 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import torch as th
-import torch.nn.functional as F
+
+if TYPE_CHECKING:  # torch is imported where a reward is computed: the names alone (the CLI's choices) need none
+    import torch as th
 
 __all__ = ["ADVERSARIAL_TERMS", "METHODS", "PAPER_METHODS", "REWARD_METHODS", "AdversarialTerm", "RewardMethod", "get_method"]
 
@@ -58,11 +59,21 @@ class AdversarialTerm:
     numpy: Callable[[np.ndarray], np.ndarray]
 
 
+def _softplus(logits: th.Tensor) -> th.Tensor:
+    import torch.nn.functional as F
+
+    return F.softplus(logits)
+
+
+def _sigmoid(logits: th.Tensor) -> th.Tensor:
+    return logits.sigmoid()
+
+
 ADVERSARIAL_TERMS: dict[str, AdversarialTerm] = {
     # -log D = -log sigmoid(-l) = softplus(l)
-    "-log D": AdversarialTerm("-log D", F.softplus, lambda logits: np.logaddexp(0.0, logits)),
+    "-log D": AdversarialTerm("-log D", _softplus, lambda logits: np.logaddexp(0.0, logits)),
     # 1 - D = sigmoid(l); tanh's form has no exp to overflow
-    "1 - D": AdversarialTerm("1 - D", th.sigmoid, lambda logits: 0.5 * (1.0 + np.tanh(0.5 * logits))),
+    "1 - D": AdversarialTerm("1 - D", _sigmoid, lambda logits: 0.5 * (1.0 + np.tanh(0.5 * logits))),
 }
 
 
