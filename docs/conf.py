@@ -1,5 +1,7 @@
 """Sphinx configuration of sb3-sail's documentation: ``sphinx-build -W -b html docs docs/_build``."""
 
+import stable_baselines3  # noqa: F401  # before autodoc's mocks: torch checks the real tensorboard's version
+
 import sb3_sail
 
 project = "sb3-sail"
