@@ -67,6 +67,15 @@ def test_seeds_needed_from_the_measured_spread():
         result.seeds_needed(0)
 
 
+def test_a_single_run_a_method_resolves_nothing():
+    # one seed each: the bootstrap has no spread, so its interval is a point; no verdict from it
+    result = compare(np.array([0.95]), np.array([0.90]), reps=100)
+    assert (result.difference.low, result.difference.high) == pytest.approx((0.05, 0.05))
+    assert not result.resolved and result.verdict == "too few seeds"
+    with pytest.raises(ValueError, match="single run"):
+        result.seeds_needed()
+
+
 def test_bad_input_and_the_pairs_compared():
     with pytest.raises(ValueError, match="on 2 and 1 tasks"):
         compare([np.ones(3), np.ones(3)], [np.ones(3)])

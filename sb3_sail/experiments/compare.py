@@ -75,13 +75,23 @@ class Comparison:
     seeds: tuple[tuple[int, int], ...]
 
     @property
+    def enough_seeds(self) -> bool:
+        """:return: whether each method has at least 2 runs on every task (one run has no spread to bootstrap)"""
+        return all(min(pair) >= 2 for pair in self.seeds)
+
+    @property
     def resolved(self) -> bool:
         """:return: whether the difference's interval excludes 0 (then, and only then, one method is ahead)"""
-        return self.difference.low > 0 or self.difference.high < 0
+        return self.enough_seeds and (self.difference.low > 0 or self.difference.high < 0)
 
     @property
     def verdict(self) -> str:
-        """:return: ``"ahead"``, ``"behind"`` (the first against the second) or ``"no difference resolved"``"""
+        """
+        :return: ``"ahead"``, ``"behind"`` (the first against the second), ``"no difference resolved"``,
+            or ``"too few seeds"`` where a method has a single run on a task
+        """
+        if not self.enough_seeds:
+            return "too few seeds"
         if self.difference.low > 0:
             return "ahead"
         if self.difference.high < 0:
@@ -97,6 +107,8 @@ class Comparison:
         """
         if not delta > 0:
             raise ValueError(f"delta must be > 0, got {delta}.")
+        if not self.enough_seeds:
+            raise ValueError("A method with a single run on a task has no spread to estimate the seeds from.")
         n_tasks = len(self.spreads)
         variance = sum(sa**2 + sb**2 for sa, sb in self.spreads) / n_tasks**2  # of the difference, one seed each
         return max(2, math.ceil((_Z_95 + _Z_POWER) ** 2 * variance / delta**2))

@@ -426,7 +426,7 @@ def comparison_section(
             share = "-" if np.isnan(result.episode_share) else f"{result.episode_share:.0%}"
             parts.append(
                 f"| {label} | {result} | {result.improvement} | {result.verdict} | {seeds} | {share} "
-                f"| {result.seeds_needed(delta)} |"
+                f"| {result.seeds_needed(delta) if result.enough_seeds else '-'} |"
             )
     return parts
 
