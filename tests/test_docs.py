@@ -51,3 +51,17 @@ def test_each_results_page_shows_its_datas_tables(folder):
 def test_every_results_page_is_in_the_sites_table_of_contents():
     index = (ROOT / "docs" / "index.md").read_text()
     assert all(f"results/{p.name}/README" in index for p in STUDIES) and "results/history" in index
+
+
+def test_the_api_page_documents_everything_the_package_exports():
+    import re
+
+    import sb3_sail
+
+    text = (ROOT / "docs" / "api.md").read_text()
+    directives = re.findall(r"^\.\. auto\w+:: (\S+)|^   :members: (.+)$", text, re.M)
+    documented = {word for pair in directives for part in pair for word in re.findall(r"\w+", part)}
+    missing = sorted(name for name in sb3_sail.__all__ if name not in documented)
+    assert not missing, f"docs/api.md documents none of {missing}"
+    for also in ("callback", "reward_model", "collect_demos", "save"):  # the wrappers' own, recording and saving
+        assert also in documented, also

@@ -99,6 +99,7 @@ class PairRecorder:
     :meth:`stop_recording`, :meth:`defer_rewards` and :meth:`take_deferred`, and reads :attr:`pairs`.
     """
 
+    #: the reward model the wrapper serves and its callback trains (save it with :meth:`SAILReward.save`)
     reward_model: SAILReward
 
     def _init_recording(self, reward_model: SAILReward, outside_training: str = "learned") -> None:

@@ -148,6 +148,7 @@ class RewardMethod:
         return reward - term(-logits) if self.signed else reward
 
 
+#: every reward method by its name (``method=``): the paper's five, then the signed two
 REWARD_METHODS: dict[str, RewardMethod] = {
     method.name: method
     for method in (
