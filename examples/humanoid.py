@@ -1,56 +1,46 @@
 """
-SAIL-b on Humanoid-v4 with the paper's settings: 30M steps, 80 expert trajectories, l_D = 0.0001, n_G = 5.
-The plug-in's API top to bottom: demonstrations, reward wrapper, algorithm, callback, and
-evaluation on the environment's own reward.
+SAIL-b on Humanoid-v4, off-policy: SB3's SAC with the learned reward, the route that fits a
+CPU (the paper's TRPO took 30M steps here). The replay buffer relabels each sampled batch with
+the current reward, the callback trains the discriminator once per environment step, with DAC's
+gradient penalty; true terminations (a fall) lead into DAC's absorbing state.
 
-    python examples/humanoid.py                   # the paper's budget: 30M steps
-    python examples/humanoid.py --steps 200000    # a shorter try
+    python examples/humanoid.py --steps 500000
+    python examples/humanoid.py --steps 20000 --eval-episodes 3    # a short try
 
-Needs the mujoco extra: ``pip install "sb3-sail[mujoco]"``. ``sb3-sail train --task Humanoid-v4`` does the
-same with checkpoints, resuming and training curves.
+Needs the mujoco extra: ``pip install "sb3-sail[mujoco]"``. The shipped demonstrations come from
+a TRPO expert that falls after about 180 steps (docs/experts.md).
 """
 
 import argparse
 
+import gymnasium as gym
 import torch as th
-from sb3_contrib import TRPO
-from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3 import SAC
 from stable_baselines3.common.evaluation import evaluate_policy
-from stable_baselines3.common.vec_env import VecNormalize
+from stable_baselines3.common.monitor import Monitor
 
-from sb3_sail import BCRegularizer, UnclippedActions, VecSAILWrapper, load_demos, pretrain_policy
+from sb3_sail import AbsorbingIndicatorWrapper, SAILReplayBuffer, SAILReplayCallback, SAILReward, load_demos
 
 parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-parser.add_argument("--steps", type=int, default=30_000_000, help="TRPO's environment steps")
+parser.add_argument("--steps", type=int, default=500_000, help="SAC's environment steps")
 parser.add_argument("--seed", type=int, default=0)
 parser.add_argument("--eval-episodes", type=int, default=50)
 args = parser.parse_args()
 th.set_num_threads(1)  # small networks: more threads cost more than they give
 
-# 80 expert trajectories, every 20th pair (the paper's protocol; the file stores them subsampled)
-demos = load_demos("shipped:Humanoid-v4").take(80)
+demos = load_demos("shipped:Humanoid-v4")  # stored every 20th pair
 print(f"{len(demos)} expert pairs, expert return {demos.metadata['expert_return_mean']:.1f}")
 
-# UnclippedActions: the reward sees the action the policy sampled, the environment gets it clipped.
-# VecSAILWrapper replaces the reward (info["env_reward"] keeps the environment's); VecNormalize
-# above it normalises the policy's observations only, so the reward sees raw ones.
-venv = make_vec_env("Humanoid-v4", n_envs=8, seed=args.seed, wrapper_class=UnclippedActions)
-venv = VecSAILWrapper(venv, demos, method="sail-b", disc_kwargs={"learning_rate": 0.0001}, seed=args.seed)
-venv = VecNormalize(venv, norm_reward=False)
+# the indicator marks DAC's absorbing state in the observation; Monitor below keeps the task's own return
+env = Monitor(AbsorbingIndicatorWrapper(gym.make("Humanoid-v4")))
+limit = env.spec.max_episode_steps if env.spec is not None else 1000
+reward = SAILReward(env.observation_space, env.action_space, demos, "sail-b", seed=args.seed, absorbing=True,
+                    absorbing_pairs="once", max_episode_steps=limit, disc_kwargs={"grad_penalty": 10.0})  # fmt: skip
+model = SAC("MlpPolicy", env, learning_starts=min(10_000, args.steps // 2), seed=args.seed,
+            replay_buffer_class=SAILReplayBuffer, replay_buffer_kwargs=dict(absorbing=True))  # fmt: skip
+model.learn(args.steps, callback=SAILReplayCallback(reward), progress_bar=True)
 
-# OpenAI baselines' TRPO, the paper's: 1024 steps per batch, max KL 0.01, 2 x 100 tanh networks
-net = dict(net_arch=dict(pi=[100, 100], vf=[100, 100]), activation_fn=th.nn.Tanh)
-model = TRPO("MlpPolicy", venv, n_steps=128, target_kl=0.01, cg_max_steps=10, cg_damping=0.1, gae_lambda=0.97,
-             n_critic_updates=5, learning_rate=1e-3, gamma=0.99, policy_kwargs=net, seed=args.seed)  # fmt: skip
-pretrain_policy(model, demos)  # start from a cloned policy (not in the paper; see the guide)
-# the callback trains the discriminator every 5 rollouts (the paper's n_G), on each of them; BCRegularizer
-# pulls the policy back to the clone after each update, less and less until 200k steps (not in the paper)
-pull = BCRegularizer(demos, gradient_steps=10, decay_steps=200_000, seed=args.seed)
-model.learn(args.steps, callback=[venv.callback(train_freq=5), pull], progress_bar=True)
-
-# the environment's own reward: Monitor sits below every wrapper; the normaliser is frozen
-eval_env = VecNormalize(make_vec_env("Humanoid-v4", n_envs=1, seed=args.seed + 1000, wrapper_class=UnclippedActions),
-                        training=False, norm_reward=False)  # fmt: skip
-eval_env.obs_rms = venv.obs_rms
+eval_env = Monitor(AbsorbingIndicatorWrapper(gym.make("Humanoid-v4")))
+eval_env.reset(seed=args.seed + 1000)
 mean, std = evaluate_policy(model, eval_env, n_eval_episodes=args.eval_episodes, deterministic=True)
 print(f"SAIL-b: {mean:.1f} ± {std:.1f} over {args.eval_episodes} episodes (the paper's SAIL-b: 10589.6 ± 52.2)")

@@ -31,7 +31,10 @@ def test_each_task_script_trains_and_evaluates_on_the_environments_reward(script
 def test_task_scripts_show_the_plug_in_in_under_60_lines():
     for name in TASK_SCRIPTS:
         text = (EXAMPLES / f"{name}.py").read_text()
-        assert len(text.splitlines()) <= 60 and "VecSAILWrapper(" in text and "venv.callback(" in text, name
+        # Humanoid goes off-policy (SAC): the replay buffer and its callback instead of the wrapper
+        on_policy = "VecSAILWrapper(" in text and "venv.callback(" in text
+        off_policy = "SAILReplayBuffer" in text and "SAILReplayCallback(" in text
+        assert len(text.splitlines()) <= 60 and (off_policy if name == "humanoid" else on_policy), name
         assert "sb3_sail.experiments" not in text, name  # the plug-in alone
 
 
