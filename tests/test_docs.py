@@ -1,6 +1,9 @@
 """The README and the results pages say what the committed data says."""
 
 import importlib.util
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -65,3 +68,39 @@ def test_the_api_page_documents_everything_the_package_exports():
     assert not missing, f"docs/api.md documents none of {missing}"
     for also in ("callback", "reward_model", "collect_demos", "save"):  # the wrappers' own, recording and saving
         assert also in documented, also
+
+
+def _getting_started_blocks() -> list[str]:
+    import re
+
+    return re.findall(r"```python\n(.*?)```", (ROOT / "docs" / "getting_started.md").read_text(), re.S)
+
+
+def _on_a_small_budget(code: str) -> str:
+    """:return: ``code`` with 600 environment steps per ``learn`` and one recorded episode (the support fit's cost)"""
+    import re
+
+    return re.sub(r"\.learn\(\d[\d_]*", ".learn(600", code).replace("n_episodes=8", "n_episodes=1")
+
+
+def test_getting_started_runs_on_the_plain_installs_dependencies(tmp_path):
+    """The newcomer's first block, as written but for its budgets, imports nothing beyond the plain install."""
+    first = _getting_started_blocks()[0]
+    code = _on_a_small_budget(first) + (
+        "\nimport sys\n"
+        "print(sorted(m for m in ('sb3_contrib', 'mujoco', 'Box2D', 'imitation', 'yaml') if m in sys.modules))\n"
+        "print(len(demos), model.num_timesteps)\n"
+    )
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True, check=True)
+    extras, counts = out.stdout.strip().splitlines()[-2:]
+    assert extras == "[]" and counts == "200 600"
+    assert (tmp_path / "pendulum.npz").is_file()
+
+
+def test_getting_started_on_the_papers_tasks_runs(tmp_path):
+    pytest.importorskip("mujoco")
+    pytest.importorskip("sb3_contrib")
+    code = _on_a_small_budget(_getting_started_blocks()[1]) + "\nprint(model.num_timesteps)\n"
+    out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, check=True).stdout
+    assert out.strip().splitlines()[-1] == "1024"  # 600 steps, rounded up to TRPO's rollouts of 8 x 128
