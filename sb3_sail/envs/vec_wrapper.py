@@ -85,7 +85,10 @@ class VecSAILWrapper(PairRecorder, VecEnvWrapper):
         if unwrap_vec_wrapper(venv, VecMonitor) is None and not all(venv.env_is_wrapped(Monitor)):
             venv = VecMonitor(venv)
         super().__init__(venv)
-        spec = venv.get_attr("spec", [0])[0]
+        try:  # the task's id, to compare with the demonstrations' (a VecEnv of other kinds may not say)
+            spec = venv.get_attr("spec", [0])[0]
+        except (AttributeError, NotImplementedError):
+            spec = None
         real_bounds = None
         if all(venv.env_is_wrapped(UnclippedActions)):  # the reward sees sampled actions: the real bounds count
             real_bounds = venv.env_method("get_wrapper_attr", "bounds", indices=[0])[0]
@@ -96,7 +99,7 @@ class VecSAILWrapper(PairRecorder, VecEnvWrapper):
                 expert_demos,
                 method,
                 reward_model,
-                env_id=spec.id if spec is not None else None,
+                env_id=getattr(spec, "id", None),
                 real_bounds=real_bounds,
                 **reward_kwargs,
             ),
