@@ -43,7 +43,8 @@ class CollapseMonitor:
     - **the learned reward has faded**: the median of the last ``window`` checks' mean reward on
       the agent's pairs is below ``reward_fraction`` of the highest such median so far (medians
       from the third check on, so a reward that fades within the first window still has its
-      peak), or below ``reward_floor`` (a reward near 0 from the start). A signed reward
+      peak), or, from ``support_after`` steps on, below ``reward_floor`` (a reward near 0 from the
+      start; before then a cloned start's pairs may still be off the support). A signed reward
       (``gail-s``, ``sail-s``, in ``[-1, 1]``) is measured from its floor of -1, where the
       discriminator is sure every pair is the agent's: ``reward + 1``;
     - **the return has fallen after a peak**: the mean environment return of the last
@@ -206,7 +207,8 @@ class CollapseMonitor:
                 self.reward_peak = max(self.reward_peak, level)
                 if len(self._rewards) == self.window:
                     self.reward_level = level
-        floored = self.reward_floor > 0 and self.reward_level < self.reward_floor
+        # from support_after on, as the support condition: a cloned start is off the support at first, its reward near 0
+        floored = self.reward_floor > 0 and num_timesteps >= self.support_after and self.reward_level < self.reward_floor
         faded = self.reward_fraction > 0 and (self.reward_ratio < self.reward_fraction or floored)
         held = self._sustained("reward", num_timesteps, faded)
         if held is not None:

@@ -267,7 +267,11 @@ def test_a_reward_near_zero_from_the_start_is_reported():
     monitor = CollapseMonitor()
     [message] = feed(monitor, [1e-7] * 200)
     assert monitor.reported == {"reward"} and "has faded: its median over the last 10 updates is 1e-07" in message
+    assert 300_000 <= monitor.reports[0]["at"] <= 310_000  # from support_after (200k), held for the patience
     assert feed(CollapseMonitor(reward_floor=0), [1e-7] * 200) == []  # the floor turned off
+    # a cloned start off the support, its reward near 0 for 120k steps before it climbs, is not reported
+    climbing = [1e-4] * 60 + list(np.linspace(1e-4, 0.3, 100))
+    assert feed(CollapseMonitor(), climbing) == []
 
 
 def test_a_signed_reward_is_measured_from_its_floor_of_minus_one():
