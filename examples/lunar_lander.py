@@ -2,9 +2,10 @@
 Imitate gymnasium's LunarLander heuristic controller with SAIL-b and TRPO.
 
 1. Record 10 demonstration episodes of the built-in heuristic (the paper used 10 human landings).
-2. Clone the demonstrations into the policy (``pretrain_policy``), then train sb3-contrib's
-   TRPO, unchanged, on the learned SAIL-b reward (the environment's reward is never shown to
-   the agent), with a few cloning steps after each update (``BCRegularizer``).
+2. Train sb3-contrib's TRPO, unchanged, on the learned SAIL-b reward (the environment's reward
+   is never shown to the agent). The wrapper's callback applies sb3-sail's recipe for LunarLander
+   (``sb3_sail.Recipe``, beyond the paper): the policy starts from a clone of the demonstrations
+   and is pulled back to it after each update.
 3. Evaluate the policy for 50 deterministic episodes on the environment's own reward, next to
    the expert's return.
 
@@ -29,7 +30,7 @@ from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-from sb3_sail import METHODS, BCRegularizer, VecSAILWrapper, load_demos, lunar_lander_id, pretrain_policy
+from sb3_sail import METHODS, VecSAILWrapper, load_demos, lunar_lander_id
 from sb3_sail.demos.rollouts import collect_demos, lunar_lander_heuristic
 from sb3_sail.experiments.hyperparams import paper_trpo_kwargs
 
@@ -43,9 +44,9 @@ def parse_args() -> argparse.Namespace:
     parser.add_argument("--episodes", type=int, default=10, help="expert demonstration episodes")
     parser.add_argument("--demos", type=Path, default=None, help="use this .npz instead of recording the heuristic")
     parser.add_argument("--eval-episodes", type=int, default=50)
-    parser.add_argument("--bc-init", type=int, default=1000, help="behavioural-cloning steps first, 0: none")
+    parser.add_argument("--clone-steps", type=int, default=None, help="cloning steps first (0: none; default: the recipe's)")
     parser.add_argument(
-        "--bc-reg", type=int, default=10, help="behavioural-cloning steps after each TRPO update (BCRegularizer), 0: none"
+        "--pull-steps", type=int, default=None, help="cloning steps after each TRPO update (0: none; default: the recipe's)"
     )
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--save", type=Path, default=None, help="folder for the policy, reward model and demos")
@@ -76,14 +77,10 @@ def main() -> None:
         print(f"support estimator fitted, sigma = {venv.reward_model.sigma:.4g}")
     # The paper's TRPO (OpenAI baselines' defaults): 1024 steps per batch, max KL 0.01, ...
     model = TRPO("MlpPolicy", venv, seed=args.seed, verbose=0, **paper_trpo_kwargs(args.n_envs))
-    if args.bc_init:  # not in the paper: a start on the expert's path (docs/guide.md)
-        pretrain_policy(model, demos, gradient_steps=args.bc_init, seed=args.seed)
     start = time.time()
     # every 3 rollouts, the discriminator trains on each of them (one Adam step per rollout)
-    callbacks = [venv.callback(train_freq=3)]
-    if args.bc_reg:  # not in the paper: keeps the clone's landing while the reward is still uninformed
-        callbacks.append(BCRegularizer(demos, gradient_steps=args.bc_reg, seed=args.seed))
-    model.learn(args.steps, callback=callbacks, progress_bar=not args.no_progress)
+    callback = venv.callback(train_freq=3, clone_steps=args.clone_steps, pull_steps=args.pull_steps)
+    model.learn(args.steps, callback=callback, progress_bar=not args.no_progress)
     elapsed = time.time() - start
     print(f"trained {args.steps} steps in {elapsed:.0f} s ({args.steps / elapsed:.0f} steps/s)")
     venv.close()

@@ -4,6 +4,7 @@ Support-weighted Adversarial Imitation Learning (SAIL) for Stable-Baselines3: th
 - :mod:`sb3_sail.envs`: the reward wrappers (:class:`SAILWrapper`, :class:`VecSAILWrapper`);
 - :mod:`sb3_sail.callbacks`: :class:`SAILCallback`, :class:`SAILReplayCallback`, :class:`BCRegularizer`,
   :class:`WatchEvaluations`;
+- :mod:`sb3_sail.recipe`: :class:`Recipe`, the recommended setup the wrappers and callback apply;
 - :mod:`sb3_sail.collapse`: :class:`CollapseMonitor`, which tells when a learned reward has stopped teaching;
 - :mod:`sb3_sail.buffers`: :class:`SAILReplayBuffer`, for off-policy algorithms;
 - :mod:`sb3_sail.rewards`: the reward model, its methods, the discriminator and the support estimate;
@@ -30,6 +31,7 @@ __all__ = [
     "CollapseWarning",
     "Demonstrations",
     "Discriminator",
+    "Recipe",
     "RewardMethod",
     "SAILCallback",
     "SAILReplayBuffer",
@@ -70,6 +72,7 @@ _MODULES = {
     "UnclippedActions": "sb3_sail.envs",
     "VecSAILWrapper": "sb3_sail.envs",
     "pretrain_policy": "sb3_sail.pretrain",
+    "Recipe": "sb3_sail.recipe",
     "METHODS": "sb3_sail.rewards",
     "PAPER_METHODS": "sb3_sail.rewards",
     "REWARD_METHODS": "sb3_sail.rewards",
@@ -89,6 +92,7 @@ if TYPE_CHECKING:
     from sb3_sail.demos import Demonstrations, load_demos
     from sb3_sail.envs import ENV_REWARD_KEY, SAILWrapper, UnclippedActions, VecSAILWrapper
     from sb3_sail.pretrain import pretrain_policy
+    from sb3_sail.recipe import Recipe
     from sb3_sail.rewards import (
         METHODS,
         PAPER_METHODS,

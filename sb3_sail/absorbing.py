@@ -56,6 +56,7 @@ __all__ = [
     "is_absorbing",
     "ordinary_observation",
     "pad_absorbing",
+    "unpad_absorbing",
 ]
 
 #: What the reward model learns from in the absorbing state (see the module's docstring)
@@ -249,4 +250,24 @@ def pad_absorbing(
             "absorbing_padding": "once" if once else max_episode_steps,
             "absorbing_state": absorbing_state,
         },
+    )
+
+
+def unpad_absorbing(demos: Demonstrations) -> Demonstrations:
+    """
+    :param demos: demonstrations with the absorbing indicator last, as :func:`pad_absorbing` returns them
+    :return: their ordinary pairs, without the indicator: what the expert did (``metadata`` kept)
+    """
+    ordinary = ~is_absorbing(demos.obs)
+    starts = np.concatenate([[0], np.cumsum(demos.lengths)])
+    lengths = np.add.reduceat(ordinary.astype(np.int64), starts[:-1])
+    keep = lengths > 0  # a trajectory of absorbing pairs only has nothing to clone
+    index = np.flatnonzero(ordinary)
+    return Demonstrations(
+        obs=demos.obs[index, :-1],
+        acts=demos.acts[index],
+        lengths=lengths[keep],
+        terminal=demos.terminal[keep],
+        returns=None if demos.returns is None else demos.returns[keep],
+        metadata=dict(demos.metadata),
     )

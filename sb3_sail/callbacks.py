@@ -7,6 +7,7 @@ discriminator of a reward wrapper from an on-policy algorithm's rollouts,
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from typing import Any, Protocol
@@ -33,8 +34,10 @@ from stable_baselines3.common.vec_env import (
 from sb3_sail.buffers import SAILReplayBuffer
 from sb3_sail.collapse import CollapseMonitor, CollapseWarning
 from sb3_sail.demos import Demonstrations, load_demos
-from sb3_sail.pretrain import PolicyCloner
-from sb3_sail.rewards import SAILReward
+from sb3_sail.pretrain import PolicyCloner, clone_at_training_start
+from sb3_sail.recipe import Recipe
+from sb3_sail.rewards import REWARD_METHODS, SAILReward
+from sb3_sail.sb3_internals import last_episode_starts, last_observations
 
 __all__ = ["BCRegularizer", "RewardRecorder", "SAILCallback", "SAILReplayCallback", "WatchEvaluations", "find_reward_wrapper"]
 
@@ -46,6 +49,7 @@ class RolloutPairs(Protocol):
     def mark(self) -> None: ...
     def since_mark(self, segments: int = 1) -> tuple[np.ndarray, np.ndarray]: ...
     def keep_last(self, segments: int) -> None: ...
+    def replace_actions(self, step_actions: np.ndarray) -> None: ...
     def take(self) -> tuple[np.ndarray, np.ndarray]: ...
     def clear(self) -> None: ...
 
@@ -58,7 +62,11 @@ class RewardRecorder(Protocol):
     """
 
     reward_model: SAILReward
+    env_id: str | None
+    sampled_from_rollouts: bool
 
+    @property
+    def clone_demos(self) -> Demonstrations: ...
     @property
     def pairs(self) -> RolloutPairs: ...
     def start_recording(self) -> None: ...
@@ -201,6 +209,13 @@ class SAILCallback(BaseCallback):
     (``train_freq`` steps every ``train_freq`` policy iterations); the paper (its Algorithm 1, and
     OpenAI baselines' GAIL it ran) took one step on the latest rollout only (``rollouts=1``).
 
+    It also applies the recipe's policy side (:class:`~sb3_sail.recipe.Recipe`, for the wrapper's
+    task and method): on gymnasium's MuJoCo tasks and LunarLander, a **cloned start** when a run
+    starts from nothing (the policy's mean action fitted to the demonstrations,
+    :func:`~sb3_sail.pretrain_policy`) and a **pull** back to them after each policy update
+    (:class:`BCRegularizer`), fading to none on MuJoCo. Pass ``clone_steps=0`` or ``pull_steps=0``
+    to leave either out.
+
     SB3 computes returns and advantages before ``on_rollout_end``, so the updated
     discriminator rewards the *next* rollout; OpenAI baselines' GAIL, which the paper used, has
     the same one-rollout lag.
@@ -239,6 +254,11 @@ class SAILCallback(BaseCallback):
         evaluations with :class:`WatchEvaluations`), as this :class:`~sb3_sail.CollapseMonitor`
         judges them; ``True``: its defaults; ``False``: never. Logged as ``sail/reward_vs_peak``
         and ``sail/collapsed`` (how many conditions have been reported)
+    :param clone_steps: Adam steps of the cloned start, taken when training starts from nothing (no
+        step taken, no rollout rewarded); 0: none; ``None``: the recipe's
+    :param pull_steps: cloning steps after each policy update; 0: none; ``None``: the recipe's
+    :param pull_fade: environment steps over which the pull fades to none (0: it stays); ``None``: the recipe's
+    :param seed: seed of the cloning minibatches; ``None``: the model's seed (0 where it has none)
     :param verbose: 1 prints each update's statistics
     """
 
@@ -251,9 +271,19 @@ class SAILCallback(BaseCallback):
         rollouts: int | None = None,
         batch_rewards: bool = True,
         collapse: CollapseMonitor | bool = True,
+        clone_steps: int | None = None,
+        pull_steps: int | None = None,
+        pull_fade: int | None = None,
+        seed: int | None = None,
         verbose: int = 0,
     ) -> None:
         super().__init__(verbose)
+        for name, value in (("clone_steps", clone_steps), ("pull_steps", pull_steps), ("pull_fade", pull_fade)):
+            if value is not None and (isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0):
+                raise ValueError(f"Need {name} an integer >= 0 or None (the recipe's), got {value!r}.")
+        self.clone_steps, self.pull_steps, self.pull_fade, self.seed = clone_steps, pull_steps, pull_fade, seed
+        #: the pull, once training has started (``None``: none)
+        self.pull: BCRegularizer | None = None
         if (
             train_freq < 1
             or epochs < 1
@@ -294,6 +324,7 @@ class SAILCallback(BaseCallback):
             self.reward_model = self.wrapper.reward_model
         if _contains(self.training_env, self.wrapper):
             self._watch.start(self.reward_model)
+            self._start_policy()
             self.wrapper.start_recording()
             self.batches_rewards = (
                 self.batch_rewards
@@ -302,6 +333,14 @@ class SAILCallback(BaseCallback):
                 and type(self.model).collect_rollouts is OnPolicyAlgorithm.collect_rollouts
                 and _rewards_pass_through(self.training_env, self.wrapper)
             )
+            if getattr(self.wrapper, "sampled_from_rollouts", False) and not self.batches_rewards:
+                warnings.warn(
+                    "The reward was to see the policy's sampled actions, which this callback takes from each rollout "
+                    "where it rewards the rollout in one batch; here it cannot (see batch_rewards), so the reward sees "
+                    "them clipped to the bounds. Wrap the environments in UnclippedActions below the reward wrapper instead.",
+                    UserWarning,
+                    stacklevel=2,
+                )
             return
         if _in_subprocesses(self.training_env):
             raise ValueError(f"This {_SUBPROCESSES}")
@@ -309,6 +348,29 @@ class SAILCallback(BaseCallback):
             "The callback's wrapper is not part of the model's environment: pass the callback of the "
             "wrapper the model trains on (model = PPO('MlpPolicy', env); model.learn(..., callback=env.callback()))."
         )
+
+    def recipe(self) -> Recipe:
+        """:return: the recipe this callback applies: the wrapper's task's, with this callback's arguments over it"""
+        recipe = Recipe.for_task(getattr(self.wrapper, "env_id", None), self.reward_model.method)
+        given: dict[str, Any] = {"clone_steps": self.clone_steps, "pull_steps": self.pull_steps, "pull_fade": self.pull_fade}
+        return dataclasses.replace(recipe, **{name: value for name, value in given.items() if value is not None})
+
+    def _start_policy(self) -> None:
+        """The cloned start, where training starts from nothing, and the pull."""
+        recipe = self.recipe()
+        seed = self.seed if self.seed is not None else (self.model.seed if self.model.seed is not None else 0)
+        fresh = self.model.num_timesteps == 0 and self.reward_model.n_rollouts == 0
+        if recipe.clone_steps and fresh:
+            loss = clone_at_training_start(self.model, self.wrapper.clone_demos, recipe.clone_steps, seed)
+            self.logger.record("sail/clone_loss", loss)
+            if self.verbose >= 1:
+                print(f"sail: policy cloned from the demonstrations, {recipe.clone_steps} steps, loss {loss:.4f}")
+        self.pull = None
+        if recipe.pull_steps:  # its Adam state starts afresh in each learn(): a few steps' difference
+            self.pull = BCRegularizer(
+                self.wrapper.clone_demos, recipe.pull_steps, decay_steps=recipe.pull_fade or None, seed=seed
+            )
+            self.pull.init_callback(self.model)
 
     @property
     def n_rollouts(self) -> int:
@@ -319,9 +381,13 @@ class SAILCallback(BaseCallback):
         self.wrapper.pairs.mark()
         if self.batches_rewards:
             self.wrapper.defer_rewards()
+        if self.pull is not None:
+            self.pull.on_rollout_start()
 
     def _on_step(self) -> bool:
         self._watch.collect(self.locals.get("infos"))
+        if self.pull is not None:
+            self.pull.on_step()
         return True
 
     def _on_training_end(self) -> None:
@@ -342,12 +408,16 @@ class SAILCallback(BaseCallback):
                 f"The reward wrapper served {len(obs)} pairs in a rollout of {buffer.rewards.size} steps; "
                 "something steps it outside the rollout. Pass batch_rewards=False to the callback."
             )
+        if getattr(self.wrapper, "sampled_from_rollouts", False):
+            # the actions the policy sampled, as the buffer keeps them (SB3 clipped them for the environment)
+            acts = buffer.actions.reshape(acts.shape)
+            self.wrapper.pairs.replace_actions(buffer.actions)
         parts = self.reward_model.components(obs, acts)
         # Pairs come one step of every environment at a time, as the buffer's rows.
         buffer.rewards += parts["reward"].reshape(buffer.rewards.shape)
         with th.no_grad():
-            last_values = model.policy.predict_values(obs_as_tensor(model._last_obs, model.device))  # type: ignore[arg-type]
-        buffer.compute_returns_and_advantage(last_values=last_values, dones=model._last_episode_starts)  # type: ignore[arg-type]
+            last_values = model.policy.predict_values(obs_as_tensor(last_observations(model), model.device))
+        buffer.compute_returns_and_advantage(last_values=last_values, dones=last_episode_starts(model))
         return parts
 
     def _on_rollout_end(self) -> None:
@@ -396,8 +466,9 @@ class SAILReplayCallback(BaseCallback):
     ValueDICE code that re-implements it): one discriminator step per environment step, as many
     as the actor-critic's with SAC's default ``train_freq=1, gradient_steps=1``, on uniform
     samples of the whole buffer, starting with the algorithm's ``learning_starts``. DAC also
-    regularised its discriminator with a gradient penalty: make the reward model with
-    ``disc_kwargs={"grad_penalty": 10.0}`` (the guide's "Off-policy" says why).
+    regularised its discriminator with a gradient penalty: a reward model this callback makes from
+    ``expert_demos`` has the recipe's (:class:`~sb3_sail.recipe.Recipe`'s ``grad_penalty``, DAC's);
+    one made by hand has what its ``disc_kwargs`` say (the guide's "Off-policy" says why).
 
     Logged under ``sail/``: ``reward_mean`` and ``r_red_mean`` (learned reward and its support
     term on the latest sampled batch), and
@@ -413,6 +484,7 @@ class SAILReplayCallback(BaseCallback):
         :class:`~sb3_sail.Demonstrations`, ...; :func:`~sb3_sail.load_demos`)
     :param method: without ``reward_model``: the reward method (default ``"sail-b"``)
     :param reward_kwargs: without ``reward_model``: more keyword arguments of :class:`~sb3_sail.SAILReward`
+        (its ``seed`` is the model's unless given)
     :param train_freq: environment steps (per environment) between discriminator updates
     :param gradient_steps: discriminator steps per update
     :param batch_size: agent pairs per discriminator step, sampled from the replay buffer
@@ -452,7 +524,7 @@ class SAILReplayCallback(BaseCallback):
             raise ValueError(
                 "expert_demos, method and reward_kwargs make a reward model: not with reward_model, which has its own."
             )
-        self._recipe = (expert_demos, method, dict(reward_kwargs or {}))
+        self._reward_settings = (expert_demos, method, dict(reward_kwargs or {}))
         self._watch = _CollapseWatch(_make_monitor(collapse))
         self.check_every, self._last_check = check_every, 0
         named = (("train_freq", train_freq), ("gradient_steps", gradient_steps), ("batch_size", batch_size))
@@ -485,9 +557,16 @@ class SAILReplayCallback(BaseCallback):
                 raise ValueError(
                     "An absorbing replay buffer needs its reward model made with absorbing=True: pass reward_model."
                 )
-            expert_demos, method, reward_kwargs = self._recipe
+            expert_demos, method, reward_kwargs = self._reward_settings
+            method = method or "sail-b"
+            demos = load_demos(expert_demos)
+            if REWARD_METHODS[method].uses_discriminator:  # the recipe's penalty, under what was given
+                recipe = Recipe.for_task(None, method, on_policy=False)
+                disc_kwargs = {"grad_penalty": recipe.grad_penalty, **reward_kwargs.get("disc_kwargs", {})}
+                reward_kwargs = {**reward_kwargs, "disc_kwargs": disc_kwargs}
+            reward_kwargs.setdefault("seed", self.model.seed)  # the algorithm's seed, unless one was given
             spaces = self.model.observation_space, self.model.action_space
-            self.reward_model = SAILReward(*spaces, load_demos(expert_demos), method or "sail-b", **reward_kwargs)
+            self.reward_model = SAILReward(*spaces, demos, method, **reward_kwargs)
         expected = self.reward_model.observation_space.shape
         if buffer.obs_shape != expected:
             hint = " (absorbing states add one feature: wrap the env in AbsorbingIndicatorWrapper)" if buffer.absorbing else ""

@@ -14,12 +14,14 @@ import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.policies import ActorCriticPolicy
+from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.vec_env import VecNormalize, unwrap_vec_normalize
 
 from sb3_sail.absorbing import AbsorbingIndicatorWrapper, AbsorbingStateWrapper
 from sb3_sail.demos.demonstrations import Demonstrations
+from sb3_sail.sb3_internals import set_last_observations
 
-__all__ = ["PolicyCloner", "pretrain_policy"]
+__all__ = ["PolicyCloner", "clone_at_training_start", "pretrain_policy"]
 
 
 def _has_absorbing_indicator(model: BaseAlgorithm) -> bool:
@@ -172,3 +174,32 @@ def pretrain_policy(
     cloner = PolicyCloner(model, demos, batch_size, learning_rate, seed, "pretrain_policy")
     cloner.fit(gradient_steps)
     return cloner.loss()
+
+
+def clone_at_training_start(model: BaseAlgorithm, demos: Demonstrations, gradient_steps: int, seed: int | None = 0) -> float:
+    """
+    :func:`pretrain_policy` from inside ``learn``, once its environment has been reset (a callback's
+    start), as if it had been called before ``learn``: a ``VecNormalize`` that has seen only the
+    reset's observations starts its statistics from the demonstrations, then takes those
+    observations in, and the algorithm's next observations are normalised with the result.
+
+    :return: the loss over all pairs after fitting
+    """
+    env = model.get_env()
+    normalize = unwrap_vec_normalize(env) if env is not None else None
+    reset_only = (
+        isinstance(normalize, VecNormalize)
+        and normalize.norm_obs
+        and normalize.training
+        and isinstance(normalize.obs_rms, RunningMeanStd)
+        and normalize.obs_rms.count < normalize.num_envs + 1
+    )
+    if not reset_only:
+        return pretrain_policy(model, demos, gradient_steps, seed=seed)
+    assert isinstance(normalize, VecNormalize) and isinstance(normalize.obs_rms, RunningMeanStd)
+    original = normalize.get_original_obs()
+    normalize.obs_rms = RunningMeanStd(shape=normalize.obs_rms.mean.shape)  # nothing seen: pretrain_policy seeds it
+    loss = pretrain_policy(model, demos, gradient_steps, seed=seed)
+    normalize.obs_rms.update(original)
+    set_last_observations(model, normalize.normalize_obs(original))
+    return loss

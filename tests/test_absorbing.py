@@ -13,7 +13,7 @@ from sb3_sail import (
     VecSAILWrapper,
     pad_absorbing,
 )
-from sb3_sail.absorbing import TERMINAL_OBS_KEY, is_absorbing
+from sb3_sail.absorbing import TERMINAL_OBS_KEY, is_absorbing, unpad_absorbing
 
 
 def test_observation_gets_the_indicator():
@@ -242,3 +242,15 @@ def test_absorbing_state_last_is_kept_by_the_reward_and_the_wrappers(cartpole_de
     last = {"absorbing_state": "last"}
     venv = make_vec_env("CartPole-v1", n_envs=2, wrapper_class=AbsorbingStateWrapper, wrapper_kwargs=last)
     assert VecSAILWrapper(venv, reward_model=loaded, absorbing=True).reward_model is loaded
+
+
+def test_unpadding_gives_back_what_the_expert_did():
+    demos = Demonstrations.from_arrays(
+        np.arange(10, dtype=np.float32).reshape(5, 2), np.arange(5.0).reshape(5, 1), [2, 3], terminal=[True, False]
+    )
+    padded = pad_absorbing(demos, 4, gym.spaces.Box(-10, 10, (1,)))
+    assert len(padded) == 7
+    back = unpad_absorbing(padded)
+    np.testing.assert_array_equal(back.obs, demos.obs)
+    np.testing.assert_array_equal(back.acts, demos.acts)
+    assert back.lengths.tolist() == [2, 3] and back.terminal.tolist() == [True, False]

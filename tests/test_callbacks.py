@@ -20,12 +20,15 @@ from sb3_sail import (
     AbsorbingIndicatorWrapper,
     BCRegularizer,
     Demonstrations,
+    Recipe,
     SAILCallback,
     SAILReplayBuffer,
     SAILReplayCallback,
     SAILReward,
     SAILWrapper,
+    UnclippedActions,
     VecSAILWrapper,
+    load_demos,
     pretrain_policy,
 )
 from sb3_sail.demos.rollouts import collect_demos
@@ -501,3 +504,120 @@ def test_observations_follow_vec_normalize_statistics_as_they_move(cartpole_demo
     env.obs_rms.mean = env.obs_rms.mean + 1.0  # training moved the statistics
     np.testing.assert_allclose(regularizer.cloner._observations().numpy(), env.normalize_obs(cartpole_demos.obs), atol=1e-5)
     assert not th.allclose(first, regularizer.cloner._observations())
+
+
+# ---------------------------------------------------------------- the recipe's policy side and actions
+class RolloutRewards(BaseCallback):
+    """The learned rewards of each rollout, as the algorithm trains on them."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.rewards: list[np.ndarray] = []
+
+    def _on_step(self) -> bool:
+        return True
+
+    def _on_rollout_end(self) -> None:
+        self.rewards.append(self.model.rollout_buffer.rewards.copy())
+
+
+def _pendulum_run(demos, wrapper_class=None, steps=512, **wrapper_kwargs):
+    venv = make_vec_env("Pendulum-v1", n_envs=2, seed=0, wrapper_class=wrapper_class)
+    sail = VecSAILWrapper(venv, demos, red_kwargs=FAST_RED, seed=0, **wrapper_kwargs)
+    model = PPO("MlpPolicy", VecNormalize(sail, norm_reward=False), n_steps=64, batch_size=64, policy_kwargs=TINY, seed=0)
+    rewards = RolloutRewards()
+    model.learn(steps, callback=[sail.callback(train_freq=2), rewards])
+    return sail, model, rewards.rewards
+
+
+def test_sampled_actions_reach_the_reward_as_under_unclipped_actions(random_box_demos):
+    # the paper's action path, two ways: UnclippedActions below the wrapper, or the callback taking the
+    # rollout's actions; the environments get the same clipped actions, the reward the same sampled ones
+    below, below_model, below_rewards = _pendulum_run(random_box_demos, wrapper_class=UnclippedActions)
+    taken, taken_model, taken_rewards = _pendulum_run(random_box_demos, sampled_actions=True)
+    _, _, clipped_rewards = _pendulum_run(random_box_demos, sampled_actions=False)
+    assert len(taken_rewards) == 4 and taken.reward_model.n_disc_updates == 2
+    for a, b in zip(below_rewards, taken_rewards, strict=True):
+        np.testing.assert_allclose(a, b, rtol=1e-5, atol=1e-7)
+    for name, weights in below.reward_model.disc.state_dict().items():
+        th.testing.assert_close(weights, taken.reward_model.disc.state_dict()[name])
+    # beyond a bound the sampled action is not the clipped one: the reward tells them apart
+    assert np.abs(np.asarray(taken_rewards) - np.asarray(clipped_rewards)).max() > 1e-3
+    # and the model keeps the task's bounds: predict clips, a saved model loads onto the plain task
+    assert taken_model.action_space == gym.make("Pendulum-v1").action_space
+    assert below_model.action_space != taken_model.action_space
+
+
+def test_sampled_actions_the_callback_cannot_take_are_said(random_box_demos):
+    venv = VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=1, seed=0), random_box_demos, red_kwargs=FAST_RED, seed=0,
+                          sampled_actions=True)  # fmt: skip
+    model = PPO("MlpPolicy", VecNormalize(venv, norm_reward=True), n_steps=32, batch_size=32, policy_kwargs=TINY, seed=0)
+    with pytest.warns(UserWarning, match="sees them clipped"):
+        model.learn(32, callback=venv.callback())
+
+
+def _cloned_loss(model, demos):
+    from sb3_sail.pretrain import PolicyCloner
+
+    return PolicyCloner(model, demos).loss()
+
+
+def test_the_callback_clones_at_the_start_as_pretrain_policy_before_learn(random_box_demos):
+    def model_of(demos):
+        venv = VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=2, seed=0), demos, red_kwargs=FAST_RED, seed=0)
+        env = VecNormalize(venv, norm_reward=False)
+        return venv, env, PPO("MlpPolicy", env, n_steps=64, batch_size=64, policy_kwargs=TINY, seed=0)
+
+    venv, env, before = model_of(random_box_demos)
+    pretrain_policy(before, random_box_demos, gradient_steps=300, seed=0)
+    before.learn(128, callback=venv.callback(clone_steps=0))
+    venv, env_in, inside = model_of(random_box_demos)
+    inside.learn(128, callback=venv.callback(clone_steps=300, seed=0))
+    # the normaliser starts from the expert's states and then takes the reset's in, both ways
+    np.testing.assert_allclose(env.obs_rms.mean, env_in.obs_rms.mean, rtol=1e-6)
+    np.testing.assert_allclose(env.obs_rms.var, env_in.obs_rms.var, rtol=1e-6)
+    for a, b in zip(before.policy.parameters(), inside.policy.parameters(), strict=True):
+        th.testing.assert_close(a, b)
+
+
+def test_the_callback_clones_once_and_pulls_as_told(pendulum_demos, tmp_path):
+    venv = VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=1, seed=0), pendulum_demos, red_kwargs=FAST_RED, seed=0)
+    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=64, policy_kwargs=TINY, seed=0)
+    model.set_logger(configure(str(tmp_path), ["csv"]))
+    untrained = _cloned_loss(model, pendulum_demos)
+    callback = venv.callback(clone_steps=2000, pull_steps=5, pull_fade=1000)
+    model.learn(128, callback=callback)
+    assert _cloned_loss(model, pendulum_demos) < 0.6 * untrained
+    assert callback.pull is not None and callback.pull.gradient_steps == 5 and callback.pull.decay_steps == 1000
+    weights = [p.detach().clone() for p in model.policy.parameters()]
+    again = venv.callback(clone_steps=100_000, pull_steps=0)  # a resumed run: no second clone
+    model.learn(64, callback=again, reset_num_timesteps=False)
+    assert again.pull is None
+    assert not all(th.equal(a, b) for a, b in zip(weights, model.policy.parameters(), strict=True))  # PPO updated
+    log = (tmp_path / "progress.csv").read_text().splitlines()
+    assert "sail/clone_loss" in log[0] and "sail/bc_loss" in log[0]
+
+
+def test_the_recipe_clones_and_pulls_on_mujoco_and_leaves_a_task_it_does_not_know_alone(random_box_demos):
+    hopper = load_demos("shipped:Hopper-v4").take(1)
+    venv = VecSAILWrapper(make_vec_env("Hopper-v4", n_envs=1, seed=0), hopper, seed=0, red_kwargs=FAST_RED)
+    assert venv.sampled_from_rollouts
+    callback = venv.callback()
+    PPO("MlpPolicy", venv, n_steps=64, batch_size=64, policy_kwargs=TINY, seed=0).learn(64, callback=callback)
+    assert callback.recipe() == Recipe.for_task("Hopper-v4", "sail-b")
+    assert callback.pull is not None and callback.pull.decay_steps == Recipe().pull_fade
+    pendulum = VecSAILWrapper(make_vec_env("Pendulum-v1", n_envs=1, seed=0), random_box_demos, red_kwargs=FAST_RED)
+    assert not pendulum.sampled_from_rollouts
+    # PPO moves nothing with a learning rate of 0: only a clone could
+    model = PPO("MlpPolicy", pendulum, n_steps=64, batch_size=64, policy_kwargs=TINY, learning_rate=0.0, seed=0)
+    weights = [p.detach().clone() for p in model.policy.parameters()]
+    quiet = pendulum.callback()
+    model.learn(64, callback=quiet)
+    assert quiet.pull is None and quiet.recipe().clone_steps == 0
+    assert all(th.equal(a, b) for a, b in zip(weights, model.policy.parameters(), strict=True))
+
+
+def test_bad_recipe_arguments_are_refused(cartpole_demos):
+    for bad in ({"clone_steps": -1}, {"pull_steps": 1.5}, {"pull_fade": True}):
+        with pytest.raises(ValueError, match="integer >= 0"):
+            SAILCallback(**bad)

@@ -285,7 +285,5 @@ def test_out_of_bounds_actions_are_counted_against_the_real_bounds(pendulum_env)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         demos.validate(pendulum_env.observation_space, wide)  # float32's range: nothing is outside it
-    with pytest.warns(
-        UserWarning, match=r"outside the action space's bounds \(Box\(-2.0, 2.0.*the reward sees them as recorded"
-    ):
+    with pytest.warns(UserWarning, match=r"outside the action space.s bounds \(Box\(-2.0, 2.0.*sees these as recorded"):
         demos.validate(pendulum_env.observation_space, wide, real_bounds=pendulum_env.action_space)

@@ -86,7 +86,7 @@ def test_sac_hopper_script_trains_off_policy_with_absorbing_states(tmp_path):
 
 def test_lunar_lander_script_trains_with_its_cloning_pull_and_evaluates(tmp_path):
     pytest.importorskip("Box2D")
-    args = ["--steps", "2048", "--n-envs", "2", "--dummy", "--episodes", "2", "--eval-episodes", "2", "--bc-reg", "5"]
+    args = ["--steps", "2048", "--n-envs", "2", "--dummy", "--episodes", "2", "--eval-episodes", "2", "--pull-steps", "5"]
     out = run_example("lunar_lander.py", *args, "--no-progress", "--save", str(tmp_path))
     assert "2 expert episodes" in out and "landed (return >= 200)" in out
     assert len(np.load(tmp_path / "eval_returns.npy")) == 2

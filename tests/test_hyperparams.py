@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from sb3_sail.experiments.hyperparams import PAPER_TRPO, TASKS, is_mujoco, task_defaults
+from sb3_sail.experiments.hyperparams import PAPER_TRPO, TASKS, task_defaults
 from sb3_sail.experiments.spec import RunSpec
 
 # The paper's appendix tables: (env steps, trajectories, gamma, l_D, n_G).
@@ -33,12 +33,12 @@ def test_trpo_is_openai_baselines():
 
 def test_lunar_lander_any_version_and_unknown_tasks():
     assert task_defaults("LunarLander-v3") == TASKS["LunarLander"] == task_defaults("LunarLander-v2")
-    assert TASKS["LunarLander"]["n_trajectories"] == 10 and not is_mujoco("LunarLander")
-    assert "demos" not in task_defaults("Swimmer-v4") and not is_mujoco("Swimmer-v4")
+    assert TASKS["LunarLander"]["n_trajectories"] == 10
+    assert "demos" not in task_defaults("Swimmer-v4")
 
 
 def test_v5_tasks_take_the_v4_settings_and_demonstrations():
-    assert task_defaults("Hopper-v5") == TASKS["Hopper-v4"] and is_mujoco("Hopper-v5")
+    assert task_defaults("Hopper-v5") == TASKS["Hopper-v4"]
     assert RunSpec.for_task("Ant-v5", "sail-b").demos == "shipped:Ant-v4"
 
 
@@ -77,7 +77,8 @@ def test_off_policy_settings_are_the_zoos_with_one_gradient_step_per_step():
 
 
 def test_off_policy_reward_kwargs_put_dacs_defaults_under_the_users_settings():
-    from sb3_sail.experiments.hyperparams import OFF_POLICY_GRAD_PENALTY, off_policy_reward_kwargs
+    from sb3_sail.experiments.hyperparams import off_policy_reward_kwargs
+    from sb3_sail.recipe import OFF_POLICY_GRAD_PENALTY
 
     assert off_policy_reward_kwargs({"disc_kwargs": {"learning_rate": 1e-4}}) == {
         "absorbing_pairs": "once",

@@ -17,7 +17,7 @@ PUBLIC_090 = {
     "__version__", "load_demos", "lunar_lander_id", "pad_absorbing", "pretrain_policy", "resolve_env_id",
 }  # fmt: skip
 #: added since, and kept
-PUBLIC_ADDED = {"CollapseMonitor", "CollapseWarning", "WatchEvaluations"}  # 0.12, 0.14
+PUBLIC_ADDED = {"CollapseMonitor", "CollapseWarning", "WatchEvaluations", "Recipe"}  # 0.12, 0.14, 0.15
 
 
 def module_name(path: Path) -> str:

@@ -51,3 +51,29 @@ def test_first_absorbing_only_keeps_each_environments_first_absorbing_pair():
     obs, acts = buffer.take()
     assert len(obs) == 6 and len(acts) == 6  # 8 pairs less env 0's second and env 1's second absorbing pair
     assert (obs[:, 1] > 0.5).sum() == 2
+
+
+def test_the_last_segments_actions_are_replaced_step_by_step_past_left_out_pairs():
+    buffer = PairBuffer(first_absorbing_only=True)
+    buffer.enabled = True
+    buffer.add(np.array([[5.0, 0.0], [5.0, 0.0]]), np.zeros((2, 1)))
+    buffer.mark()
+    ordinary, absorbing = [5.0, 0.0], [0.0, 1.0]
+    for obs in ([absorbing, ordinary], [absorbing, ordinary]):  # env 0's second absorbing pair is left out
+        buffer.add(np.array(obs), np.zeros((2, 1)))
+    sampled = np.array([[[1.0], [2.0]], [[3.0], [4.0]]])  # one row per step, one action per environment
+    buffer.replace_actions(sampled)
+    _, acts = buffer.since_mark()
+    assert acts.ravel().tolist() == [1.0, 2.0, 4.0]
+    _, everything = buffer.take()
+    assert everything.ravel().tolist() == [0.0, 0.0, 1.0, 2.0, 4.0]  # the earlier segment keeps its own
+    buffer = PairBuffer()
+    buffer.enabled = True
+    buffer.mark()
+    buffer.add(np.array([ordinary, ordinary]), np.zeros((2, 1)))
+    try:
+        buffer.replace_actions(sampled)
+    except ValueError as error:
+        assert "actions of 2 steps for a segment of 1" in str(error)
+    else:
+        raise AssertionError("a mismatch must be refused")

@@ -4,10 +4,11 @@ import warnings
 import numpy as np
 import pytest
 from conftest import FAST_RED, StopAt
+from sb3_contrib import TRPO
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import unwrap_vec_wrapper
 
-from sb3_sail import Demonstrations, VecSAILWrapper
+from sb3_sail import Demonstrations, SAILReward, VecSAILWrapper
 from sb3_sail.experiments.environments import env_maker
 from sb3_sail.experiments.evaluation import evaluate
 from sb3_sail.experiments.runner import load_run_policy, machine, read_result, train
@@ -85,15 +86,15 @@ def test_train_then_evaluate_each_method(method, demos_file, tmp_path):
 
 
 def test_interrupted_run_resumes_from_its_checkpoint(demos_file, tmp_path, capsys):
-    spec = tiny_spec(demos_file, "sail-b", total_steps=3072)
+    spec = tiny_spec(demos_file, "sail-b", total_steps=3072, bc_init=1000)
     assert train(spec, tmp_path, checkpoint_every_steps=1024, callback=StopAt(2048)) is None
     state = json.loads((tmp_path / "checkpoint" / "state.json").read_text())
     assert state["num_timesteps"] == 2048 and read_result(tmp_path) is None
-    assert "initialised by behavioural cloning, 1000 steps" in capsys.readouterr().out  # the default
+    assert "starts from a clone of the demonstrations (1000 steps)" in capsys.readouterr().out
     result = train(spec, tmp_path)
     out = capsys.readouterr().out
     assert "resuming CartPole-v1/sail-b/seed_0 from 2048 steps" in out
-    assert "behavioural cloning" not in out  # the resumed policy is not cloned again
+    assert "clone" not in out  # the resumed policy is not cloned again
     assert result["steps"] == 3072
     assert result["train_wall_s"] <= result["wall_s"] and "previous_wall_s" not in result
     assert [p[0] for p in result["curve"]] == [1024, 2048, 3072]  # the curve before the stop is kept
@@ -255,8 +256,8 @@ def test_demo_seed_holds_the_demonstrations_fixed_while_the_seed_varies(demos_fi
 def test_cloned_start_balances_before_any_adversarial_update(demos_file, tmp_path):
     # the first evaluation comes after one rollout (1024 steps): too early for the reward to
     # have taught anything, so a policy that balances then owes it to the cloned start
-    cloned = train(tiny_spec(demos_file, "gail", total_steps=1024, eval_episodes=3), tmp_path / "cloned")
-    plain = train(tiny_spec(demos_file, "gail", total_steps=1024, eval_episodes=3, bc_init=0), tmp_path / "plain")
+    cloned = train(tiny_spec(demos_file, "gail", total_steps=1024, eval_episodes=3, bc_init=1000), tmp_path / "cloned")
+    plain = train(tiny_spec(demos_file, "gail", total_steps=1024, eval_episodes=3), tmp_path / "plain")  # not on CartPole
     assert cloned["curve"][0][1] >= 400 > plain["curve"][0][1]
     with pytest.raises(ValueError, match="bc_init initialises an adversarial run"):
         tiny_spec(demos_file, "bc", bc_init=10)
@@ -268,10 +269,11 @@ def test_bc_reg_clones_after_each_policy_update_but_the_first_rollout(demos_file
     fits = []
     fit = PolicyCloner.fit
     monkeypatch.setattr(PolicyCloner, "fit", lambda self, steps, *args: fits.append(steps) or fit(self, steps, *args))
-    train(tiny_spec(demos_file, "gail", total_steps=2048, eval_episodes=1, bc_reg=7), tmp_path / "pulled")
+    cloned = {"total_steps": 2048, "eval_episodes": 1, "bc_init": 1000, "bc_reg": 7}
+    train(tiny_spec(demos_file, "gail", **cloned), tmp_path / "pulled")
     assert fits == [1000, 7]  # the cloned start, then one pull between the two rollouts
     fits.clear()
-    train(tiny_spec(demos_file, "gail", total_steps=2048, eval_episodes=1, bc_reg=7, bc_reg_decay=1024), tmp_path / "faded")
+    train(tiny_spec(demos_file, "gail", **cloned, bc_reg_decay=1024), tmp_path / "faded")
     assert fits == [1000]  # the pull's learning rate reached 0 at the second rollout's 1024 steps
     with pytest.raises(ValueError, match="bc_reg_decay must be >= 0 and needs bc_reg > 0"):
         tiny_spec(demos_file, "gail", bc_reg_decay=1000)
@@ -385,23 +387,18 @@ def test_sbx_crossq_trains_and_resumes_where_sbx_is_installed_and_is_refused_in_
     assert len(returns) == 2 and np.all(np.isfinite(returns))
 
 
-class LargestAction(BaseCallback):
-    """The largest |action| the reward wrapper was given."""
-
-    def __init__(self):
-        super().__init__()
-        self.largest = 0.0
-
-    def _on_step(self) -> bool:
-        wrapper = unwrap_vec_wrapper(self.training_env, VecSAILWrapper)
-        self.largest = max(self.largest, float(np.abs(wrapper._actions).max()))
-        return True
-
-
-def test_the_reward_sees_the_sampled_action_only_with_raw_actions(pendulum_demos, tmp_path):
+def test_the_reward_sees_the_sampled_action_only_with_raw_actions(pendulum_demos, tmp_path, monkeypatch):
     demos_file = tmp_path / "pendulum.npz"
     pendulum_demos.save(demos_file)
     largest, results = {}, {}
+    seen = [0.0]  # the largest |action| the reward was given
+    components = SAILReward.components
+
+    def watched(self, obs, acts):
+        seen[0] = max(seen[0], float(np.abs(acts).max()))
+        return components(self, obs, acts)
+
+    monkeypatch.setattr(SAILReward, "components", watched)
     for raw in (False, True):
         spec = RunSpec.for_task(
             "Pendulum-v1",
@@ -418,29 +415,30 @@ def test_the_reward_sees_the_sampled_action_only_with_raw_actions(pendulum_demos
             bc_init=0,
             algo_kwargs={"policy_kwargs": {"log_std_init": 1.5}},  # std 4.5 against Pendulum's bound of 2
         )
-        seen = LargestAction()
-        results[raw] = train(spec, tmp_path / f"raw_{raw}", callback=seen)
-        largest[raw] = seen.largest
+        seen[0] = 0.0
+        results[raw] = train(spec, tmp_path / f"raw_{raw}")
+        largest[raw] = seen[0]
     assert largest[True] > 2.0 >= largest[False]
     assert np.isfinite(results[True]["final"]["returns"]).all()
     # the random policy that normalises scores samples the task's bounds, not the wide declared space
     assert results[True]["random"] == results[False]["random"]
 
 
-def test_the_expert_actions_are_clipped_to_what_the_environment_ran_unless_asked_otherwise(tmp_path):
-    from sb3_sail.experiments.run_demos import training_demos
-
+def test_the_reward_of_a_run_sees_the_expert_actions_as_the_environment_ran_them_unless_asked_otherwise(tmp_path):
     rng = np.random.default_rng(0)
     path = tmp_path / "pendulum.npz"
     Demonstrations.from_arrays(rng.normal(size=(40, 3)), rng.normal(size=(40, 1)) * 3, [20, 20]).save(path)
-    settings = dict(demos=str(path), n_trajectories=2, subsample=1, raw_actions=True)
-    _, executed = training_demos(RunSpec.for_task("Pendulum-v1", "sail-b", **settings))
-    _, recorded = training_demos(RunSpec.for_task("Pendulum-v1", "sail-b", demo_actions="recorded", **settings))
-    assert np.abs(recorded.acts).max() > 2.0 and np.abs(executed.acts).max() == 2.0
-    np.testing.assert_array_equal(executed.acts, np.clip(recorded.acts, -2.0, 2.0))
-    # without raw_actions the reward clips both sides itself: the file's actions are passed on
-    _, plain = training_demos(RunSpec.for_task("Pendulum-v1", "sail-b", **{**settings, "raw_actions": False}))
-    np.testing.assert_array_equal(plain.acts, recorded.acts)
+    settings = dict(demos=str(path), n_trajectories=2, subsample=1, raw_actions=True, total_steps=64, n_envs=1)
+    settings.update(algo="ppo", algo_kwargs={"n_steps": 32, "batch_size": 32}, eval_every=64, eval_episodes=1)
+    settings.update(final_episodes=1, reward_kwargs={"red_kwargs": FAST_RED})
+    seen = {}
+    for actions in ("executed", "recorded"):
+        spec = RunSpec.for_task("Pendulum-v1", "sail-b", demo_actions=actions, **settings)
+        with pytest.warns(UserWarning, match="outside the action space's bounds"):
+            train(spec, tmp_path / actions)
+        seen[actions] = SAILReward.load(tmp_path / actions / "checkpoint" / "reward.pt").expert_demos.acts
+    assert np.abs(seen["recorded"]).max() > 2.0 and np.abs(seen["executed"]).max() == 2.0
+    np.testing.assert_array_equal(seen["executed"], np.clip(seen["recorded"], -2.0, 2.0))
 
 
 def test_every_check_runs_on_all_the_demonstrations_before_any_is_cut_or_clipped(pendulum_demos, tmp_path):
@@ -457,8 +455,7 @@ def test_every_check_runs_on_all_the_demonstrations_before_any_is_cut_or_clipped
     # actions 100x too large: warned about before they are clipped to the bounds
     scaled = dataclasses.replace(pendulum_demos, acts=pendulum_demos.acts * 100)
     with pytest.warns(UserWarning, match=r"outside the action space's bounds \(Box\(-2.0, 2.0"):
-        _, used = training_demos(spec_of(scaled))
-    assert np.abs(used.acts).max() <= 2.0
+        training_demos(spec_of(scaled))
     # another task's demonstrations: refused by name; of another shape: refused before the clipping reshapes them
     other = dataclasses.replace(pendulum_demos, metadata={**pendulum_demos.metadata, "env_id": "HalfCheetah-v4"})
     with pytest.raises(ValueError, match="recorded on HalfCheetah-v4, but are used on Pendulum-v1"):
@@ -497,3 +494,122 @@ def test_a_task_without_a_paper_setting_learns_from_every_pair_it_was_given(pend
     assert (hopper.n_trajectories, hopper.subsample) == (4, 20)
     with pytest.raises(ValueError, match="n_trajectories must be >= 0"):
         RunSpec.for_task("Pendulum-v1", "sail-b", 0, demos=str(path), n_trajectories=-1)
+
+
+# ---------------------------------------------------------------- the runner trains what the plug-in does
+class TrainingStart(BaseCallback):
+    """Keeps what a training run starts with (the model and its callbacks), then stops it at its first step."""
+
+    def _on_training_start(self) -> None:
+        self.callbacks = list(self.locals["callback"].callbacks)
+
+    def _on_step(self) -> bool:
+        return False
+
+    def first(self, kind: type) -> object:
+        return next(c for c in self.callbacks if isinstance(c, kind))
+
+
+def _readme_snippet() -> str:
+    import re
+    from pathlib import Path
+
+    readme = (Path(__file__).parent.parent / "README.md").read_text()
+    return re.findall(r"```python\n(.*?)```", readme, re.S)[0]
+
+
+def _setup_of(start: TrainingStart, model) -> dict:
+    """:return: what makes the setup of a run: the reward's settings, the actions it sees, the callbacks' parameters"""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from sb3_sail import SAILCallback, SAILReplayCallback
+
+    on_policy = any(isinstance(c, SAILCallback) for c in start.callbacks)
+    sail = start.first(SAILCallback if on_policy else SAILReplayCallback)
+    reward = sail.reward_model
+    setup = {
+        "method": reward.method,
+        "disc": None if reward.disc is None else reward.disc.config,
+        "disc_lr": None if reward.disc is None else reward.disc.optimizer.param_groups[0]["lr"],
+        "red": None if reward.red is None else reward.red.config,
+        "support_inputs": reward.support_inputs,
+        "absorbing": reward.absorbing,
+        "reward_actions": reward.action_space,  # wider than the task's where it sees the sampled actions
+        "expert_obs": reward.expert_demos.obs.tolist(),
+        "expert_acts": reward.expert_demos.acts.tolist(),
+        "model_actions": model.action_space,
+        "collapse": sail.collapse_monitor is not None,
+    }
+    if on_policy:
+        normalize = unwrap_vec_wrapper(model.get_env(), VecNormalize)
+        pull = sail.pull
+        setup.update(
+            sampled_from_rollouts=sail.wrapper.sampled_from_rollouts,
+            schedule=(sail.train_freq, sail.rollouts or sail.train_freq, sail.batch_size, sail.epochs),
+            batch_rewards=sail.batches_rewards,
+            recipe=sail.recipe(),
+            pull=None if pull is None else (pull.gradient_steps, pull.decay_steps, pull.batch_size, pull.learning_rate),
+            normalize=None if normalize is None else (normalize.norm_obs, normalize.norm_reward),
+        )
+    else:
+        setup.update(schedule=(sail.train_freq, sail.gradient_steps, sail.batch_size, sail.recent, sail.learning_starts))
+    return setup
+
+
+def _runner_setup(tmp_path, task, method, **overrides) -> dict:
+    start = TrainingStart()
+    spec = RunSpec.for_task(task, method, seed=0, total_steps=2048, eval_every=1024, eval_episodes=1, **overrides)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert train(spec, tmp_path / "run", callback=start) is None  # stopped at its first step
+    return _setup_of(start, start.model)
+
+
+def test_the_readme_snippet_and_sb3_sail_train_make_the_same_hopper_setup(tmp_path):
+    pytest.importorskip("mujoco")
+    start = TrainingStart()
+    code = _readme_snippet().replace("callback=venv.callback()", "callback=[venv.callback(), start]")
+    code = code.replace('method="sail-b"', 'method="sail-b", red_kwargs=FAST_RED')  # a faster fit, on both sides
+    scope = {"start": start, "FAST_RED": FAST_RED}
+    exec(code.replace("1_000_000", "1024"), scope)
+    snippet = _setup_of(start, scope["model"])
+    assert snippet == _runner_setup(tmp_path, "Hopper-v4", "sail-b", reward_kwargs={"red_kwargs": FAST_RED})
+    # the recipe's pieces are all there: the test would not pass on an empty setup
+    assert snippet["sampled_from_rollouts"] and snippet["pull"] is not None and snippet["normalize"] == (True, False)
+
+
+def test_the_plug_in_and_sb3_sail_train_make_the_same_lunar_lander_setup(tmp_path):
+    pytest.importorskip("Box2D")
+    from stable_baselines3.common.env_util import make_vec_env
+
+    from sb3_sail import load_demos, lunar_lander_id
+    from sb3_sail.experiments.run_demos import training_demos
+
+    _, demos = training_demos(RunSpec.for_task("LunarLander", "sail-b"))
+    assert demos.n_trajectories == 10 and len(demos) == int(load_demos("shipped:LunarLander").lengths[:10].sum())
+    start = TrainingStart()
+    venv = VecSAILWrapper(make_vec_env(lunar_lander_id(), n_envs=8), demos, method="sail-b", red_kwargs=FAST_RED)
+    model = TRPO("MlpPolicy", venv, n_steps=128)
+    model.learn(1024, callback=[venv.callback(), start])
+    plug_in = _setup_of(start, model)
+    assert plug_in == _runner_setup(tmp_path, "LunarLander", "sail-b", reward_kwargs={"red_kwargs": FAST_RED})
+    assert plug_in["pull"] == (10, None, 64, 1e-3) and plug_in["recipe"].clone_steps == 1000
+
+
+def test_the_plug_in_and_sb3_sail_train_make_the_same_off_policy_setup(tmp_path, pendulum_demos):
+    import gymnasium as gym
+    from stable_baselines3 import SAC
+
+    from sb3_sail import SAILReplayBuffer, SAILReplayCallback
+
+    path = tmp_path / "pendulum.npz"
+    pendulum_demos.take(2).save(path)  # the support's fit is most of the test's time
+    start = TrainingStart()
+    model = SAC("MlpPolicy", gym.make("Pendulum-v1"), replay_buffer_class=SAILReplayBuffer, seed=0)  # getting_started's
+    model.learn(1024, callback=[SAILReplayCallback(expert_demos=str(path)), start])
+    plug_in = _setup_of(start, model)
+    runner = _runner_setup(
+        tmp_path, "Pendulum-v1", "sail-b", demos=str(path), algo="sac", algo_kwargs={"learning_starts": 100}
+    )
+    assert plug_in == runner
+    assert plug_in["disc"]["grad_penalty"] == 10.0

@@ -26,8 +26,10 @@ def test_runs_with_a_cloned_start_on_mujoco_are_pulled_back_to_the_clone_until_2
     assert RunSpec.for_task("Hopper-v4", "sail-b", bc_reg=0).bc_reg_decay == 0
     assert RunSpec.for_task("Hopper-v4", "sail-b", bc_init=0).bc_reg == 0
     assert RunSpec.for_task("Hopper-v4", "sail-b", bc_reg_decay=0).bc_reg == 10  # a pull that stays
-    # not where the pull was not measured, nor where there is no clone to keep
-    assert RunSpec.for_task("LunarLander-v3", "sail-b").bc_reg == 0  # its studies set a pull that stays
+    # on LunarLander a pull that stays (its studies' setting); not where there is no clone to keep
+    lander = RunSpec.for_task("LunarLander-v3", "sail-b")
+    assert (lander.bc_init, lander.bc_reg, lander.bc_reg_decay) == (1000, 10, 0)
+    assert RunSpec.for_task("Pendulum-v1", "sail-b", demos="x.npz").bc_reg == 0
     assert RunSpec.for_task("Hopper-v4", "bc").bc_reg == 0
     assert RunSpec.for_task("Hopper-v4", "sail-b", algo="sac").bc_reg == 0
     # a spec written before the default reads as what it ran with

@@ -140,13 +140,38 @@ def test_under_unclipped_actions_demonstrations_beyond_the_real_bounds_warn_once
 
     from sb3_sail import UnclippedActions
 
-    venv = make_vec_env("Pendulum-v1", n_envs=2, seed=0, wrapper_class=UnclippedActions)
     scaled = dataclasses.replace(pendulum_demos, acts=pendulum_demos.acts * 100)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        VecSAILWrapper(venv, scaled, "gail", seed=0)
-    said = [str(w.message) for w in caught if "outside the action space's bounds" in str(w.message)]
-    assert len(said) == 1 and "Box(-2.0, 2.0, (1,), float32)" in said[0] and "the reward sees them as recorded" in said[0]
+    for below, sampled, actions, message in (
+        (UnclippedActions, None, "recorded", "sees these as recorded"),
+        (UnclippedActions, None, "executed", "They are clipped to the bounds"),
+        (None, True, "executed", "They are clipped to the bounds"),
+    ):
+        venv = make_vec_env("Pendulum-v1", n_envs=2, seed=0, wrapper_class=below)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            wrapper = VecSAILWrapper(venv, scaled, "gail", seed=0, sampled_actions=sampled, expert_actions=actions)
+        said = [str(w.message) for w in caught if "outside the action space's bounds" in str(w.message)]
+        assert len(said) == 1 and "Box(-2.0, 2.0, (1,), float32)" in said[0] and message in said[0]
+        seen = np.abs(wrapper.reward_model.expert_demos.acts).max()
+        assert seen == (2.0 if actions == "executed" else np.abs(scaled.acts).max())
+        # the cloned start learns the same actions
+        np.testing.assert_array_equal(wrapper.clone_demos.acts, wrapper.reward_model.expert_demos.acts)
+
+
+def test_sampled_actions_are_the_recipes_on_mujoco_and_the_reward_models_on_resuming(tmp_path):
+    from sb3_sail import load_demos
+
+    hopper = load_demos("shipped:Hopper-v4").take(1)
+    venv = VecSAILWrapper(make_vec_env("Hopper-v4", n_envs=1), hopper, red_kwargs=FAST_RED, seed=0)
+    assert venv.sampled_from_rollouts and venv.action_space == gym.make("Hopper-v4").action_space
+    assert not VecSAILWrapper(make_vec_env("Hopper-v4", n_envs=1), hopper, "gail").sampled_from_rollouts
+    venv.reward_model.save(tmp_path / "reward.pt")
+    resumed = VecSAILWrapper(make_vec_env("Hopper-v4", n_envs=1), reward_model=SAILReward.load(tmp_path / "reward.pt"))
+    assert resumed.sampled_from_rollouts
+    with pytest.raises(ValueError, match="made for"):
+        VecSAILWrapper(make_vec_env("Hopper-v4", n_envs=1), reward_model=resumed.reward_model, sampled_actions=False)
+    with pytest.raises(ValueError, match="needs Box actions"):
+        VecSAILWrapper(make_vec_env("CartPole-v1", n_envs=1), reward_model=None, expert_demos=hopper, sampled_actions=True)
 
 
 def test_demonstrations_of_another_task_warn_through_the_wrapper(pendulum_demos):

@@ -7,10 +7,11 @@
 # reward would make the wrapper reward step by step). SAILCallback finds the wrapper in the
 # model's environment. The zoo's evaluations report the environment's own return (its Monitor
 # sits below the wrapper), and so does `enjoy`: a wrapper that no SAILCallback trains serves the
-# environment's reward (`outside_training: env`; enjoy's copy has an untrained reward model). The shipped demonstrations are used whole (the runner
-# takes 4 trajectories, every 20th pair), and the policy starts from scratch (the runner
-# clones the demonstrations first; on the MuJoCo tasks its support estimate also sees the
-# sampled actions, `raw_actions`).
+# environment's reward (`outside_training: env`; enjoy's copy has an untrained reward model).
+# The callback applies sb3-sail's recipe, as `sb3-sail train` does: a cloned start, a fading pull
+# back to it, and the policy's sampled actions for the reward (`sb3_sail.Recipe`; the callback's
+# clone_steps: 0 and pull_steps: 0, the wrapper's sampled_actions: false turn them off). The
+# shipped demonstrations are used whole (the runner takes 4 trajectories, every 20th pair).
 Hopper-v4: &sail-b-trpo
   n_timesteps: !!float 3e6
   policy: MlpPolicy

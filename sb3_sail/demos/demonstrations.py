@@ -383,8 +383,8 @@ class Demonstrations:
                 + (
                     "They are clipped to the bounds, as the environment executes them"
                     if clipped
-                    else "The environment executes them clipped to those bounds, but with UnclippedActions below the "
-                    "reward wrapper the reward sees them as recorded"
+                    else "The environment executes them clipped to those bounds, but the reward, which sees the "
+                    "policy's sampled actions, sees these as recorded (expert_actions='recorded')"
                 )
                 + "; if the demonstrations are in other units, rescale them first.",
                 UserWarning,

@@ -22,7 +22,19 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-__all__ = ["UnclippedActions"]
+__all__ = ["UnclippedActions", "is_sampled_action_space", "sampled_action_space"]
+
+_WIDE = float(np.finfo(np.float32).max)
+
+
+def sampled_action_space(bounds: spaces.Box) -> spaces.Box:
+    """:return: a Box of ``bounds``' shape that SB3 never clips to: float32's largest finite numbers (SB3 refuses inf)"""
+    return spaces.Box(-_WIDE, _WIDE, bounds.shape, np.float32)
+
+
+def is_sampled_action_space(space: spaces.Space) -> bool:
+    """:return: whether ``space`` is :func:`sampled_action_space`'s: actions reach the reward as sampled"""
+    return isinstance(space, spaces.Box) and bool(np.all(space.high >= _WIDE)) and bool(np.all(space.low <= -_WIDE))
 
 
 class UnclippedActions(gym.ActionWrapper):
@@ -40,8 +52,7 @@ class UnclippedActions(gym.ActionWrapper):
         if not isinstance(env.action_space, spaces.Box):
             raise TypeError(f"UnclippedActions needs a Box action space, got {env.action_space}.")
         self.bounds = env.action_space
-        wide = np.finfo(np.float32).max
-        self.action_space = spaces.Box(-wide, wide, env.action_space.shape, np.float32)
+        self.action_space = sampled_action_space(env.action_space)
 
     def action(self, action: Any) -> np.ndarray:
         return np.clip(np.asarray(action, dtype=self.bounds.dtype), self.bounds.low, self.bounds.high)

@@ -35,10 +35,12 @@ class PairBuffer:
         self._was_absorbing: np.ndarray | None = None  # per environment, at its previous pair
         self._obs: list[np.ndarray] = []
         self._acts: list[np.ndarray] = []
+        self._kept: list[np.ndarray | None] = []  # per add(), which of its pairs were kept (None: all)
         self._marks: list[int] = []  # where each marked segment (a rollout) starts in _obs
 
     def add(self, obs: np.ndarray, acts: np.ndarray) -> None:
         """:param obs: shape ``(n, *obs_shape)``; :param acts: shape ``(n, *act_shape)``"""
+        keep = None
         if self.first_absorbing_only:
             # An episode's first absorbing pair follows an ordinary one; the next episode starts
             # with an ordinary observation, so the per-environment state needs no reset.
@@ -51,6 +53,22 @@ class PairBuffer:
             return
         self._obs.append(np.array(obs, copy=True))
         self._acts.append(np.array(acts, copy=True))
+        self._kept.append(keep)
+
+    def replace_actions(self, step_actions: np.ndarray) -> None:
+        """
+        Give the pairs of the last segment other actions (the policy's sampled ones, where the wrapper saw them clipped).
+
+        :param step_actions: one row per :meth:`add` of the segment, each with one action per pair added then
+            (before any was left out), shape ``(steps, n, *act_shape)``
+        """
+        start = self._start(1)
+        if len(step_actions) != len(self._acts) - start:
+            raise ValueError(f"Got actions of {len(step_actions)} steps for a segment of {len(self._acts) - start}.")
+        for i, actions in enumerate(step_actions, start):
+            kept, shape = self._kept[i], self._acts[i].shape
+            actions = np.asarray(actions).reshape(shape[0] if kept is None else len(kept), *shape[1:])
+            self._acts[i] = np.array(actions if kept is None else actions[kept], dtype=self._acts[i].dtype)
 
     def _count_unrecorded(self, n: int) -> None:
         self.unrecorded += n
@@ -81,7 +99,7 @@ class PairBuffer:
     def keep_last(self, segments: int) -> None:
         """Drop every pair before the last ``segments`` segments."""
         start = self._start(segments)
-        self._obs, self._acts = self._obs[start:], self._acts[start:]
+        self._obs, self._acts, self._kept = self._obs[start:], self._acts[start:], self._kept[start:]
         self._marks = [m - start for m in self._marks if m >= start]
 
     def take(self) -> tuple[np.ndarray, np.ndarray]:
@@ -91,7 +109,7 @@ class PairBuffer:
         return out
 
     def clear(self) -> None:
-        self._obs, self._acts, self._marks = [], [], []
+        self._obs, self._acts, self._kept, self._marks = [], [], [], []
 
     @staticmethod
     def _stack(obs: list[np.ndarray], acts: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:

@@ -5,23 +5,72 @@ from __future__ import annotations
 import os
 import warnings
 from collections.abc import Iterable
-from typing import Any, Union
+from typing import Any, NamedTuple, Union
 
 import numpy as np
 from gymnasium import spaces
 
+from sb3_sail.absorbing import unpad_absorbing
 from sb3_sail.callbacks import SAILCallback
 from sb3_sail.demos import Demonstrations, load_demos
 from sb3_sail.demos.demonstrations import check_demos_task
+from sb3_sail.envs.actions import is_sampled_action_space, sampled_action_space
 from sb3_sail.envs.pairs import PairBuffer
+from sb3_sail.recipe import EXPERT_ACTIONS, Recipe
 from sb3_sail.rewards import SAILReward
 
-__all__ = ["ENV_REWARD_KEY", "PairRecorder", "build_reward_model", "check_absorbing_states"]
+__all__ = ["ENV_REWARD_KEY", "ActionSetup", "PairRecorder", "action_setup", "build_reward_model", "check_absorbing_states"]
 
 #: ``info`` key under which the wrappers keep the environment's own reward.
 ENV_REWARD_KEY = "env_reward"
 
 DemosLike = Union[Demonstrations, str, "os.PathLike[str]", Any]
+
+
+class ActionSetup(NamedTuple):
+    """The actions a reward wrapper's reward sees."""
+
+    #: the action space the reward model is built with (wider than the environment's where it sees sampled actions)
+    reward_space: spaces.Space
+    #: the environment's own bounds, where the reward sees the sampled actions (``None``: it sees them clipped)
+    real_bounds: spaces.Box | None
+    #: whether the callback gives the reward each rollout's sampled actions (they do not pass the wrapper)
+    from_rollouts: bool
+
+
+def action_setup(
+    action_space: spaces.Space,
+    unclipped_bounds: spaces.Box | None,
+    sampled_actions: bool | None,
+    expert_actions: str,
+    env_id: str | None,
+    method: str | None,
+    reward_model: SAILReward | None,
+) -> ActionSetup:
+    """
+    Decide whether the reward sees the policy's sampled actions (:class:`~sb3_sail.recipe.Recipe`'s
+    ``sampled_actions`` where ``None``), and how.
+
+    :param action_space: the action space of the environment below the wrapper
+    :param unclipped_bounds: the real bounds, where :class:`~sb3_sail.UnclippedActions` is below already
+    """
+    if expert_actions not in EXPERT_ACTIONS:
+        raise ValueError(f"expert_actions must be one of {', '.join(EXPERT_ACTIONS)}, got {expert_actions!r}.")
+    if unclipped_bounds is not None:  # UnclippedActions below: the sampled actions pass through the wrapper
+        if sampled_actions is False:
+            raise ValueError("sampled_actions=False, but the environment is wrapped in UnclippedActions: drop one.")
+        return ActionSetup(action_space, unclipped_bounds, from_rollouts=False)
+    if sampled_actions is None:
+        if reward_model is not None:  # the setup the reward model was made with
+            sampled_actions = is_sampled_action_space(reward_model.action_space)
+        else:
+            sampled_actions = Recipe.for_task(env_id, method or "sail-b", action_space=action_space).sampled_actions
+    if not sampled_actions:
+        return ActionSetup(action_space, None, from_rollouts=False)
+    if not isinstance(action_space, spaces.Box):
+        raise ValueError(f"sampled_actions needs Box actions, got {action_space}.")
+    # SB3 clips the sampled actions before the wrapper sees them: the callback takes them from the rollout
+    return ActionSetup(sampled_action_space(action_space), action_space, from_rollouts=True)
 
 
 def build_reward_model(
@@ -32,6 +81,7 @@ def build_reward_model(
     reward_model: SAILReward | None,
     env_id: str | None = None,
     real_bounds: spaces.Box | None = None,
+    expert_actions: str = "executed",
     **reward_kwargs: Any,
 ) -> SAILReward:
     """
@@ -41,8 +91,9 @@ def build_reward_model(
 
     :param env_id: the environment's id, checked against the task the demonstrations (or the
         reward model's) were recorded on: a warning where they differ
-    :param real_bounds: the environment's own action bounds, where :class:`~sb3_sail.UnclippedActions`
-        declares wider ones: the demonstrations' actions are checked against these
+    :param real_bounds: the environment's own action bounds, where the reward sees the sampled actions
+        (``action_space`` is wider): the demonstrations' actions are checked against these, and with
+        ``expert_actions="executed"`` clipped to them
     """
     if reward_model is not None:
         if reward_model.observation_space.shape != observation_space.shape or reward_model.action_space != action_space:
@@ -76,7 +127,10 @@ def build_reward_model(
         raise ValueError("Pass expert_demos (a path, Demonstrations or imitation trajectories) or a reward_model.")
     demos = load_demos(expert_demos)
     check_demos_task(demos, env_id)
-    if real_bounds is not None:  # the declared space is wider: count what lies beyond the real one
+    if real_bounds is not None and expert_actions == "executed":
+        # beyond a bound the expert's action told the environment nothing more than the bound
+        demos = demos.validate(observation_space, real_bounds).clip_actions(real_bounds)
+    elif real_bounds is not None:  # the reward's space is wider: count what lies beyond the real one
         demos.validate(observation_space, action_space, real_bounds=real_bounds)
     # SAILReward validates the demonstrations against the spaces.
     return SAILReward(observation_space, action_space, demos, method=method or "sail-b", **reward_kwargs)
@@ -102,15 +156,32 @@ class PairRecorder:
     #: the reward model the wrapper serves and its callback trains (save it with :meth:`SAILReward.save`)
     reward_model: SAILReward
 
-    def _init_recording(self, reward_model: SAILReward, outside_training: str = "learned") -> None:
+    def _init_recording(
+        self,
+        reward_model: SAILReward,
+        outside_training: str = "learned",
+        env_id: str | None = None,
+        sampled_from_rollouts: bool = False,
+    ) -> None:
         if outside_training not in ("learned", "env"):
             raise ValueError(f"outside_training must be 'learned' or 'env', got {outside_training!r}.")
         self.reward_model = reward_model
+        #: whether the reward should see the actions the policy sampled, which only the algorithm's
+        #: rollout keeps (SB3 clips them before the environment): :class:`~sb3_sail.SAILCallback` gives them
+        self.sampled_from_rollouts = sampled_from_rollouts
+        #: the task's id, where the environment says (the recipe depends on it)
+        self.env_id = env_id
         self.outside_training = outside_training
         self._pairs = PairBuffer(first_absorbing_only=not reward_model.records_each_absorbing_pair)
         # warn when an untrained reward is served without a callback to train it
         self._pairs.needs_callback = reward_model.uses_discriminator and reward_model.n_disc_updates == 0
         self._deferred: PairBuffer | None = None
+
+    @property
+    def clone_demos(self) -> Demonstrations:
+        """:return: the demonstrations the callback's cloned start and pull fit the policy to (the reward's, unpadded)"""
+        demos = self.reward_model.expert_demos
+        return unpad_absorbing(demos) if self.reward_model.absorbing else demos
 
     @property
     def pairs(self) -> PairBuffer:

@@ -17,7 +17,14 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepR
 
 from sb3_sail.absorbing import AbsorbingStateWrapper
 from sb3_sail.envs.actions import UnclippedActions
-from sb3_sail.envs.recording import ENV_REWARD_KEY, DemosLike, PairRecorder, build_reward_model, check_absorbing_states
+from sb3_sail.envs.recording import (
+    ENV_REWARD_KEY,
+    DemosLike,
+    PairRecorder,
+    action_setup,
+    build_reward_model,
+    check_absorbing_states,
+)
 from sb3_sail.rewards import SAILReward
 
 __all__ = ["VecSAILWrapper"]
@@ -54,6 +61,12 @@ class VecSAILWrapper(PairRecorder, VecEnvWrapper):
         training this wrapper (before or after ``learn``, or in a copy made for evaluation, such
         as rl-baselines3-zoo's ``enjoy``, whose reward model is untrained): ``"learned"`` (the
         default) or ``"env"``, the environment's own, so that what is printed is the task's return
+    :param sampled_actions: the reward sees the Box actions the policy sampled, unclipped (the
+        environments still get them clipped to their bounds): :class:`~sb3_sail.SAILCallback` takes them
+        from each rollout. ``None``: the recipe's choice (:class:`~sb3_sail.recipe.Recipe`: on for
+        gymnasium's MuJoCo tasks with a support term), or the ``reward_model``'s
+    :param expert_actions: with sampled actions, the expert's actions the reward sees: ``"executed"``
+        (the default, clipped to the bounds) or ``"recorded"``
     :param reward_kwargs: passed to :class:`~sb3_sail.SAILReward`
     """
 
@@ -65,6 +78,8 @@ class VecSAILWrapper(PairRecorder, VecEnvWrapper):
         reward_model: SAILReward | None = None,
         absorbing: bool = False,
         outside_training: str = "learned",
+        sampled_actions: bool | None = None,
+        expert_actions: str = "executed",
         **reward_kwargs: Any,
     ) -> None:
         if unwrap_vec_wrapper(venv, VecNormalize) is not None:
@@ -84,26 +99,31 @@ class VecSAILWrapper(PairRecorder, VecEnvWrapper):
             reward_kwargs.update(absorbing=True, max_episode_steps=limits.pop())
         if unwrap_vec_wrapper(venv, VecMonitor) is None and not all(venv.env_is_wrapped(Monitor)):
             venv = VecMonitor(venv)
-        super().__init__(venv)
         try:  # the task's id, to compare with the demonstrations' (a VecEnv of other kinds may not say)
             spec = venv.get_attr("spec", [0])[0]
         except (AttributeError, NotImplementedError):
             spec = None
-        real_bounds = None
+        env_id = getattr(spec, "id", None)
+        unclipped = None
         if all(venv.env_is_wrapped(UnclippedActions)):  # the reward sees sampled actions: the real bounds count
-            real_bounds = venv.env_method("get_wrapper_attr", "bounds", indices=[0])[0]
+            unclipped = venv.env_method("get_wrapper_attr", "bounds", indices=[0])[0]
+        actions = action_setup(venv.action_space, unclipped, sampled_actions, expert_actions, env_id, method, reward_model)
+        super().__init__(venv)
         self._init_recording(
             build_reward_model(
                 venv.observation_space,
-                venv.action_space,
+                actions.reward_space,
                 expert_demos,
                 method,
                 reward_model,
-                env_id=getattr(spec, "id", None),
-                real_bounds=real_bounds,
+                env_id=env_id,
+                real_bounds=actions.real_bounds,
+                expert_actions=expert_actions,
                 **reward_kwargs,
             ),
             outside_training,
+            env_id,
+            actions.from_rollouts,
         )
         if absorbing:
             check_absorbing_states(venv.get_attr("absorbing_state"), self.reward_model)

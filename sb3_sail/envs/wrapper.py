@@ -11,7 +11,14 @@ from stable_baselines3.common.monitor import Monitor
 
 from sb3_sail.absorbing import AbsorbingStateWrapper
 from sb3_sail.envs.actions import UnclippedActions
-from sb3_sail.envs.recording import ENV_REWARD_KEY, DemosLike, PairRecorder, build_reward_model, check_absorbing_states
+from sb3_sail.envs.recording import (
+    ENV_REWARD_KEY,
+    DemosLike,
+    PairRecorder,
+    action_setup,
+    build_reward_model,
+    check_absorbing_states,
+)
 from sb3_sail.rewards import SAILReward
 
 WrapperT = TypeVar("WrapperT", bound=gym.Wrapper)
@@ -71,6 +78,12 @@ class SAILWrapper(PairRecorder, gym.Wrapper):
         training this wrapper (before or after ``learn``, or in a copy made for evaluation, such
         as rl-baselines3-zoo's ``enjoy``, whose reward model is untrained): ``"learned"`` (the
         default) or ``"env"``, the environment's own, so that what is printed is the task's return
+    :param sampled_actions: the reward sees the Box actions the policy sampled, unclipped (the
+        environment still gets them clipped to its bounds): :class:`~sb3_sail.SAILCallback` takes them
+        from each rollout. ``None``: the recipe's choice (:class:`~sb3_sail.recipe.Recipe`: on for
+        gymnasium's MuJoCo tasks with a support term), or the ``reward_model``'s
+    :param expert_actions: with sampled actions, the expert's actions the reward sees: ``"executed"``
+        (the default, clipped to the bounds) or ``"recorded"``
     :param reward_kwargs: passed to :class:`~sb3_sail.SAILReward`: ``disc_kwargs``,
         ``red_kwargs``, ``seed``
     """
@@ -83,6 +96,8 @@ class SAILWrapper(PairRecorder, gym.Wrapper):
         reward_model: SAILReward | None = None,
         absorbing: bool = False,
         outside_training: str = "learned",
+        sampled_actions: bool | None = None,
+        expert_actions: str = "executed",
         **reward_kwargs: Any,
     ) -> None:
         if not is_wrapped(env, Monitor):
@@ -94,18 +109,24 @@ class SAILWrapper(PairRecorder, gym.Wrapper):
             reward_kwargs.update(absorbing=True, max_episode_steps=_absorbing_wrapper(env).max_episode_steps)
         super().__init__(env)
         unclipped = _find_wrapper(env, UnclippedActions)
+        env_id = env.spec.id if env.spec is not None else None
+        bounds = unclipped.bounds if unclipped is not None else None
+        actions = action_setup(env.action_space, bounds, sampled_actions, expert_actions, env_id, method, reward_model)
         self._init_recording(
             build_reward_model(
                 env.observation_space,
-                env.action_space,
+                actions.reward_space,
                 expert_demos,
                 method,
                 reward_model,
-                env_id=env.spec.id if env.spec is not None else None,
-                real_bounds=unclipped.bounds if unclipped is not None else None,
+                env_id=env_id,
+                real_bounds=actions.real_bounds,
+                expert_actions=expert_actions,
                 **reward_kwargs,
             ),
             outside_training,
+            env_id,
+            actions.from_rollouts,
         )
         if absorbing:
             check_absorbing_states([_absorbing_wrapper(env).absorbing_state], self.reward_model)

@@ -62,10 +62,11 @@ def training_env_id(spec: RunSpec) -> str:
 
 def wrap_for_training(spec: RunSpec, env: gym.Env) -> gym.Env:
     """
-    :return: ``env`` with the run's unclipped actions, its crash flag, then its absorbing states (their indicator
+    :return: ``env`` with the run's crash flag, then its absorbing states (their indicator
         comes last)
     """
-    env = _with_crash_flag(spec, _with_raw_actions(spec, env))
+    # the reward wrapper gives the reward the sampled actions (raw_actions) and clips them for the environment
+    env = _with_crash_flag(spec, env)
     if not spec.absorbing:
         return env
     # off-policy: the replay buffer stores the absorbing transitions (DAC); on-policy: the episode plays them out

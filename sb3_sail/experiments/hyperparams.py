@@ -14,15 +14,15 @@ from sb3_contrib import TRPO
 from stable_baselines3 import PPO, SAC, TD3
 from stable_baselines3.common.base_class import BaseAlgorithm
 
+from sb3_sail.recipe import OFF_POLICY_GRAD_PENALTY
+
 __all__ = [
     "GENERIC_TASK",
     "OFF_POLICY",
-    "OFF_POLICY_GRAD_PENALTY",
     "PAPER_TRPO",
     "SBX_ALGOS",
     "TASKS",
     "algo_class",
-    "is_mujoco",
     "off_policy_kwargs",
     "off_policy_reward_kwargs",
     "paper_trpo_kwargs",
@@ -99,7 +99,6 @@ def algo_class(algo: str) -> type[BaseAlgorithm]:
 
 #: The discriminator's gradient penalty in off-policy runs (Discriminator-Actor-Critic's 10; the
 #: guide's "Off-policy" says why)
-OFF_POLICY_GRAD_PENALTY = 10.0
 
 
 def off_policy_reward_kwargs(reward_kwargs: dict[str, Any]) -> dict[str, Any]:
@@ -108,11 +107,11 @@ def off_policy_reward_kwargs(reward_kwargs: dict[str, Any]) -> dict[str, Any]:
         among them where the method has a discriminator
     :return: them with DAC's defaults for an off-policy run underneath: one absorbing pair per
         terminated trajectory (the buffer holds one absorbing step per termination) and
-        :data:`OFF_POLICY_GRAD_PENALTY` (its discriminator steps as often as the critic)
+        the recipe's gradient penalty (:data:`sb3_sail.recipe.OFF_POLICY_GRAD_PENALTY`)
     """
     out = {"absorbing_pairs": "once", **reward_kwargs}
     if "disc_kwargs" in out:
-        out["disc_kwargs"] = {"grad_penalty": OFF_POLICY_GRAD_PENALTY, **out["disc_kwargs"]}
+        out["disc_kwargs"] = {"grad_penalty": OFF_POLICY_GRAD_PENALTY, **out["disc_kwargs"]}  # the recipe's
     return out
 
 
@@ -184,9 +183,3 @@ def task_defaults(task: str) -> dict[str, Any]:
     """:return: the paper's settings for ``task`` (a copy of its :data:`TASKS` entry, or :data:`GENERIC_TASK`)"""
     known = _known(task)
     return dict(TASKS[known] if known is not None else GENERIC_TASK)
-
-
-def is_mujoco(task: str) -> bool:
-    """:return: whether ``task`` is one of the paper's MuJoCo tasks (or its ``-v5``)"""
-    known = _known(task)
-    return known is not None and known != "LunarLander"

@@ -77,12 +77,8 @@ def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
             f"{spec.demos} is stored subsampled every {stored}; subsample={spec.subsample} is not a multiple of it."
         )
     factor = spec.subsample // stored
-    used = used.subsample(factor, seed=spec.subsample_seed) if factor > 1 else used
-    if spec.raw_actions and spec.demo_actions == "executed":
-        with env_maker(spec)() as env:  # the task's own bounds (UnclippedActions declares a wider space)
-            bounds = env.unwrapped.action_space
-        demos, used = demos.clip_actions(bounds), used.clip_actions(bounds)
-    return demos, used
+    # the reward wrapper clips the expert's actions to the bounds under raw_actions (demo_actions "executed")
+    return demos, (used.subsample(factor, seed=spec.subsample_seed) if factor > 1 else used)
 
 
 def expert_return(demos: Demonstrations) -> dict[str, Any]:

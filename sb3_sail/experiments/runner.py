@@ -32,7 +32,7 @@ from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
 from sb3_sail.absorbing import ordinary_observation
-from sb3_sail.callbacks import BCRegularizer, SAILReplayCallback
+from sb3_sail.callbacks import SAILReplayCallback
 from sb3_sail.collapse import CollapseMonitor
 from sb3_sail.compat import resolve_env_id
 from sb3_sail.demos.demonstrations import Demonstrations
@@ -72,7 +72,6 @@ from sb3_sail.experiments.lock import run_folder_lock
 from sb3_sail.experiments.run_demos import expert_return, training_demos
 from sb3_sail.experiments.spec import RunSpec, uses_discriminator
 from sb3_sail.experiments.threads import DEFAULT_THREADS, torch_threads
-from sb3_sail.pretrain import pretrain_policy
 from sb3_sail.rewards.model import SAILReward
 
 __all__ = ["load_run_policy", "machine", "read_result", "train"]
@@ -260,14 +259,22 @@ def _train_rl(
     if state is not None:
         reward_model = SAILReward.load(checkpoint / REWARD)
         if not spec.off_policy:
-            sail = VecSAILWrapper(venv, reward_model=reward_model, absorbing=spec.absorbing)
+            sail = VecSAILWrapper(venv, reward_model=reward_model, absorbing=spec.absorbing, sampled_actions=spec.raw_actions)
     elif spec.off_policy:
         limit = venv.get_attr("spec")[0].max_episode_steps if spec.absorbing else None
         reward_kwargs = off_policy_reward_kwargs(_reward_kwargs(spec))
         spaces = venv.observation_space, venv.action_space
         reward_model = SAILReward(*spaces, used, spec.method, seed=spec.seed, max_episode_steps=limit, **reward_kwargs)
     else:
-        sail = VecSAILWrapper(venv, used, spec.method, seed=spec.seed, **_reward_kwargs(spec))
+        sail = VecSAILWrapper(
+            venv,
+            used,
+            spec.method,
+            seed=spec.seed,
+            sampled_actions=spec.raw_actions,
+            expert_actions=spec.demo_actions,
+            **_reward_kwargs(spec),
+        )
         reward_model = sail.reward_model
     inner: Any = venv if sail is None else sail
     env: Any = VecNormalize(inner, norm_obs=True, norm_reward=False, gamma=spec.gamma) if spec.normalize else inner
@@ -278,9 +285,8 @@ def _train_rl(
         if spec.off_policy:
             assert isinstance(model, OffPolicyAlgorithm)
             model.load_replay_buffer(checkpoint / REPLAY_BUFFER)
-    elif spec.bc_init:
-        loss = pretrain_policy(model, used, spec.bc_init, seed=spec.seed)
-        print(f"{spec.name}: policy initialised by behavioural cloning, {spec.bc_init} steps, loss {loss:.4f}")
+    elif spec.bc_init:  # the wrapper's callback clones when training starts
+        print(f"{spec.name}: the policy starts from a clone of the demonstrations ({spec.bc_init} steps)")
     state = state or {"curve": [], "best": None, "best_at": None, "train_wall_s": 0.0}
     episodes = TrainingEpisodesCallback(state.get("episodes"))
 
@@ -332,13 +338,17 @@ def _train_rl(
     if sail is None:
         sail_callback: BaseCallback = SAILReplayCallback(reward_model, train_freq=spec.disc_every, collapse=monitor)
     else:
-        sail_callback = sail.callback(train_freq=spec.n_g, rollouts=spec.disc_rollouts, collapse=monitor)
+        sail_callback = sail.callback(
+            train_freq=spec.n_g,
+            rollouts=spec.disc_rollouts,
+            collapse=monitor,
+            clone_steps=spec.bc_init,
+            pull_steps=spec.bc_reg,
+            pull_fade=spec.bc_reg_decay,
+            seed=spec.seed,
+        )
     # evaluations first: the one at the end of training comes before the SAIL callback's judgement of it
     callbacks: list[BaseCallback] = [evaluations, sail_callback, episodes, checkpoints]
-    if spec.bc_reg:  # its Adam state starts afresh on resuming: a few steps' difference, not saved
-        callbacks.append(
-            BCRegularizer(used, gradient_steps=spec.bc_reg, decay_steps=spec.bc_reg_decay or None, seed=spec.seed)
-        )
     callbacks += [callback] if callback is not None else []
     finished = learn_remaining(model, spec.total_steps, callbacks, progress_bar, tb_log_name=spec.method)
     env.close()

@@ -19,7 +19,8 @@ import yaml
 
 from sb3_sail.absorbing import check_absorbing_state
 from sb3_sail.experiments.choices import ALL_METHODS, VARIANTS
-from sb3_sail.experiments.hyperparams import OFF_POLICY, algo_class, is_mujoco, off_policy_kwargs, task_defaults
+from sb3_sail.experiments.hyperparams import OFF_POLICY, algo_class, off_policy_kwargs, task_defaults
+from sb3_sail.recipe import EXPERT_ACTIONS, Recipe
 from sb3_sail.rewards.discriminator import Discriminator
 from sb3_sail.rewards.methods import PAPER_METHODS, REWARD_METHODS
 from sb3_sail.rewards.support import SupportEstimator
@@ -37,7 +38,7 @@ __all__ = [
 ]
 
 #: how the reward sees the expert's Box actions under ``raw_actions`` (:class:`RunSpec`'s ``demo_actions``)
-DEMO_ACTIONS = ("executed", "recorded")
+DEMO_ACTIONS = EXPERT_ACTIONS
 #: the methods the paper compares: what a benchmark without ``methods`` runs
 PAPER_RUN_METHODS = ("bc", *PAPER_METHODS)
 METHOD_LABELS = {"bc": "BC", **{name: method.label for name, method in REWARD_METHODS.items()}}
@@ -349,23 +350,17 @@ class RunSpec:
                 f"Unknown setting(s) {', '.join(sorted(unknown))}; known: "
                 f"{', '.join(f.name for f in dataclasses.fields(cls))}."
             )
-        # Every default that depends on the task, the method or the algorithm is decided here.
+        # The task's settings (the paper's, or those for a task it has none for), then the plug-in's
+        # recipe for the task, method and algorithm: the cloned start, the pull, the actions the reward sees.
         defaults = task_defaults(task)
         off_policy = overrides.get("algo") in OFF_POLICY
-        adversarial = method != "bc"
-        # a cloned start for on-policy adversarial runs (BC is cloning; DAC's setting has none)
-        defaults["bc_init"] = 1000 if adversarial and not off_policy else 0
-        # and on the MuJoCo tasks a pull back to it after each update, fading to none at 200k steps:
-        # without it the clone fell early on Walker2d's second set (docs/results/robustness)
-        pulled = is_mujoco(task) and overrides.get("bc_init", defaults["bc_init"]) > 0
-        defaults["bc_reg"] = 10 if pulled else 0
-        defaults["bc_reg_decay"] = 200_000 if pulled and overrides.get("bc_reg", defaults["bc_reg"]) > 0 else 0
-        # the reward sees the sampled actions on the MuJoCo tasks, where it has a support term
-        # (GAIL's discriminator alone did worse with them: CHANGELOG, 0.5.0), on-policy only
-        defaults["raw_actions"] = is_mujoco(task) and uses_support(method) and not off_policy
-        # but the expert's actions as executed: beyond a bound they told the environment nothing
-        # (docs/results/robustness)
-        defaults["demo_actions"] = "executed"
+        recipe = Recipe.for_task(task, method, on_policy=not off_policy)
+        defaults["bc_init"] = recipe.clone_steps
+        pulled = overrides.get("bc_init", recipe.clone_steps) > 0 and recipe.pull_steps > 0
+        defaults["bc_reg"] = recipe.pull_steps if pulled else 0
+        defaults["bc_reg_decay"] = recipe.pull_fade if pulled and overrides.get("bc_reg", recipe.pull_steps) > 0 else 0
+        defaults["raw_actions"] = recipe.sampled_actions
+        defaults["demo_actions"] = recipe.expert_actions
         # the discriminator trains on every rollout since its last update
         defaults["disc_rollouts"] = overrides.get("n_g", defaults.get("n_g", 3))
         if off_policy:  # DAC's setting: one environment, raw observations
