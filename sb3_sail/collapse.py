@@ -219,9 +219,8 @@ class CollapseMonitor:
                 f"The learned reward on the agent's pairs has faded: its median over the last {self.window} "
                 f"updates is {self.reward_level:.3g}{measured}, {self.reward_ratio:.1%} of its peak of "
                 f"{self.reward_peak:.3g}, for {held:,} steps (at {num_timesteps:,} steps). The policy gets almost no "
-                "reward to follow. Try: demonstrations whose actions are those the environment executed (clipped "
-                "to the bounds; with UnclippedActions, give the reward the clipped actions), or GAIL's reward "
-                "(method='gail').",
+                "reward to follow. Try: the expert's actions as the environment executed them (the wrappers' "
+                "expert_actions='executed'), or GAIL's reward (method='gail').",
             )
         for value in returns:
             self._returns.append(float(value))
@@ -355,9 +354,8 @@ class CollapseMonitor:
             f"The agent's pairs are off the expert's support and not moving towards it: their median r_red over "
             f"the last {self.window} updates is {level:.3g} (the expert's unseen pairs mostly score 0.8 or more), "
             f"against {before:.3g} {num_timesteps - then:,} steps earlier (at {num_timesteps:,} steps). The learned reward "
-            "has little to teach from here. Try: demonstrations whose actions are those the environment executed "
-            "(clipped to the bounds; with UnclippedActions, give the reward the clipped actions), or GAIL's reward "
-            "(method='gail')."
+            "has little to teach from here. Try: the expert's actions as the environment executed them (the "
+            "wrappers' expert_actions='executed'), or GAIL's reward (method='gail')."
         )
         return self._report("support", num_timesteps, message)
 

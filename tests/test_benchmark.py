@@ -35,8 +35,8 @@ def test_restart_keeps_finished_runs_and_redoes_the_failed_one(cartpole_demos, t
     ]
 
     # the same runs with another setting: refused, not passed off as finished
-    with pytest.raises(ValueError, match="holds runs with other settings: CartPole-v1/red/seed_0 \\(disc_rollouts\\)"):
-        run_benchmark([tiny_spec(demos, "red", total_steps=1024, disc_rollouts=2)], root, workers=1, progress=False)
+    with pytest.raises(ValueError, match="holds runs with other settings: CartPole-v1/red/seed_0 \\(rollouts\\)"):
+        run_benchmark([tiny_spec(demos, "red", total_steps=1024, rollouts=2)], root, workers=1, progress=False)
 
 
 def test_worker_processes(cartpole_demos, tmp_path):

@@ -90,3 +90,21 @@ def test_lunar_lander_script_trains_with_its_cloning_pull_and_evaluates(tmp_path
     out = run_example("lunar_lander.py", *args, "--no-progress", "--save", str(tmp_path))
     assert "2 expert episodes" in out and "landed (return >= 200)" in out
     assert len(np.load(tmp_path / "eval_returns.npy")) == 2
+
+
+def test_the_own_task_script_records_trains_and_evaluates_with_one_environment():
+    out = run_example("own_task_ppo.py", "--steps", "2048", "--episodes", "1", "--eval-episodes", "1")
+    assert "1 expert episodes, 200 pairs" in out and "PPO on the learned reward:" in out and "the expert:" in out
+
+
+def test_the_save_and_resume_script_goes_on_from_the_saved_reward_and_policy(tmp_path):
+    out = run_example("save_and_resume.py", "--out", str(tmp_path), "--steps", "2048")
+    assert "saved after 2048 steps and 1 discriminator updates" in out
+    assert "resumed to 4096 steps and 2 discriminator updates (from 1)" in out  # the loaded reward trains on
+    assert {p.name for p in tmp_path.iterdir()} == {"demos.npz", "policy.zip", "reward.pt"}
+
+
+def test_the_collapse_script_shows_the_monitors_warning_for_a_run_that_has_not_learned():
+    out = run_example("collapse_warning.py")
+    assert "1 collapse warning(s); the monitor's reports: ['unlearned']" in out
+    assert "CollapseWarning: Training ended with the policy at" in out and "It has not learned the task" in out

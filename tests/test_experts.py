@@ -43,10 +43,10 @@ def test_an_expert_of_another_size_and_its_unclipped_actions(tmp_path):
     for _ in range(200):
         obs, *_ = env.step(env.action_space.sample())
         observations.append(obs)
-    raw_actions = np.array([raw(o) for o in observations])
+    sampled_actions = np.array([raw(o) for o in observations])
     # the clipped policy is the unclipped one cut to the bounds
-    np.testing.assert_allclose([clipped(o) for o in observations], np.clip(raw_actions, -1, 1), atol=1e-6)
-    assert raw_actions.shape == (201, 3)
+    np.testing.assert_allclose([clipped(o) for o in observations], np.clip(sampled_actions, -1, 1), atol=1e-6)
+    assert sampled_actions.shape == (201, 3)
     model = TRPO.load(tmp_path / "checkpoint" / "model.zip")
     assert model.policy_kwargs["net_arch"] == [32, 32] and model.policy.mlp_extractor.policy_net[0].out_features == 32
 

@@ -35,7 +35,7 @@ train(spec, sys.argv[2], checkpoint_every_steps=1)
 def spec_for(demos_file):
     # 6 rollouts, a discriminator update every 2: 3 updates
     return tiny_spec(
-        demos_file, "gail-b", total_steps=6 * ROLLOUT, n_g=2, eval_every=ROLLOUT, eval_episodes=1, final_episodes=1
+        demos_file, "gail-b", total_steps=6 * ROLLOUT, train_freq=2, eval_every=ROLLOUT, eval_episodes=1, final_episodes=1
     )
 
 

@@ -17,12 +17,12 @@ APPENDIX = {
 
 @pytest.mark.parametrize("task", sorted(APPENDIX))
 def test_defaults_equal_the_papers_appendix(task):
-    steps, trajectories, gamma, disc_lr, n_g = APPENDIX[task]
+    steps, trajectories, gamma, disc_lr, train_freq = APPENDIX[task]
     defaults = RunSpec.for_task(task, "sail-b")
-    assert (defaults.total_steps, defaults.gamma, defaults.disc_lr, defaults.n_g) == (steps, gamma, disc_lr, n_g)
+    assert (defaults.total_steps, defaults.gamma, defaults.disc_lr, defaults.train_freq) == (steps, gamma, disc_lr, train_freq)
     # Reacher's 4 trajectories of 1000 pairs are 80 episodes of 50 steps
     assert defaults.n_trajectories == (80 if task == "Reacher-v4" else trajectories)
-    assert defaults.subsample == 20 and defaults.normalize and defaults.disc_rollouts == n_g
+    assert defaults.subsample == 20 and defaults.normalize and defaults.rollouts == train_freq
 
 
 def test_trpo_is_openai_baselines():

@@ -61,31 +61,31 @@ def test_a_study_keeps_its_title_and_introduction_when_its_runs_are_reported_aga
             "(200 pairs); crash flag in the observation (the paper's numbers are without it); discriminator",
         ),
         (
-            dict(task="Ant-v4", raw_actions=True, demo_actions="recorded"),
-            "pairs); the reward sees the agent's sampled actions, unclipped (raw_actions), and the expert's as recorded; disc",
+            dict(task="Ant-v4", sampled_actions=True, expert_actions="recorded"),
+            "pairs); the reward sees the agent's sampled actions, unclipped, and the expert's as recorded; disc",
         ),
         (
-            dict(task="Ant-v4", raw_actions=True),
-            "unclipped (raw_actions), and the expert's clipped, as executed; discriminator",
+            dict(task="Ant-v4", sampled_actions=True),
+            "unclipped, and the expert's clipped, as executed; discriminator",
         ),
         (
-            dict(disc_rollouts=1, bc_init=0),
+            dict(rollouts=1, clone_steps=0),
             "discriminator: one gradient step (the paper's) every 3 iterations; no cloned start",
         ),
         (
-            dict(algo="sac", disc_every=1),
+            dict(algo="sac", train_freq=1),
             "discriminator: one gradient step per environment step (DAC's schedule), gradient penalty 10, no cloned start",
         ),
         (
-            dict(algo="sac", disc_every=10),
+            dict(algo="sac", train_freq=10),
             "discriminator: one gradient step every 10 environment steps, gradient penalty 10, no cloned start",
         ),
         (
             dict(reward_kwargs={"disc_kwargs": {"grad_penalty": 5.0}}),
             "discriminator: 3 gradient steps every 3 iterations, gradient penalty 5; policy cloned first",
         ),
-        (dict(task="LunarLander", bc_reg=10), "policy cloned first (1000 steps), 10 cloning steps after each policy update"),
-        (dict(bc_reg=10, bc_reg_decay=200_000), "10 cloning steps after each policy update (fading to none at 200,000 steps)"),
+        (dict(task="LunarLander", pull_steps=10), "cloned first (1000 steps), 10 cloning steps after each policy update"),
+        (dict(pull_steps=10, pull_fade=200_000), "10 cloning steps after each policy update (fading to none at 200,000"),
     ],
 )
 def test_report_says_what_settings_the_runs_had(tmp_path, spec, says):
@@ -94,7 +94,7 @@ def test_report_says_what_settings_the_runs_had(tmp_path, spec, says):
 
 
 def test_settings_that_differ_between_methods_are_given_per_method(tmp_path):
-    runs = [fake_result("gail", 0, [1.0], [1.0], [1.0]), fake_result("sail-b", 0, [1.0], [1.0], [1.0], raw_actions=True)]
+    runs = [fake_result("gail", 0, [1.0], [1.0], [1.0]), fake_result("sail-b", 0, [1.0], [1.0], [1.0], sampled_actions=True)]
     text = write_report(write_runs(runs, tmp_path / "bench"), tmp_path / "out", reps=200).read_text()
     assert "\n- GAIL: TRPO, 4 expert" in text and "\n- SAIL-b: TRPO, 4 expert" in text
 
@@ -189,9 +189,9 @@ def test_runs_a_table_would_pool_must_share_their_settings(tmp_path):
     """Seeds of another algorithm or setting once averaged silently into one row."""
     from sb3_sail.experiments.report import study_from_runs
 
-    mixed = [fake_result("sail-b", 0, [1.0], [1.0], [1.0]), fake_result("sail-b", 1, [2.0], [2.0], [2.0], bc_reg=5)]
+    mixed = [fake_result("sail-b", 0, [1.0], [1.0], [1.0]), fake_result("sail-b", 1, [2.0], [2.0], [2.0], pull_steps=5)]
     with pytest.raises(
-        ValueError, match=r"Hopper-v4 sail-b \(trpo, 3,000 steps\) with seeds 0 and 1 differ in bc_reg \(10 and 5\)"
+        ValueError, match=r"Hopper-v4 sail-b \(trpo, 3,000 steps\) with seeds 0 and 1 differ in pull_steps \(10 and 5\)"
     ):
         study_from_runs(mixed, "t")
     twice = [fake_result("sail-b", 0, [1.0], [1.0], [1.0]), fake_result("sail-b", 0, [2.0], [2.0], [2.0])]
@@ -232,7 +232,7 @@ def test_a_method_added_with_other_settings_gets_its_own_settings_line(tmp_path)
     write_report(write_runs(gail, tmp_path / "gail"), tmp_path / "study", reps=200, add=True)
     [both] = read_study(tmp_path / "study").setup.values()
     sail_line, gail_line = both.splitlines()
-    assert sail_line == f"- SAIL-b: {alone}" and gail_line.startswith("- GAIL: ") and "raw_actions" not in gail_line
+    assert sail_line == f"- SAIL-b: {alone}" and gail_line.startswith("- GAIL: ") and "sampled_actions" not in gail_line
 
 
 def test_adding_seeds_of_a_method_already_in_the_study_keeps_one_settings_line_per_method(tmp_path):
@@ -274,7 +274,7 @@ def test_the_settings_line_names_each_off_policy_algorithm_and_its_discriminator
     from sb3_sail.experiments.report import describe_setup
 
     for algo, name in (("sac", "SAC"), ("crossq", "CrossQ"), ("sbx-crossq", "SBX's CrossQ"), ("sbx-sac", "SBX's SAC")):
-        result = fake_result("sail-b", 0, [1.0], [1.0], [1.0], algo="sac", disc_every=10)
+        result = fake_result("sail-b", 0, [1.0], [1.0], [1.0], algo="sac", train_freq=10)
         result["spec"]["algo"] = algo  # as an SBX run's result.json holds it, where SBX may not be installed
         line = describe_setup(result)
         assert line.startswith(f"{name}, 4 expert trajectories"), line

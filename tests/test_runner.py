@@ -86,7 +86,7 @@ def test_train_then_evaluate_each_method(method, demos_file, tmp_path):
 
 
 def test_interrupted_run_resumes_from_its_checkpoint(demos_file, tmp_path, capsys):
-    spec = tiny_spec(demos_file, "sail-b", total_steps=3072, bc_init=1000)
+    spec = tiny_spec(demos_file, "sail-b", total_steps=3072, clone_steps=1000)
     assert train(spec, tmp_path, checkpoint_every_steps=1024, callback=StopAt(2048)) is None
     state = json.loads((tmp_path / "checkpoint" / "state.json").read_text())
     assert state["num_timesteps"] == 2048 and read_result(tmp_path) is None
@@ -118,8 +118,8 @@ def test_too_many_trajectories(demos_file, tmp_path):
 def test_lunar_lander_variants_train_there_and_evaluate_on_the_default(variant, absorbing, lunar_demos, tmp_path):
     demos = tmp_path / "lunar.npz"
     lunar_demos.save(demos)
-    # bc_init=0: a policy cloned from the heuristic lands within 512 steps, ending a goal-terminal episode
-    spec = tiny_lunar_spec(demos, "sail-b", variant=variant, absorbing=absorbing, bc_init=0)
+    # clone_steps=0: a policy cloned from the heuristic lands within 512 steps, ending a goal-terminal episode
+    spec = tiny_lunar_spec(demos, "sail-b", variant=variant, absorbing=absorbing, clone_steps=0)
     assert spec.name == f"LunarLander{'' if variant == 'default' else '-' + variant}/sail-b{'+as' if absorbing else ''}/seed_0"
     result = train(spec, tmp_path / "run")
     from sb3_sail.compat import lunar_lander_id
@@ -197,7 +197,7 @@ def test_a_run_that_ends_unlearned_says_so_from_its_evaluations(demos_file, tmp_
 
     # no cloned start: 1,024 steps of GAIL leave CartPole's pole falling within a few dozen steps
     with pytest.warns(CollapseWarning, match="has not learned the task"):
-        result = train(tiny_spec(demos_file, "gail", bc_init=0, total_steps=1024), tmp_path / "run")
+        result = train(tiny_spec(demos_file, "gail", clone_steps=0, total_steps=1024), tmp_path / "run")
     [report] = [r for r in result["collapse"] if r["kind"] == "unlearned"]
     last, random = result["curve"][-1][1], result["random"]["mean"]
     assert f"at {(last - random) / (500 - random):.2f} of the demonstrations' return" in report["message"]
@@ -256,11 +256,11 @@ def test_demo_seed_holds_the_demonstrations_fixed_while_the_seed_varies(demos_fi
 def test_cloned_start_balances_before_any_adversarial_update(demos_file, tmp_path):
     # the first evaluation comes after one rollout (1024 steps): too early for the reward to
     # have taught anything, so a policy that balances then owes it to the cloned start
-    cloned = train(tiny_spec(demos_file, "gail", total_steps=1024, eval_episodes=3, bc_init=1000), tmp_path / "cloned")
+    cloned = train(tiny_spec(demos_file, "gail", total_steps=1024, eval_episodes=3, clone_steps=1000), tmp_path / "cloned")
     plain = train(tiny_spec(demos_file, "gail", total_steps=1024, eval_episodes=3), tmp_path / "plain")  # not on CartPole
     assert cloned["curve"][0][1] >= 400 > plain["curve"][0][1]
-    with pytest.raises(ValueError, match="bc_init initialises an adversarial run"):
-        tiny_spec(demos_file, "bc", bc_init=10)
+    with pytest.raises(ValueError, match="clone_steps initialises an adversarial run"):
+        tiny_spec(demos_file, "bc", clone_steps=10)
 
 
 def test_bc_reg_clones_after_each_policy_update_but_the_first_rollout(demos_file, tmp_path, monkeypatch):
@@ -269,18 +269,18 @@ def test_bc_reg_clones_after_each_policy_update_but_the_first_rollout(demos_file
     fits = []
     fit = PolicyCloner.fit
     monkeypatch.setattr(PolicyCloner, "fit", lambda self, steps, *args: fits.append(steps) or fit(self, steps, *args))
-    cloned = {"total_steps": 2048, "eval_episodes": 1, "bc_init": 1000, "bc_reg": 7}
+    cloned = {"total_steps": 2048, "eval_episodes": 1, "clone_steps": 1000, "pull_steps": 7}
     train(tiny_spec(demos_file, "gail", **cloned), tmp_path / "pulled")
     assert fits == [1000, 7]  # the cloned start, then one pull between the two rollouts
     fits.clear()
-    train(tiny_spec(demos_file, "gail", **cloned, bc_reg_decay=1024), tmp_path / "faded")
+    train(tiny_spec(demos_file, "gail", **cloned, pull_fade=1024), tmp_path / "faded")
     assert fits == [1000]  # the pull's learning rate reached 0 at the second rollout's 1024 steps
-    with pytest.raises(ValueError, match="bc_reg_decay must be >= 0 and needs bc_reg > 0"):
-        tiny_spec(demos_file, "gail", bc_reg_decay=1000)
+    with pytest.raises(ValueError, match="pull_fade must be >= 0 and needs pull_steps > 0"):
+        tiny_spec(demos_file, "gail", pull_fade=1000)
     with pytest.raises(ValueError, match="not BC or off-policy"):
-        tiny_spec(demos_file, "bc", bc_reg=10)
-    with pytest.raises(ValueError, match="bc_reg must be >= 0"):
-        tiny_spec(demos_file, "gail", bc_reg=-1)
+        tiny_spec(demos_file, "bc", pull_steps=10)
+    with pytest.raises(ValueError, match="pull_steps must be >= 0"):
+        tiny_spec(demos_file, "gail", pull_steps=-1)
 
 
 def tiny_sac_spec(demos_file, method: str, **overrides) -> RunSpec:
@@ -308,7 +308,7 @@ def pendulum_demos_file(pendulum_demos, tmp_path):
 
 def test_off_policy_run_resumes_with_its_replay_buffer_and_reward(pendulum_demos_file, tmp_path, capsys):
     spec = tiny_sac_spec(pendulum_demos_file, "sail-b")
-    assert (spec.n_envs, spec.normalize, spec.bc_init) == (1, False, 0)  # DAC's setting, not TRPO's
+    assert (spec.n_envs, spec.normalize, spec.clone_steps) == (1, False, 0)  # DAC's setting, not TRPO's
     whole = train(spec, tmp_path / "whole")
     assert train(spec, tmp_path / "cut", checkpoint_every_steps=300, callback=StopAt(300)) is None
     assert (tmp_path / "cut" / "checkpoint" / "replay_buffer.pkl").exists()
@@ -341,18 +341,17 @@ def test_off_policy_with_absorbing_states_trains_and_evaluates(tmp_path):
 
 
 def test_off_policy_refuses_cloning(pendulum_demos_file):
-    with pytest.raises(ValueError, match="no bc_init"):
-        tiny_sac_spec(pendulum_demos_file, "gail", bc_init=100)
+    with pytest.raises(ValueError, match="no clone_steps"):
+        tiny_sac_spec(pendulum_demos_file, "gail", clone_steps=100)
     with pytest.raises(ValueError, match="BC is its own method"):
         tiny_sac_spec(pendulum_demos_file, "bc")
 
 
-def test_off_policy_discriminator_steps_every_disc_every_environment_steps(pendulum_demos_file, tmp_path):
-    result = train(tiny_sac_spec(pendulum_demos_file, "gail", disc_every=4), tmp_path / "run")
+def test_off_policy_discriminator_steps_every_train_freq_environment_steps(pendulum_demos_file, tmp_path):
+    assert tiny_sac_spec(pendulum_demos_file, "gail").train_freq == 1  # DAC's, whatever the task's on-policy n_G
+    result = train(tiny_sac_spec(pendulum_demos_file, "gail", train_freq=4), tmp_path / "run")
     # steps 101..600 after learning_starts=100; a discriminator step on every 4th
     assert result["disc_updates"] == 125 and result["policy_updates"] == 500
-    with pytest.raises(ValueError, match="disc_every is the off-policy discriminator's schedule"):
-        RunSpec.for_task("Pendulum-v1", "gail", demos=str(pendulum_demos_file), disc_every=4)
 
 
 def test_crossq_runs_where_sb3_contrib_has_it_and_is_refused_in_one_line_where_not(pendulum_demos_file, tmp_path, monkeypatch):
@@ -404,7 +403,7 @@ def test_the_reward_sees_the_sampled_action_only_with_raw_actions(pendulum_demos
             "Pendulum-v1",
             "gail",
             demos=str(demos_file),
-            raw_actions=raw,
+            sampled_actions=raw,
             n_trajectories=2,
             subsample=5,
             total_steps=1024,
@@ -412,7 +411,7 @@ def test_the_reward_sees_the_sampled_action_only_with_raw_actions(pendulum_demos
             eval_every=1024,
             eval_episodes=1,
             final_episodes=2,
-            bc_init=0,
+            clone_steps=0,
             algo_kwargs={"policy_kwargs": {"log_std_init": 1.5}},  # std 4.5 against Pendulum's bound of 2
         )
         seen[0] = 0.0
@@ -428,12 +427,12 @@ def test_the_reward_of_a_run_sees_the_expert_actions_as_the_environment_ran_them
     rng = np.random.default_rng(0)
     path = tmp_path / "pendulum.npz"
     Demonstrations.from_arrays(rng.normal(size=(40, 3)), rng.normal(size=(40, 1)) * 3, [20, 20]).save(path)
-    settings = dict(demos=str(path), n_trajectories=2, subsample=1, raw_actions=True, total_steps=64, n_envs=1)
+    settings = dict(demos=str(path), n_trajectories=2, subsample=1, sampled_actions=True, total_steps=64, n_envs=1)
     settings.update(algo="ppo", algo_kwargs={"n_steps": 32, "batch_size": 32}, eval_every=64, eval_episodes=1)
     settings.update(final_episodes=1, reward_kwargs={"red_kwargs": FAST_RED})
     seen = {}
     for actions in ("executed", "recorded"):
-        spec = RunSpec.for_task("Pendulum-v1", "sail-b", demo_actions=actions, **settings)
+        spec = RunSpec.for_task("Pendulum-v1", "sail-b", expert_actions=actions, **settings)
         with pytest.warns(UserWarning, match="outside the action space's bounds"):
             train(spec, tmp_path / actions)
         seen[actions] = SAILReward.load(tmp_path / actions / "checkpoint" / "reward.pt").expert_demos.acts
@@ -449,7 +448,7 @@ def test_every_check_runs_on_all_the_demonstrations_before_any_is_cut_or_clipped
     def spec_of(demos, **overrides):
         path = tmp_path / "d.npz"
         demos.save(path)
-        settings = dict(demos=str(path), n_trajectories=2, subsample=1, raw_actions=True, demo_actions="executed")
+        settings = dict(demos=str(path), n_trajectories=2, subsample=1, sampled_actions=True, expert_actions="executed")
         return RunSpec.for_task("Pendulum-v1", "gail", seed=0, **{**settings, **overrides})
 
     # actions 100x too large: warned about before they are clipped to the bounds
@@ -613,3 +612,21 @@ def test_the_plug_in_and_sb3_sail_train_make_the_same_off_policy_setup(tmp_path,
     )
     assert plug_in == runner
     assert plug_in["disc"]["grad_penalty"] == 10.0
+
+
+def test_the_tasks_keyword_arguments_reach_training_evaluation_and_the_report():
+    pytest.importorskip("mujoco")
+    from sb3_sail.experiments.environments import training_env_maker
+    from sb3_sail.experiments.report import describe_setup
+
+    # an older Ant's observations: 111 dimensions with the contact forces, 27 without
+    spec = RunSpec.for_task("Ant-v4", "sail-b", env_kwargs={"use_contact_forces": True})
+    for make in (env_maker(spec), training_env_maker(spec)):
+        with make() as env:
+            assert env.observation_space.shape == (111,)
+    with env_maker(RunSpec.for_task("Ant-v4", "sail-b"))() as env:
+        assert env.observation_space.shape == (27,)
+    words = describe_setup({"spec": spec.to_dict(), "demo_pairs": 200})
+    assert "on Ant-v4 with use_contact_forces=True" in words
+    with pytest.raises(ValueError, match="env_kwargs must be a mapping"):
+        RunSpec.for_task("Ant-v4", "sail-b", env_kwargs="use_contact_forces")

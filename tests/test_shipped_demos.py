@@ -118,7 +118,7 @@ FIRST_SETS = [p for p in DEMOS if p.parent == FOLDER and not p.stem.startswith("
 
 @pytest.mark.parametrize("path", FIRST_SETS, ids=[p.stem for p in FIRST_SETS])
 def test_the_tasks_own_sets_hold_executed_actions_so_clipping_them_changes_nothing(path):
-    """0.12's demo_actions='executed' clips the expert's actions: on these files it is the identity, so their results stand."""
+    """expert_actions='executed' clips the expert's actions: on these files it is the identity, so their results stand."""
     demos = load_demos(path)
     space = make_env(demos.metadata["env_id"]).action_space
     assert np.array_equal(demos.clip_actions(space).acts, demos.acts)

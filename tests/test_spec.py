@@ -1,16 +1,16 @@
 import pytest
 
-from sb3_sail.experiments.spec import RunSpec, load_yaml, parse_overrides
+from sb3_sail.experiments.spec import RunSpec, load_yaml, migrate, parse_overrides
 
 
 def test_for_task_takes_the_papers_defaults_then_overrides():
     spec = RunSpec.for_task("Ant-v4", "sail-b", seed=3, total_steps=1000)
-    assert (spec.disc_lr, spec.n_g, spec.n_trajectories, spec.subsample, spec.total_steps) == (1e-4, 3, 4, 20, 1000)
-    assert spec.disc_rollouts == 3 and spec.bc_init == 1000  # every rollout since the last update; BC init
-    assert RunSpec.for_task("Ant-v4", "bc").bc_init == 0 and RunSpec.for_task("Humanoid-v4", "gail").disc_rollouts == 5
-    # another n_g: the discriminator still trains on every rollout since its last update
-    assert RunSpec.for_task("Ant-v4", "gail", n_g=2).disc_rollouts == 2
-    assert RunSpec.for_task("Ant-v4", "gail", n_g=2, disc_rollouts=1).disc_rollouts == 1
+    assert (spec.disc_lr, spec.train_freq, spec.n_trajectories, spec.subsample, spec.total_steps) == (1e-4, 3, 4, 20, 1000)
+    assert spec.rollouts == 3 and spec.clone_steps == 1000  # every rollout since the last update; BC init
+    assert RunSpec.for_task("Ant-v4", "bc").clone_steps == 0 and RunSpec.for_task("Humanoid-v4", "gail").rollouts == 5
+    # another train_freq: the discriminator still trains on every rollout since its last update
+    assert RunSpec.for_task("Ant-v4", "gail", train_freq=2).rollouts == 2
+    assert RunSpec.for_task("Ant-v4", "gail", train_freq=2, rollouts=1).rollouts == 1
     assert spec.demos == "shipped:Ant-v4" and spec.name == "Ant-v4/sail-b/seed_3"
     # runs of another algorithm get their own folder, never one beside the TRPO seeds
     assert RunSpec.for_task("Ant-v4", "sail-b", seed=3, algo="sac").name == "Ant-v4/sail-b-sac/seed_3"
@@ -20,20 +20,20 @@ def test_for_task_takes_the_papers_defaults_then_overrides():
 def test_runs_with_a_cloned_start_on_mujoco_are_pulled_back_to_the_clone_until_200k_steps():
     for method in ("sail-b", "gail", "red"):
         spec = RunSpec.for_task("Walker2d-v4", method)
-        assert (spec.bc_init, spec.bc_reg, spec.bc_reg_decay) == (1000, 10, 200_000)
-    assert RunSpec.for_task("Hopper-v4", "sail-b", bc_reg=3).bc_reg_decay == 200_000
+        assert (spec.clone_steps, spec.pull_steps, spec.pull_fade) == (1000, 10, 200_000)
+    assert RunSpec.for_task("Hopper-v4", "sail-b", pull_steps=3).pull_fade == 200_000
     # taking the pull out, or the clone it keeps, leaves a valid spec with neither
-    assert RunSpec.for_task("Hopper-v4", "sail-b", bc_reg=0).bc_reg_decay == 0
-    assert RunSpec.for_task("Hopper-v4", "sail-b", bc_init=0).bc_reg == 0
-    assert RunSpec.for_task("Hopper-v4", "sail-b", bc_reg_decay=0).bc_reg == 10  # a pull that stays
+    assert RunSpec.for_task("Hopper-v4", "sail-b", pull_steps=0).pull_fade == 0
+    assert RunSpec.for_task("Hopper-v4", "sail-b", clone_steps=0).pull_steps == 0
+    assert RunSpec.for_task("Hopper-v4", "sail-b", pull_fade=0).pull_steps == 10  # a pull that stays
     # on LunarLander a pull that stays (its studies' setting); not where there is no clone to keep
     lander = RunSpec.for_task("LunarLander-v3", "sail-b")
-    assert (lander.bc_init, lander.bc_reg, lander.bc_reg_decay) == (1000, 10, 0)
-    assert RunSpec.for_task("Pendulum-v1", "sail-b", demos="x.npz").bc_reg == 0
-    assert RunSpec.for_task("Hopper-v4", "bc").bc_reg == 0
-    assert RunSpec.for_task("Hopper-v4", "sail-b", algo="sac").bc_reg == 0
+    assert (lander.clone_steps, lander.pull_steps, lander.pull_fade) == (1000, 10, 0)
+    assert RunSpec.for_task("Pendulum-v1", "sail-b", demos="x.npz").pull_steps == 0
+    assert RunSpec.for_task("Hopper-v4", "bc").pull_steps == 0
+    assert RunSpec.for_task("Hopper-v4", "sail-b", algo="sac").pull_steps == 0
     # a spec written before the default reads as what it ran with
-    assert RunSpec.from_dict({"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz"}).bc_reg == 0
+    assert RunSpec.from_dict({"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz"}).pull_steps == 0
 
 
 def test_round_trip_through_json_types():
@@ -50,8 +50,8 @@ def test_round_trip_through_json_types():
         (dict(method="gail", total_steps=0), "total_steps must be >= 1, got 0"),
         (dict(method="gail", demos=""), "No demonstrations file"),
         (dict(method="gail", gammma=0.9), "Unknown setting\\(s\\) gammma"),
-        (dict(method="gail", disc_rollouts=4), "disc_rollouts \\(4\\) cannot exceed n_g \\(3\\)"),
-        (dict(method="gail", disc_rollouts=0), "disc_rollouts must be >= 1"),
+        (dict(method="gail", rollouts=4), "rollouts \\(4\\) cannot exceed train_freq \\(3\\)"),
+        (dict(method="gail", rollouts=0), "rollouts must be >= 1"),
         (dict(method="gail", reward_kwargs={"absorbing_state": "last"}), "no absorbing states"),
         (dict(method="gail", absorbing=True, reward_kwargs={"absorbing_state": "end"}), "Unknown absorbing_state 'end'"),
         (dict(method="gail", absorbing=True, algo="sac", reward_kwargs={"absorbing_state": "last"}), "'zeros' only"),
@@ -118,32 +118,32 @@ def test_yaml_reads_2e5_as_a_number_as_the_command_line_does(tmp_path):
 
 def test_raw_actions_are_refused_where_no_on_policy_reward_samples_them():
     with pytest.raises(ValueError, match="squashes"):
-        RunSpec.for_task("Pendulum-v1", "gail", demos="x.npz", algo="sac", raw_actions=True)
+        RunSpec.for_task("Pendulum-v1", "gail", demos="x.npz", algo="sac", sampled_actions=True)
     with pytest.raises(ValueError, match="BC"):
-        RunSpec.for_task("Pendulum-v1", "bc", demos="x.npz", raw_actions=True)
+        RunSpec.for_task("Pendulum-v1", "bc", demos="x.npz", sampled_actions=True)
 
 
 def test_the_expert_actions_are_seen_as_executed_by_default_and_as_recorded_on_request():
-    assert RunSpec.for_task("Hopper-v4", "sail-b").demo_actions == "executed"
-    assert RunSpec.for_task("Hopper-v4", "sail-b", demo_actions="recorded").demo_actions == "recorded"
+    assert RunSpec.for_task("Hopper-v4", "sail-b").expert_actions == "executed"
+    assert RunSpec.for_task("Hopper-v4", "sail-b", expert_actions="recorded").expert_actions == "recorded"
     # a spec written before the field ran with the file's actions
-    assert RunSpec.from_dict({"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz"}).demo_actions == "recorded"
-    with pytest.raises(ValueError, match="demo_actions must be one of executed, recorded, got 'clipped'"):
-        RunSpec.for_task("Hopper-v4", "sail-b", demo_actions="clipped")
+    assert RunSpec.from_dict({"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz"}).expert_actions == "recorded"
+    with pytest.raises(ValueError, match="expert_actions must be one of executed, recorded, got 'clipped'"):
+        RunSpec.for_task("Hopper-v4", "sail-b", expert_actions="clipped")
 
 
 def test_support_rewards_see_the_sampled_actions_on_the_mujoco_tasks_by_default():
     # version 0.5: the paper's action path where it was measured; a spec without the field is 0.4's
-    assert all(RunSpec.for_task(task, "sail-b").raw_actions for task in ("Hopper-v4", "Ant-v4", "Walker2d-v5"))
-    assert RunSpec.for_task("Hopper-v4", "sail").raw_actions and RunSpec.for_task("Hopper-v4", "red").raw_actions
-    assert not RunSpec.for_task("Hopper-v4", "gail").raw_actions  # the discriminator alone did worse with them
-    assert not RunSpec.for_task("Hopper-v4", "gail-b").raw_actions
-    assert not RunSpec.for_task("Hopper-v4", "bc").raw_actions  # no learned reward
-    assert not RunSpec.for_task("Hopper-v4", "sail-b", algo="sac").raw_actions  # SAC squashes its actions
-    assert not RunSpec.for_task("LunarLander-v3", "sail-b").raw_actions  # Discrete actions
-    assert not RunSpec.for_task("Pendulum-v1", "sail-b", demos="x.npz").raw_actions  # not measured
-    assert not RunSpec.for_task("Hopper-v4", "sail-b", raw_actions=False).raw_actions
-    assert not RunSpec.from_dict({"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz"}).raw_actions
+    assert all(RunSpec.for_task(task, "sail-b").sampled_actions for task in ("Hopper-v4", "Ant-v4", "Walker2d-v5"))
+    assert RunSpec.for_task("Hopper-v4", "sail").sampled_actions and RunSpec.for_task("Hopper-v4", "red").sampled_actions
+    assert not RunSpec.for_task("Hopper-v4", "gail").sampled_actions  # the discriminator alone did worse with them
+    assert not RunSpec.for_task("Hopper-v4", "gail-b").sampled_actions
+    assert not RunSpec.for_task("Hopper-v4", "bc").sampled_actions  # no learned reward
+    assert not RunSpec.for_task("Hopper-v4", "sail-b", algo="sac").sampled_actions  # SAC squashes its actions
+    assert not RunSpec.for_task("LunarLander-v3", "sail-b").sampled_actions  # Discrete actions
+    assert not RunSpec.for_task("Pendulum-v1", "sail-b", demos="x.npz").sampled_actions  # not measured
+    assert not RunSpec.for_task("Hopper-v4", "sail-b", sampled_actions=False).sampled_actions
+    assert not RunSpec.from_dict({"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz"}).sampled_actions
 
 
 def test_keyword_arguments_are_checked_against_what_takes_them():
@@ -177,3 +177,24 @@ def test_an_off_policy_run_too_short_to_pass_learning_starts_is_refused():
         short.check_budget()
     settings = dict(algo="sac", demos="d.npz", total_steps=1500, algo_kwargs={"learning_starts": 500})
     RunSpec.for_task("Pendulum-v1", "sail-b", **settings).check_budget()
+
+
+def test_specs_written_under_the_runners_earlier_names_read_as_they_ran():
+    old = {"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz", "n_g": 5, "disc_rollouts": 2, "disc_every": 1}
+    old.update(bc_init=1000, bc_reg=10, bc_reg_decay=200_000, raw_actions=True, demo_actions="executed")
+    spec = RunSpec.from_dict(old)
+    assert (spec.train_freq, spec.rollouts, spec.clone_steps, spec.pull_steps, spec.pull_fade) == (5, 2, 1000, 10, 200_000)
+    assert spec.sampled_actions and spec.expert_actions == "executed"
+    # off-policy, the discriminator's schedule was disc_every (1 where a spec lacks it), not n_g
+    sac = {"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz", "algo": "sac", "n_g": 3, "n_envs": 1}
+    assert RunSpec.from_dict({**sac, "disc_every": 10}).train_freq == 10
+    assert RunSpec.from_dict(sac).train_freq == 1
+    assert migrate({"task": "Hopper-v4", "train_freq": 4, "n_g": 3}) == {"task": "Hopper-v4", "train_freq": 4}
+
+
+def test_an_earlier_name_in_a_new_setting_says_the_new_one_in_one_line():
+    with pytest.warns(UserWarning, match=r"^bc_init is now clone_steps, the plug-in's name: set clone_steps\.$"):
+        spec = RunSpec.for_task("Hopper-v4", "sail-b", bc_init=0)
+    assert spec.clone_steps == 0 and spec.pull_steps == 0
+    with pytest.warns(UserWarning, match="disc_every is now train_freq"):
+        assert RunSpec.for_task("Hopper-v4", "sail-b", algo="sac", disc_every=5).train_freq == 5

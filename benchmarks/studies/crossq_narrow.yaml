@@ -11,7 +11,7 @@ methods: [sail-b, gail]
 seeds: [0, 1, 2]
 algo: sbx-crossq
 absorbing: true
-disc_every: 10
+train_freq: 10
 total_steps: 100000
 algo_kwargs:
   policy_kwargs:

@@ -6,4 +6,4 @@ tasks: [LunarLander]
 methods: [sail-b, sail]
 variants: [default, no-terminal, goal-terminal]
 seeds: [0, 1, 2]
-bc_reg: 10
+pull_steps: 10

@@ -9,4 +9,4 @@ tasks: [LunarLander]
 methods: [sail-b, sail, gail]
 variants: [default]
 seeds: [0]
-bc_reg: 10
+pull_steps: 10

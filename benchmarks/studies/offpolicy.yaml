@@ -7,5 +7,5 @@ methods: [sail-b]
 seeds: [0, 1, 2]
 algo: sac
 absorbing: true
-disc_every: 10
+train_freq: 10
 total_steps: 300000

@@ -8,7 +8,8 @@ bound back (the guide's "Wrappers and callback" gives what was measured). OpenAI
 and GAIL, which made the paper's numbers, sent the sampled action to MuJoCo unclipped (the simulator clamps controls to
 their range) and gave the discriminator the sampled action. :class:`UnclippedActions` does the
 same: put it below the reward wrapper (``make_vec_env(env_id, wrapper_class=UnclippedActions)``,
-then :class:`~sb3_sail.VecSAILWrapper`; the runner's ``raw_actions``). The environment still
+then :class:`~sb3_sail.VecSAILWrapper`). The wrappers' ``sampled_actions`` does it without this
+wrapper, taking the sampled actions from each rollout. The environment still
 gets the action clipped to its bounds, so its reward and dynamics are gymnasium's, while the
 reward model sees the sampled one. Evaluate through the same wrapper: SB3's ``predict`` no
 longer clips to the real bounds.

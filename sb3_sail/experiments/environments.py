@@ -22,12 +22,12 @@ def env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
         flag in the observation if the run has it (the policy needs it; it changes nothing else)
     """
     env_id = resolve_env_id(spec.task)
-    return lambda: _with_crash_flag(spec, _with_raw_actions(spec, gym.make(env_id)))
+    return lambda: _with_crash_flag(spec, _with_raw_actions(spec, gym.make(env_id, **spec.env_kwargs)))
 
 
 def _with_raw_actions(spec: RunSpec, env: gym.Env) -> gym.Env:
     # evaluations too: the policy's action is clipped to the bounds before the task sees it, as SB3 does
-    return UnclippedActions(env) if spec.raw_actions else env
+    return UnclippedActions(env) if spec.sampled_actions else env
 
 
 def _with_crash_flag(spec: RunSpec, env: gym.Env) -> gym.Env:
@@ -46,7 +46,7 @@ def check_environment(spec: RunSpec) -> None:
         an environment whose dependency is missing
     """
     try:
-        gym.make(training_env_id(spec)).close()
+        gym.make(training_env_id(spec), **spec.env_kwargs).close()
     except gym.error.Error as error:
         raise ValueError(f"cannot make {spec.task}: {error}") from error
 
@@ -65,7 +65,7 @@ def wrap_for_training(spec: RunSpec, env: gym.Env) -> gym.Env:
     :return: ``env`` with the run's crash flag, then its absorbing states (their indicator
         comes last)
     """
-    # the reward wrapper gives the reward the sampled actions (raw_actions) and clips them for the environment
+    # the reward wrapper gives the reward the sampled actions (sampled_actions) and clips them for the environment
     env = _with_crash_flag(spec, env)
     if not spec.absorbing:
         return env
@@ -81,7 +81,7 @@ def training_env_maker(spec: RunSpec) -> Callable[[], gym.Env]:
         uses them)
     """
     env_id = training_env_id(spec)
-    return lambda: wrap_for_training(spec, gym.make(env_id))
+    return lambda: wrap_for_training(spec, gym.make(env_id, **spec.env_kwargs))
 
 
 def on_evaluation_env(spec: RunSpec, policy: Policy) -> Policy:

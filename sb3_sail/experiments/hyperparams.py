@@ -158,7 +158,7 @@ TASKS: dict[str, dict[str, Any]] = {
     "HalfCheetah-v4": dict(total_steps=3_000_000, demos="shipped:HalfCheetah-v4"),
     "Walker2d-v4": dict(total_steps=3_000_000, demos="shipped:Walker2d-v4"),
     "Ant-v4": dict(total_steps=5_000_000, disc_lr=1e-4, demos="shipped:Ant-v4"),
-    "Humanoid-v4": dict(total_steps=30_000_000, n_trajectories=80, disc_lr=1e-4, n_g=5, demos="shipped:Humanoid-v4"),
+    "Humanoid-v4": dict(total_steps=30_000_000, n_trajectories=80, disc_lr=1e-4, train_freq=5, demos="shipped:Humanoid-v4"),
     # The paper gives no LunarLander budget or subsampling; 10 full episodes and 400k steps are ours.
     "LunarLander": dict(total_steps=400_000, n_trajectories=10, subsample=1, normalize=False, demos="shipped:LunarLander"),
 }

@@ -40,7 +40,7 @@ from sb3_sail.experiments.lunar_lander_report import (
     variant_section,
     write_goal_rewards,
 )
-from sb3_sail.experiments.spec import RunSpec, uses_discriminator
+from sb3_sail.experiments.spec import RunSpec, migrate, uses_discriminator
 from sb3_sail.experiments.study import (
     Study,
     algo_label,
@@ -77,35 +77,41 @@ def _schedule(spec: Mapping[str, Any]) -> str:
     penalty = (reward_kwargs.get("disc_kwargs") or {}).get("grad_penalty")
     penalised = f", gradient penalty {penalty:g}" if penalty else ""
     if off_policy:
-        every = spec.get("disc_every", 1)
+        every = spec.get("train_freq", 1)
         steps = (
             "one gradient step per environment step (DAC's schedule)"
             if every == 1
             else f"one gradient step every {every} environment steps"
         )
         return f"; discriminator: {steps}{penalised}, no cloned start"
-    rollouts = spec.get("disc_rollouts", 1)
+    rollouts = spec.get("rollouts", 1)
     steps = "one gradient step (the paper's)" if rollouts == 1 else f"{rollouts} gradient steps"
-    cloned = f"; policy cloned first ({spec['bc_init']} steps)" if spec.get("bc_init") else "; no cloned start"
-    fading = f" (fading to none at {spec['bc_reg_decay']:,} steps)" if spec.get("bc_reg_decay") else ""
-    pulled = f", {spec['bc_reg']} cloning steps after each policy update{fading}" if spec.get("bc_reg") else ""
-    return f"; discriminator: {steps} every {spec['n_g']} iterations{penalised}" + cloned + pulled
+    cloned = f"; policy cloned first ({spec['clone_steps']} steps)" if spec.get("clone_steps") else "; no cloned start"
+    fading = f" (fading to none at {spec['pull_fade']:,} steps)" if spec.get("pull_fade") else ""
+    pulled = f", {spec['pull_steps']} cloning steps after each policy update{fading}" if spec.get("pull_steps") else ""
+    return f"; discriminator: {steps} every {spec['train_freq']} iterations{penalised}" + cloned + pulled
 
 
 def _actions(spec: Mapping[str, Any]) -> str:
-    expert = "as recorded" if spec.get("demo_actions", "recorded") == "recorded" else "clipped, as executed"
-    return f"; the reward sees the agent's sampled actions, unclipped (raw_actions), and the expert's {expert}"
+    expert = "as recorded" if spec.get("expert_actions", "recorded") == "recorded" else "clipped, as executed"
+    return f"; the reward sees the agent's sampled actions, unclipped, and the expert's {expert}"
+
+
+def _kwargs_text(kwargs: Mapping[str, Any]) -> str:
+    return ", ".join(f"{key}={value!r}" for key, value in sorted(kwargs.items()))
 
 
 def describe_setup(result: Mapping[str, Any]) -> str:
     """:return: the settings of one run in words, for its task's section of the report"""
-    spec = result["spec"]
+    spec = migrate(result["spec"])  # a run made under the runner's earlier names reads as it ran
     return (
-        f"{algo_label(spec['algo'])}, {spec['n_trajectories'] or 'all'} expert trajectories"
+        f"{algo_label(spec['algo'])}"
+        + (f" on {spec['task']} with {_kwargs_text(spec['env_kwargs'])}" if spec.get("env_kwargs") else "")
+        + f", {spec['n_trajectories'] or 'all'} expert trajectories"
         + (f" subsampled every {spec['subsample']}" if spec["subsample"] > 1 else " (full)")
         + f" ({result['demo_pairs']} pairs)"
         + ("; crash flag in the observation (the paper's numbers are without it)" if spec.get("crash_flag") else "")
-        + (_actions(spec) if spec.get("raw_actions") else "")
+        + (_actions(spec) if spec.get("sampled_actions") else "")
         + _schedule(spec)
         + "; environment return, deterministic policies"
     )

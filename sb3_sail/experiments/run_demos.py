@@ -39,7 +39,7 @@ def check_demos_fit(spec: RunSpec, demos: Demonstrations) -> None:
         space, real = env.action_space, env.unwrapped.action_space
         real_bounds = real if isinstance(real, spaces.Box) and real != space else None  # UnclippedActions
         try:
-            if real_bounds is not None and spec.demo_actions == "executed":  # they are clipped to the real bounds
+            if real_bounds is not None and spec.expert_actions == "executed":  # they are clipped to the real bounds
                 demos.validate(env.observation_space, real_bounds)
             else:
                 demos.validate(env.observation_space, space, real_bounds=real_bounds)
@@ -77,7 +77,7 @@ def training_demos(spec: RunSpec) -> tuple[Demonstrations, Demonstrations]:
             f"{spec.demos} is stored subsampled every {stored}; subsample={spec.subsample} is not a multiple of it."
         )
     factor = spec.subsample // stored
-    # the reward wrapper clips the expert's actions to the bounds under raw_actions (demo_actions "executed")
+    # the reward wrapper clips the expert's actions to the bounds under sampled_actions (expert_actions "executed")
     return demos, (used.subsample(factor, seed=spec.subsample_seed) if factor > 1 else used)
 
 

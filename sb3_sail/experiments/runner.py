@@ -249,6 +249,7 @@ def _train_rl(
         n_envs=spec.n_envs,
         seed=spec.seed,
         vec_env_cls=DummyVecEnv,
+        env_kwargs=spec.env_kwargs,
         wrapper_class=lambda env: wrap_for_training(spec, env),
     )
     checkpoint = folder / CHECKPOINT
@@ -259,7 +260,9 @@ def _train_rl(
     if state is not None:
         reward_model = SAILReward.load(checkpoint / REWARD)
         if not spec.off_policy:
-            sail = VecSAILWrapper(venv, reward_model=reward_model, absorbing=spec.absorbing, sampled_actions=spec.raw_actions)
+            sail = VecSAILWrapper(
+                venv, reward_model=reward_model, absorbing=spec.absorbing, sampled_actions=spec.sampled_actions
+            )
     elif spec.off_policy:
         limit = venv.get_attr("spec")[0].max_episode_steps if spec.absorbing else None
         reward_kwargs = off_policy_reward_kwargs(_reward_kwargs(spec))
@@ -271,8 +274,8 @@ def _train_rl(
             used,
             spec.method,
             seed=spec.seed,
-            sampled_actions=spec.raw_actions,
-            expert_actions=spec.demo_actions,
+            sampled_actions=spec.sampled_actions,
+            expert_actions=spec.expert_actions,
             **_reward_kwargs(spec),
         )
         reward_model = sail.reward_model
@@ -285,8 +288,8 @@ def _train_rl(
         if spec.off_policy:
             assert isinstance(model, OffPolicyAlgorithm)
             model.load_replay_buffer(checkpoint / REPLAY_BUFFER)
-    elif spec.bc_init:  # the wrapper's callback clones when training starts
-        print(f"{spec.name}: the policy starts from a clone of the demonstrations ({spec.bc_init} steps)")
+    elif spec.clone_steps:  # the wrapper's callback clones when training starts
+        print(f"{spec.name}: the policy starts from a clone of the demonstrations ({spec.clone_steps} steps)")
     state = state or {"curve": [], "best": None, "best_at": None, "train_wall_s": 0.0}
     episodes = TrainingEpisodesCallback(state.get("episodes"))
 
@@ -336,15 +339,15 @@ def _train_rl(
         checkpoint, checkpoint_every_s, checkpoint_every_steps, extra=save_resumable, state=run_state
     )
     if sail is None:
-        sail_callback: BaseCallback = SAILReplayCallback(reward_model, train_freq=spec.disc_every, collapse=monitor)
+        sail_callback: BaseCallback = SAILReplayCallback(reward_model, train_freq=spec.train_freq, collapse=monitor)
     else:
         sail_callback = sail.callback(
-            train_freq=spec.n_g,
-            rollouts=spec.disc_rollouts,
+            train_freq=spec.train_freq,
+            rollouts=spec.rollouts,
             collapse=monitor,
-            clone_steps=spec.bc_init,
-            pull_steps=spec.bc_reg,
-            pull_fade=spec.bc_reg_decay,
+            clone_steps=spec.clone_steps,
+            pull_steps=spec.pull_steps,
+            pull_fade=spec.pull_fade,
             seed=spec.seed,
         )
     # evaluations first: the one at the end of training comes before the SAIL callback's judgement of it

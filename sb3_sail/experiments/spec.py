@@ -11,6 +11,7 @@ import dataclasses
 import inspect
 import json
 import math
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -27,18 +28,48 @@ from sb3_sail.rewards.support import SupportEstimator
 
 __all__ = [
     "ALL_METHODS",
-    "DEMO_ACTIONS",
     "METHOD_LABELS",
     "PAPER_RUN_METHODS",
+    "RENAMED",
     "RunSpec",
     "load_yaml",
+    "migrate",
     "parse_overrides",
     "uses_discriminator",
     "uses_support",
 ]
 
-#: how the reward sees the expert's Box actions under ``raw_actions`` (:class:`RunSpec`'s ``demo_actions``)
-DEMO_ACTIONS = EXPERT_ACTIONS
+#: the runner's earlier names of settings that now take the plug-in's (specs and studies written before 0.15)
+RENAMED = {
+    "bc_init": "clone_steps",
+    "bc_reg": "pull_steps",
+    "bc_reg_decay": "pull_fade",
+    "raw_actions": "sampled_actions",
+    "demo_actions": "expert_actions",
+    "disc_rollouts": "rollouts",
+    "n_g": "train_freq",  # on-policy
+    "disc_every": "train_freq",  # off-policy
+}
+
+
+def migrate(settings: dict[str, Any]) -> dict[str, Any]:
+    """
+    :param settings: a spec's settings, some perhaps under the names of :data:`RENAMED`
+    :return: them under the current names; ``n_g`` (on-policy) and ``disc_every`` (off-policy, 1 where
+        absent, as such a run ran) both become ``train_freq``, whichever schedule the algorithm has
+    """
+    out = {key: value for key, value in settings.items() if key not in RENAMED}
+    for old, new in RENAMED.items():
+        if old in settings and old not in ("n_g", "disc_every"):
+            out.setdefault(new, settings[old])
+    if "train_freq" not in out and ({"n_g", "disc_every"} & set(settings)):
+        off_policy = out.get("algo") in OFF_POLICY
+        schedule = settings.get("disc_every", 1) if off_policy else settings.get("n_g")
+        if schedule is not None:
+            out["train_freq"] = schedule
+    return out
+
+
 #: the methods the paper compares: what a benchmark without ``methods`` runs
 PAPER_RUN_METHODS = ("bc", *PAPER_METHODS)
 METHOD_LABELS = {"bc": "BC", **{name: method.label for name, method in REWARD_METHODS.items()}}
@@ -62,21 +93,22 @@ _INT_FIELDS = (
     "n_trajectories",
     "subsample",
     "total_steps",
-    "n_g",
-    "disc_rollouts",
-    "disc_every",
+    "train_freq",
+    "rollouts",
     "n_envs",
     "eval_every",
     "eval_episodes",
     "final_episodes",
     "bc_batches",
-    "bc_init",
-    "bc_reg",
-    "bc_reg_decay",
+    "clone_steps",
+    "pull_steps",
+    "pull_fade",
 )
 # the integer fields that count something: at least 1 (a seed may be 0, eval_every 0 means "20 per run")
 _COUNT_FIELDS = tuple(
-    name for name in _INT_FIELDS if name not in ("seed", "eval_every", "bc_init", "bc_reg", "bc_reg_decay", "n_trajectories")
+    name
+    for name in _INT_FIELDS
+    if name not in ("seed", "eval_every", "clone_steps", "pull_steps", "pull_fade", "n_trajectories")
 )
 
 
@@ -91,6 +123,8 @@ class RunSpec:
     One run. Build it with :meth:`for_task` to get the paper's defaults for the task.
 
     :param task: environment id (``"LunarLander"`` resolves to the installed version)
+    :param env_kwargs: keyword arguments of ``gymnasium.make`` for the task, in training and evaluation
+        alike (rl-baselines3-zoo's ``env_kwargs``), e.g. ``{use_contact_forces: true}`` on ``Ant-v4``
     :param method: ``"bc"``, ``"red"``, ``"gail"``, ``"gail-b"``, ``"sail"`` or ``"sail-b"``
     :param seed: seed of the demonstrations' subsampling (unless ``demo_seed`` is set), the reward model, the environments
         and the algorithm
@@ -102,13 +136,15 @@ class RunSpec:
     :param total_steps: environment steps of the learner
     :param gamma: discount factor
     :param disc_lr: the discriminator's learning rate (the paper's ``l_D``)
-    :param n_g: policy iterations per discriminator update (the paper's ``n_G``)
-    :param disc_rollouts: the latest rollouts each discriminator update trains on, one gradient
-        step per rollout: ``n_g``, all of them (:meth:`for_task`'s default); 1 as the paper
-        (OpenAI baselines' GAIL), a discriminator ``n_g`` times slower
-    :param disc_every: off-policy only: environment steps between discriminator steps
+    :param train_freq: on-policy, policy iterations per discriminator update (the paper's ``n_G``,
+        :class:`~sb3_sail.SAILCallback`'s ``train_freq``); off-policy, environment steps between
+        discriminator steps (:class:`~sb3_sail.SAILReplayCallback`'s ``train_freq``; :meth:`for_task`
+        gives them 1, DAC's)
+    :param rollouts: on-policy: the latest rollouts each discriminator update trains on, one gradient
+        step per rollout: ``train_freq``, all of them (:meth:`for_task`'s default); 1 as the paper
+        (OpenAI baselines' GAIL), a discriminator ``train_freq`` times slower
         (:class:`~sb3_sail.SAILReplayCallback`'s ``train_freq``); 1: DAC's schedule, one per
-        environment step. On-policy, ``n_g`` and ``disc_rollouts`` set the schedule
+        environment step. On-policy, ``train_freq`` and ``rollouts`` set the schedule
     :param normalize: normalise the policy's observations (``VecNormalize``, reward untouched)
     :param algo: ``"trpo"`` (sb3-contrib, the paper's settings), ``"ppo"`` (SB3 defaults), or
         off-policy ``"sac"``, ``"td3"``, ``"crossq"`` (sb3-contrib >= 2.6), or SBX's ``"sbx-sac"``,
@@ -124,30 +160,30 @@ class RunSpec:
     :param eval_episodes: deterministic episodes per evaluation
     :param final_episodes: deterministic episodes of the final and best policies at the end
     :param bc_batches: gradient steps of BC (batches of 32)
-    :param bc_init: gradient steps of behavioural cloning of the policy's mean action before
+    :param clone_steps: gradient steps of behavioural cloning of the policy's mean action before
         adversarial training (:func:`~sb3_sail.pretrain.pretrain_policy`); 0: none, as the paper.
         :meth:`for_task` gives adversarial methods 1000; the field's own default, 0, is what a
         spec written without the field ran with
-    :param bc_reg: gradient steps of behavioural cloning after each policy update
+    :param pull_steps: gradient steps of behavioural cloning after each policy update
         (:class:`~sb3_sail.BCRegularizer`, its defaults otherwise); 0: none. :meth:`for_task` gives
         runs with a cloned start on the MuJoCo tasks 10; the field's own default is 0
-    :param bc_reg_decay: environment steps over which ``bc_reg``'s learning rate falls linearly
+    :param pull_fade: environment steps over which ``pull_steps``'s learning rate falls linearly
         to 0 (``BCRegularizer``'s ``decay_steps``); 0: it stays. :meth:`for_task` gives 200,000
-        where it gives ``bc_reg``
+        where it gives ``pull_steps``
     :param variant: LunarLander's terminal variant to train on: ``"default"``, ``"no-terminal"``
         or ``"goal-terminal"`` (:mod:`sb3_sail.experiments.lunar_lander`); evaluation always uses the default
     :param absorbing: use absorbing states (:mod:`sb3_sail.absorbing`); not with BC or no-terminal
-    :param raw_actions: the reward model sees the policy's sampled Box actions before they are
+    :param sampled_actions: the reward model sees the policy's sampled Box actions before they are
         clipped to the action space (:class:`~sb3_sail.UnclippedActions`), as
         the paper's OpenAI baselines code did; the environment still gets them clipped, and
         evaluations are unchanged. :meth:`for_task` turns it on for on-policy runs of the methods
         with a support term (RED, SAIL, SAIL-b) on the MuJoCo tasks; the field's own default, off,
         is what a spec written without the field ran with
-    :param demo_actions: with ``raw_actions``, the expert's actions the reward sees (and the
+    :param expert_actions: with ``sampled_actions``, the expert's actions the reward sees (and the
         cloned start learns): ``"executed"``, clipped to the bounds, as the environment ran them
         (:meth:`for_task`'s default), or ``"recorded"``, as the file holds them, which may lie
         beyond the bounds (the paper's code; the field's own default, what a spec written without
-        the field ran with). Without ``raw_actions`` the reward clips both sides anyway
+        the field ran with). Without ``sampled_actions`` the reward clips both sides anyway
     :param crash_flag: append LunarLander's crash indicator to the observations
         (:class:`~sb3_sail.experiments.lunar_lander.CrashFlag`), in training and evaluation alike; the
         demonstrations get 0 (they precede any crash)
@@ -155,6 +191,7 @@ class RunSpec:
 
     task: str
     method: str
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
     seed: int = 0
     demos: str = ""
     n_trajectories: int = 4
@@ -163,9 +200,8 @@ class RunSpec:
     total_steps: int = 1_000_000
     gamma: float = 0.99
     disc_lr: float = 3e-4
-    n_g: int = 3
-    disc_rollouts: int = 3
-    disc_every: int = 1
+    train_freq: int = 3
+    rollouts: int = 3
     normalize: bool = True
     algo: str = "trpo"
     n_envs: int = 8
@@ -175,14 +211,14 @@ class RunSpec:
     eval_episodes: int = 5
     final_episodes: int = 50
     bc_batches: int = 10_000
-    bc_init: int = 0
-    bc_reg: int = 0
-    bc_reg_decay: int = 0
+    clone_steps: int = 0
+    pull_steps: int = 0
+    pull_fade: int = 0
     variant: str = "default"
     absorbing: bool = False
     crash_flag: bool = False
-    raw_actions: bool = False
-    demo_actions: str = "recorded"
+    sampled_actions: bool = False
+    expert_actions: str = "recorded"
 
     def __post_init__(self) -> None:
         for name in _INT_FIELDS:  # 2e5 from YAML or the command line is a float
@@ -208,13 +244,13 @@ class RunSpec:
             raise ValueError(f"gamma must be in (0, 1], got {self.gamma}.")
         if self.disc_lr <= 0:
             raise ValueError(f"disc_lr must be > 0, got {self.disc_lr}.")
-        for name in ("normalize", "absorbing", "crash_flag", "raw_actions"):
+        for name in ("normalize", "absorbing", "crash_flag", "sampled_actions"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} must be true or false, got {getattr(self, name)!r}.")
-        for name in ("task", "method", "demos", "algo", "variant", "demo_actions"):
+        for name in ("task", "method", "demos", "algo", "variant", "expert_actions"):
             if not isinstance(getattr(self, name), str):
                 raise ValueError(f"{name} must be a string, got {getattr(self, name)!r}.")
-        for name in ("algo_kwargs", "reward_kwargs"):
+        for name in ("algo_kwargs", "reward_kwargs", "env_kwargs"):
             if not isinstance(getattr(self, name), dict):
                 raise ValueError(f"{name} must be a mapping, e.g. {name}={{key: value}}, got {getattr(self, name)!r}.")
         if self.method not in ALL_METHODS:
@@ -236,32 +272,30 @@ class RunSpec:
         for name in _COUNT_FIELDS:
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}.")
-        if self.disc_rollouts > self.n_g:
+        if self.rollouts > self.train_freq and not self.off_policy:
             raise ValueError(
-                f"disc_rollouts ({self.disc_rollouts}) cannot exceed n_g "
-                f"({self.n_g}): an update sees the rollouts since the last one."
+                f"rollouts ({self.rollouts}) cannot exceed train_freq "
+                f"({self.train_freq}): an update sees the rollouts since the last one."
             )
-        if self.disc_every != 1 and not self.off_policy:
+        if self.clone_steps < 0:
+            raise ValueError(f"clone_steps must be >= 0 (0: no behavioural-cloning initialisation), got {self.clone_steps}.")
+        if self.off_policy and (self.clone_steps or self.method == "bc"):
             raise ValueError(
-                f"disc_every is the off-policy discriminator's schedule; {self.algo} runs use n_g and disc_rollouts."
+                f"{self.algo} runs train a learned reward from scratch: no clone_steps, and BC is its own method (algo trpo)."
             )
-        if self.bc_init < 0:
-            raise ValueError(f"bc_init must be >= 0 (0: no behavioural-cloning initialisation), got {self.bc_init}.")
-        if self.off_policy and (self.bc_init or self.method == "bc"):
+        if self.pull_steps < 0:
+            raise ValueError(f"pull_steps must be >= 0 (0: no cloning steps after the policy updates), got {self.pull_steps}.")
+        if self.pull_steps and (self.off_policy or self.method == "bc"):
             raise ValueError(
-                f"{self.algo} runs train a learned reward from scratch: no bc_init, and BC is its own method (algo trpo)."
+                "pull_steps pulls an on-policy adversarial run's policy to the demonstrations: not BC or off-policy."
             )
-        if self.bc_reg < 0:
-            raise ValueError(f"bc_reg must be >= 0 (0: no cloning steps after the policy updates), got {self.bc_reg}.")
-        if self.bc_reg and (self.off_policy or self.method == "bc"):
-            raise ValueError("bc_reg pulls an on-policy adversarial run's policy to the demonstrations: not BC or off-policy.")
-        if self.bc_reg_decay < 0 or (self.bc_reg_decay and not self.bc_reg):
+        if self.pull_fade < 0 or (self.pull_fade and not self.pull_steps):
             raise ValueError(
-                f"bc_reg_decay must be >= 0 and needs bc_reg > 0 (0: the pull does not fade), "
-                f"got bc_reg_decay={self.bc_reg_decay} with bc_reg={self.bc_reg}."
+                f"pull_fade must be >= 0 and needs pull_steps > 0 (0: the pull does not fade), "
+                f"got pull_fade={self.pull_fade} with pull_steps={self.pull_steps}."
             )
-        if self.bc_init and self.method == "bc":
-            raise ValueError("bc_init initialises an adversarial run's policy; BC itself has bc_batches.")
+        if self.clone_steps and self.method == "bc":
+            raise ValueError("clone_steps initialises an adversarial run's policy; BC itself has bc_batches.")
         if self.n_trajectories < 0:
             raise ValueError(f"n_trajectories must be >= 0 (0: every trajectory of the file), got {self.n_trajectories}.")
         if self.eval_every < 0:
@@ -274,13 +308,13 @@ class RunSpec:
             raise ValueError(f"The {self.variant} variant is LunarLander's; {self.task} has only the default.")
         if self.crash_flag and not self.task.startswith("LunarLander"):
             raise ValueError(f"crash_flag is LunarLander's crash indicator; {self.task} has none.")
-        if self.raw_actions and (self.method == "bc" or self.off_policy):
+        if self.sampled_actions and (self.method == "bc" or self.off_policy):
             raise ValueError(
-                "raw_actions gives an on-policy learned reward the actions as sampled; "
+                "sampled_actions gives an on-policy learned reward the actions as sampled; "
                 f"{'BC has no learned reward' if self.method == 'bc' else self.algo + ' squashes its actions to the bounds'}."
             )
-        if self.demo_actions not in DEMO_ACTIONS:
-            raise ValueError(f"demo_actions must be one of {', '.join(DEMO_ACTIONS)}, got {self.demo_actions!r}.")
+        if self.expert_actions not in EXPERT_ACTIONS:
+            raise ValueError(f"expert_actions must be one of {', '.join(EXPERT_ACTIONS)}, got {self.expert_actions!r}.")
         if self.absorbing and (self.method == "bc" or self.variant == "no-terminal"):
             raise ValueError(
                 "Absorbing states apply to learned rewards on environments with terminal states: "
@@ -344,6 +378,9 @@ class RunSpec:
         :return: a spec with the paper's defaults for ``task`` (:mod:`sb3_sail.experiments.hyperparams`), then
             ``overrides``
         """
+        for old in sorted(set(overrides) & set(RENAMED)):  # one line each, naming the new name
+            warnings.warn(f"{old} is now {RENAMED[old]}, the plug-in's name: set {RENAMED[old]}.", UserWarning, stacklevel=2)
+        overrides = migrate(overrides)
         unknown = set(overrides) - {f.name for f in dataclasses.fields(cls)}
         if unknown:
             raise ValueError(
@@ -355,16 +392,16 @@ class RunSpec:
         defaults = task_defaults(task)
         off_policy = overrides.get("algo") in OFF_POLICY
         recipe = Recipe.for_task(task, method, on_policy=not off_policy)
-        defaults["bc_init"] = recipe.clone_steps
-        pulled = overrides.get("bc_init", recipe.clone_steps) > 0 and recipe.pull_steps > 0
-        defaults["bc_reg"] = recipe.pull_steps if pulled else 0
-        defaults["bc_reg_decay"] = recipe.pull_fade if pulled and overrides.get("bc_reg", recipe.pull_steps) > 0 else 0
-        defaults["raw_actions"] = recipe.sampled_actions
-        defaults["demo_actions"] = recipe.expert_actions
-        # the discriminator trains on every rollout since its last update
-        defaults["disc_rollouts"] = overrides.get("n_g", defaults.get("n_g", 3))
-        if off_policy:  # DAC's setting: one environment, raw observations
-            defaults.update(n_envs=1, normalize=False)
+        defaults["clone_steps"] = recipe.clone_steps
+        pulled = overrides.get("clone_steps", recipe.clone_steps) > 0 and recipe.pull_steps > 0
+        defaults["pull_steps"] = recipe.pull_steps if pulled else 0
+        defaults["pull_fade"] = recipe.pull_fade if pulled and overrides.get("pull_steps", recipe.pull_steps) > 0 else 0
+        defaults["sampled_actions"] = recipe.sampled_actions
+        defaults["expert_actions"] = recipe.expert_actions
+        if off_policy:  # DAC's setting: one environment, raw observations, a discriminator step every step
+            defaults.update(n_envs=1, normalize=False, train_freq=1)
+        # on-policy, the discriminator trains on every rollout since its last update
+        defaults["rollouts"] = overrides.get("train_freq", defaults.get("train_freq", 3))
         return cls(task=task, method=method, seed=seed, **{**defaults, **overrides})
 
     @property
@@ -409,13 +446,14 @@ class RunSpec:
     @classmethod
     def from_dict(cls, data: dict[str, Any], installed: bool = True) -> RunSpec:
         """
-        :param data: :meth:`to_dict`'s mapping
+        :param data: :meth:`to_dict`'s mapping (or an earlier version's: :func:`migrate`)
         :param installed: refuse an algorithm this install lacks; ``False`` for a finished run's
             spec read to report it (an SBX run reported where SBX is not installed)
         :return: the spec; a ``ValueError`` for anything else
         """
         if not isinstance(data, dict):
             raise ValueError(f"A run spec is a mapping of settings, got {type(data).__name__}.")
+        data = migrate(data)  # a spec written under the runner's earlier names
         fields = {f.name for f in dataclasses.fields(cls)}
         unknown, missing = sorted(set(data) - fields), sorted({"task", "method"} - set(data))
         if unknown or missing:
