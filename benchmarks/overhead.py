@@ -42,7 +42,8 @@ from sb3_sail import (
     resolve_env_id,
 )
 from sb3_sail.demos.rollouts import collect_demos
-from sb3_sail.experiments.hyperparams import off_policy_kwargs, off_policy_reward_kwargs, paper_trpo_kwargs
+from sb3_sail.experiments.hyperparams import off_policy_kwargs, paper_trpo_kwargs
+from sb3_sail.recipe import replay_reward_kwargs
 
 
 def timed_run(
@@ -64,7 +65,7 @@ def timed_run(
     start = time.perf_counter()
     if sail and algo == "sac":
         limit = venv.get_attr("spec")[0].max_episode_steps
-        reward_kwargs = off_policy_reward_kwargs({"absorbing": True, "disc_kwargs": {}})
+        reward_kwargs = replay_reward_kwargs("sail-b", {"absorbing": True})
         spaces = venv.observation_space, venv.action_space
         reward = SAILReward(*spaces, demos, "sail-b", seed=seed, max_episode_steps=limit, **reward_kwargs)
         callback = SAILReplayCallback(reward, train_freq=disc_every)

@@ -35,8 +35,8 @@ from sb3_sail.buffers import SAILReplayBuffer
 from sb3_sail.collapse import CollapseMonitor, CollapseWarning
 from sb3_sail.demos import Demonstrations, load_demos
 from sb3_sail.pretrain import PolicyCloner, clone_at_training_start
-from sb3_sail.recipe import Recipe
-from sb3_sail.rewards import REWARD_METHODS, SAILReward
+from sb3_sail.recipe import Recipe, replay_reward_kwargs
+from sb3_sail.rewards import SAILReward
 from sb3_sail.sb3_internals import last_episode_starts, last_observations
 
 __all__ = ["BCRegularizer", "RewardRecorder", "SAILCallback", "SAILReplayCallback", "WatchEvaluations", "find_reward_wrapper"]
@@ -467,8 +467,10 @@ class SAILReplayCallback(BaseCallback):
     as the actor-critic's with SAC's default ``train_freq=1, gradient_steps=1``, on uniform
     samples of the whole buffer, starting with the algorithm's ``learning_starts``. DAC also
     regularised its discriminator with a gradient penalty: a reward model this callback makes from
-    ``expert_demos`` has the recipe's (:class:`~sb3_sail.recipe.Recipe`'s ``grad_penalty``, DAC's);
-    one made by hand has what its ``disc_kwargs`` say (the guide's "Off-policy" says why).
+    ``expert_demos`` has the recipe's (:func:`~sb3_sail.recipe.replay_reward_kwargs`: DAC's penalty,
+    and with an absorbing buffer one absorbing pair per terminated expert trajectory, padded up to the
+    environment's time limit); one made by hand has what its ``disc_kwargs`` say (the guide's
+    "Off-policy" says why).
 
     Logged under ``sail/``: ``reward_mean`` and ``r_red_mean`` (learned reward and its support
     term on the latest sampled batch), and
@@ -553,20 +555,7 @@ class SAILReplayCallback(BaseCallback):
                 "replay_buffer_class=SAILReplayBuffer, so its rewards are the learned reward of each batch."
             )
         if not hasattr(self, "reward_model"):
-            if buffer.absorbing:
-                raise ValueError(
-                    "An absorbing replay buffer needs its reward model made with absorbing=True: pass reward_model."
-                )
-            expert_demos, method, reward_kwargs = self._reward_settings
-            method = method or "sail-b"
-            demos = load_demos(expert_demos)
-            if REWARD_METHODS[method].uses_discriminator:  # the recipe's penalty, under what was given
-                recipe = Recipe.for_task(None, method, on_policy=False)
-                disc_kwargs = {"grad_penalty": recipe.grad_penalty, **reward_kwargs.get("disc_kwargs", {})}
-                reward_kwargs = {**reward_kwargs, "disc_kwargs": disc_kwargs}
-            reward_kwargs.setdefault("seed", self.model.seed)  # the algorithm's seed, unless one was given
-            spaces = self.model.observation_space, self.model.action_space
-            self.reward_model = SAILReward(*spaces, demos, method, **reward_kwargs)
+            self.reward_model = self._make_reward_model(buffer.absorbing)
         expected = self.reward_model.observation_space.shape
         if buffer.obs_shape != expected:
             hint = " (absorbing states add one feature: wrap the env in AbsorbingIndicatorWrapper)" if buffer.absorbing else ""
@@ -592,6 +581,25 @@ class SAILReplayCallback(BaseCallback):
             )
         buffer.reward_model = self.reward_model
         self._watch.start(self.reward_model)
+
+    def _make_reward_model(self, absorbing: bool) -> SAILReward:
+        """:return: the reward model of ``expert_demos``, ``method`` and ``reward_kwargs``, on the model's spaces"""
+        expert_demos, method, given = self._reward_settings
+        method = method or "sail-b"
+        reward_kwargs = replay_reward_kwargs(method, given)
+        reward_kwargs.setdefault("seed", self.model.seed)  # the algorithm's seed, unless one was given
+        if absorbing:  # the expert's trajectories are padded up to the time limit
+            reward_kwargs.setdefault("absorbing", True)
+            if not reward_kwargs.get("max_episode_steps"):
+                limits = [getattr(spec, "max_episode_steps", None) for spec in self.training_env.get_attr("spec")]
+                if not limits or limits[0] is None:
+                    raise ValueError(
+                        "An absorbing replay buffer pads the expert's trajectories up to the time limit, and the "
+                        "environment has none: pass reward_kwargs={'max_episode_steps': N}."
+                    )
+                reward_kwargs["max_episode_steps"] = int(limits[0])
+        spaces = self.model.observation_space, self.model.action_space
+        return SAILReward(*spaces, load_demos(expert_demos), method, **reward_kwargs)
 
     def _on_training_end(self) -> None:
         self._watch.finish(self)

@@ -18,7 +18,9 @@ Three pieces go beyond the paper; each was measured (the guide's "The recipe" gi
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import gymnasium as gym
 from gymnasium import spaces
@@ -26,7 +28,14 @@ from gymnasium import spaces
 from sb3_sail.compat import resolve_env_id
 from sb3_sail.rewards.methods import REWARD_METHODS
 
-__all__ = ["EXPERT_ACTIONS", "OFF_POLICY_GRAD_PENALTY", "Recipe", "is_lunar_lander", "is_mujoco_task"]
+__all__ = [
+    "EXPERT_ACTIONS",
+    "OFF_POLICY_GRAD_PENALTY",
+    "Recipe",
+    "is_lunar_lander",
+    "is_mujoco_task",
+    "replay_reward_kwargs",
+]
 
 #: the discriminator's gradient penalty off-policy, where it steps as often as the critic (DAC's; the
 #: guide's "Off-policy" gives what was measured)
@@ -138,3 +147,20 @@ class Recipe:
         return dataclasses.replace(
             cls(), clone_steps=clone, pull_steps=pull, pull_fade=fade, sampled_actions=sampled, grad_penalty=penalty
         )
+
+
+def replay_reward_kwargs(method: str, reward_kwargs: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """
+    The off-policy reward's settings, as :class:`~sb3_sail.SAILReplayCallback` makes its reward model.
+
+    :param method: the reward's method
+    :param reward_kwargs: keyword arguments of :class:`~sb3_sail.SAILReward` given by the user, which win
+    :return: them over DAC's defaults: one absorbing pair per terminated expert trajectory (the replay
+        buffer stores one absorbing step per termination) and the recipe's gradient penalty where the
+        method has a discriminator
+    """
+    out: dict[str, Any] = {"absorbing_pairs": "once", **(reward_kwargs or {})}
+    if REWARD_METHODS[method].uses_discriminator:
+        penalty = Recipe.for_task(None, method, on_policy=False).grad_penalty
+        out["disc_kwargs"] = {"grad_penalty": penalty, **(out.get("disc_kwargs") or {})}
+    return out

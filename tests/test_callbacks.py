@@ -388,6 +388,22 @@ def test_the_reward_model_is_made_from_what_a_yaml_file_can_say(pendulum_env, pe
         SAILReplayCallback(made, method="sail-b")
 
 
+def test_with_an_absorbing_buffer_the_reward_model_it_makes_is_padded_to_the_time_limit(pendulum_env, pendulum_demos):
+    from sb3_sail.recipe import OFF_POLICY_GRAD_PENALTY
+
+    callback = SAILReplayCallback(expert_demos=pendulum_demos, method="gail")
+    absorbing_env = AbsorbingIndicatorWrapper(pendulum_env)
+    sac(absorbing_env, learning_starts=50, replay_buffer_kwargs={"absorbing": True}).learn(60, callback=callback)
+    made = callback.reward_model
+    assert made.absorbing and made.max_episode_steps == 200 and made.absorbing_pairs == "once"
+    assert made.disc.config["grad_penalty"] == OFF_POLICY_GRAD_PENALTY  # the recipe's, as the runner's
+    assert made.observation_space == absorbing_env.observation_space
+    unlimited = AbsorbingIndicatorWrapper(gym.make("Pendulum-v1", max_episode_steps=None).unwrapped)
+    with pytest.raises(ValueError, match="time limit"):
+        model = sac(unlimited, replay_buffer_kwargs={"absorbing": True})
+        model.learn(10, callback=SAILReplayCallback(expert_demos=pendulum_demos, method="gail"))
+
+
 def test_a_reward_without_discriminator_is_only_relabelled(pendulum_env, pendulum_demos):
     space = pendulum_env.observation_space, pendulum_env.action_space
     red = SAILReward(*space, pendulum_demos, "red", red_kwargs=FAST_RED, seed=0)

@@ -74,16 +74,3 @@ def test_off_policy_settings_are_the_zoos_with_one_gradient_step_per_step():
     assert off_policy_kwargs("sbx-sac", 300_000) == off_policy_kwargs("sbx-tqc", 300_000) == sac
     assert off_policy_kwargs("sbx-crossq", 100_000) == off_policy_kwargs("crossq", 100_000)
     assert off_policy_kwargs("crossq", 100_000)["policy_kwargs"]["net_arch"] == dict(pi=[256, 256], qf=[2048, 2048])
-
-
-def test_off_policy_reward_kwargs_put_dacs_defaults_under_the_users_settings():
-    from sb3_sail.experiments.hyperparams import off_policy_reward_kwargs
-    from sb3_sail.recipe import OFF_POLICY_GRAD_PENALTY
-
-    assert off_policy_reward_kwargs({"disc_kwargs": {"learning_rate": 1e-4}}) == {
-        "absorbing_pairs": "once",
-        "disc_kwargs": {"grad_penalty": OFF_POLICY_GRAD_PENALTY, "learning_rate": 1e-4},
-    }
-    mine = {"absorbing_pairs": "time-limit", "disc_kwargs": {"grad_penalty": 0.0}}
-    assert off_policy_reward_kwargs(mine) == mine
-    assert off_policy_reward_kwargs({"red_kwargs": {}}) == {"absorbing_pairs": "once", "red_kwargs": {}}  # RED: no penalty

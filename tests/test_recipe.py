@@ -46,3 +46,15 @@ def test_tasks_are_told_apart_by_where_gymnasium_registers_them():
 def test_bad_settings_are_refused(bad):
     with pytest.raises(ValueError, match=next(iter(bad))):
         Recipe(**bad)
+
+
+def test_the_off_policy_reward_gets_dacs_settings_under_the_users():
+    from sb3_sail.recipe import OFF_POLICY_GRAD_PENALTY, replay_reward_kwargs
+
+    assert replay_reward_kwargs("sail-b", {"disc_kwargs": {"learning_rate": 1e-4}}) == {
+        "absorbing_pairs": "once",
+        "disc_kwargs": {"grad_penalty": OFF_POLICY_GRAD_PENALTY, "learning_rate": 1e-4},
+    }
+    mine = {"absorbing_pairs": "time-limit", "disc_kwargs": {"grad_penalty": 0.0}}
+    assert replay_reward_kwargs("gail", mine) == mine
+    assert replay_reward_kwargs("red", {"red_kwargs": {}}) == {"absorbing_pairs": "once", "red_kwargs": {}}  # no penalty

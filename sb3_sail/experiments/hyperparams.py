@@ -14,8 +14,6 @@ from sb3_contrib import TRPO
 from stable_baselines3 import PPO, SAC, TD3
 from stable_baselines3.common.base_class import BaseAlgorithm
 
-from sb3_sail.recipe import OFF_POLICY_GRAD_PENALTY
-
 __all__ = [
     "GENERIC_TASK",
     "OFF_POLICY",
@@ -24,7 +22,6 @@ __all__ = [
     "TASKS",
     "algo_class",
     "off_policy_kwargs",
-    "off_policy_reward_kwargs",
     "paper_trpo_kwargs",
     "task_defaults",
 ]
@@ -99,20 +96,6 @@ def algo_class(algo: str) -> type[BaseAlgorithm]:
 
 #: The discriminator's gradient penalty in off-policy runs (Discriminator-Actor-Critic's 10; the
 #: guide's "Off-policy" says why)
-
-
-def off_policy_reward_kwargs(reward_kwargs: dict[str, Any]) -> dict[str, Any]:
-    """
-    :param reward_kwargs: keyword arguments of :class:`~sb3_sail.SAILReward`, ``disc_kwargs``
-        among them where the method has a discriminator
-    :return: them with DAC's defaults for an off-policy run underneath: one absorbing pair per
-        terminated trajectory (the buffer holds one absorbing step per termination) and
-        the recipe's gradient penalty (:data:`sb3_sail.recipe.OFF_POLICY_GRAD_PENALTY`)
-    """
-    out = {"absorbing_pairs": "once", **reward_kwargs}
-    if "disc_kwargs" in out:
-        out["disc_kwargs"] = {"grad_penalty": OFF_POLICY_GRAD_PENALTY, **out["disc_kwargs"]}  # the recipe's
-    return out
 
 
 def off_policy_kwargs(algo: str, total_steps: int) -> dict[str, Any]:

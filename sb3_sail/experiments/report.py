@@ -32,7 +32,7 @@ from sb3_sail.experiments.aggregate import (
 from sb3_sail.experiments.checkpoint import atomic_text, read_json
 from sb3_sail.experiments.compare import compare, method_pairs
 from sb3_sail.experiments.figures import plot_curves, plot_episode_lengths, plot_histograms, training_episodes
-from sb3_sail.experiments.hyperparams import OFF_POLICY, off_policy_reward_kwargs
+from sb3_sail.experiments.hyperparams import OFF_POLICY
 from sb3_sail.experiments.lunar_lander_report import (
     goal_rewards,
     goal_section,
@@ -62,6 +62,7 @@ from sb3_sail.experiments.tables import (
     seed_table,
     summarize,
 )
+from sb3_sail.recipe import replay_reward_kwargs
 
 __all__ = ["describe_setup", "merge_studies", "study_from_runs", "write_report"]
 
@@ -72,8 +73,8 @@ def _schedule(spec: Mapping[str, Any]) -> str:
     if uses_discriminator(spec["method"]):
         reward_kwargs.setdefault("disc_kwargs", {})
     off_policy = spec.get("algo") in OFF_POLICY
-    if off_policy:  # what the runner adds for an off-policy run
-        reward_kwargs = off_policy_reward_kwargs(reward_kwargs)
+    if off_policy:  # what SAILReplayCallback adds for an off-policy run
+        reward_kwargs = replay_reward_kwargs(spec["method"], reward_kwargs)
     penalty = (reward_kwargs.get("disc_kwargs") or {}).get("grad_penalty")
     penalised = f", gradient penalty {penalty:g}" if penalty else ""
     if off_policy:

@@ -67,7 +67,7 @@ from sb3_sail.experiments.evaluation import (
     model_policy,
     random_policy,
 )
-from sb3_sail.experiments.hyperparams import algo_class, off_policy_reward_kwargs
+from sb3_sail.experiments.hyperparams import algo_class
 from sb3_sail.experiments.lock import run_folder_lock
 from sb3_sail.experiments.run_demos import expert_return, training_demos
 from sb3_sail.experiments.spec import RunSpec, uses_discriminator
@@ -256,19 +256,12 @@ def _train_rl(
     state = read_state(checkpoint)
     # On-policy, the wrapper's callback rewards each rollout; off-policy, the replay buffer relabels each batch
     # and the environment keeps its own reward (which the algorithm never sees).
+    # (off-policy, SAILReplayCallback makes a new run's reward model when training starts, as for a user)
+    loaded = SAILReward.load(checkpoint / REWARD) if state is not None else None
     sail: VecSAILWrapper | None = None
-    if state is not None:
-        reward_model = SAILReward.load(checkpoint / REWARD)
-        if not spec.off_policy:
-            sail = VecSAILWrapper(
-                venv, reward_model=reward_model, absorbing=spec.absorbing, sampled_actions=spec.sampled_actions
-            )
-    elif spec.off_policy:
-        limit = venv.get_attr("spec")[0].max_episode_steps if spec.absorbing else None
-        reward_kwargs = off_policy_reward_kwargs(_reward_kwargs(spec))
-        spaces = venv.observation_space, venv.action_space
-        reward_model = SAILReward(*spaces, used, spec.method, seed=spec.seed, max_episode_steps=limit, **reward_kwargs)
-    else:
+    if loaded is not None and not spec.off_policy:
+        sail = VecSAILWrapper(venv, reward_model=loaded, absorbing=spec.absorbing, sampled_actions=spec.sampled_actions)
+    elif not spec.off_policy:
         sail = VecSAILWrapper(
             venv,
             used,
@@ -278,7 +271,6 @@ def _train_rl(
             expert_actions=spec.expert_actions,
             **_reward_kwargs(spec),
         )
-        reward_model = sail.reward_model
     inner: Any = venv if sail is None else sail
     env: Any = VecNormalize(inner, norm_obs=True, norm_reward=False, gamma=spec.gamma) if spec.normalize else inner
     tb = str(folder / "tb")
@@ -293,8 +285,11 @@ def _train_rl(
     state = state or {"curve": [], "best": None, "best_at": None, "train_wall_s": 0.0}
     episodes = TrainingEpisodesCallback(state.get("episodes"))
 
+    def reward_model() -> SAILReward:
+        return sail.reward_model if sail is not None else replay.reward_model
+
     def save_reward(f: Path) -> None:
-        reward_model.save(f / REWARD)
+        reward_model().save(f / REWARD)
 
     def save_resumable(f: Path) -> None:  # resuming an off-policy run needs its buffer too; best/ does not
         save_reward(f)
@@ -339,7 +334,10 @@ def _train_rl(
         checkpoint, checkpoint_every_s, checkpoint_every_steps, extra=save_resumable, state=run_state
     )
     if sail is None:
-        sail_callback: BaseCallback = SAILReplayCallback(reward_model, train_freq=spec.train_freq, collapse=monitor)
+        reward_kwargs = {**_reward_kwargs(spec), "seed": spec.seed}
+        made: dict[str, Any] = {"expert_demos": used, "method": spec.method, "reward_kwargs": reward_kwargs}
+        replay = SAILReplayCallback(loaded, train_freq=spec.train_freq, collapse=monitor, **({} if loaded else made))
+        sail_callback: BaseCallback = replay
     else:
         sail_callback = sail.callback(
             train_freq=spec.train_freq,
@@ -368,10 +366,10 @@ def _train_rl(
         "best_at": best_at[0],
         "train_wall_s": final["train_wall_s"],
         "previous_wall_s": wall_before,
-        "sigma": reward_model.sigma,
+        "sigma": reward_model().sigma,
         # what a resumed run must match an uninterrupted one in
         "policy_updates": int(model._n_updates),
-        "disc_updates": reward_model.n_disc_updates,
+        "disc_updates": reward_model().n_disc_updates,
     }
 
 
