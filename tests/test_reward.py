@@ -259,3 +259,24 @@ def test_a_saved_reward_knows_its_task_and_the_experts_return(random_box_demos, 
     loaded.expert_demos.metadata["env_id"] = "HalfCheetah-v4"  # as a reward made for another task of the same shapes
     with pytest.warns(UserWarning, match="were recorded on HalfCheetah-v4, but are used on Pendulum-v1"):
         SAILWrapper(gym.make("Pendulum-v1"), reward_model=loaded)
+
+
+@pytest.mark.parametrize(
+    "settings, message",
+    [
+        (dict(method="gail", red_kwargs={"sigma": 1.0}), "gail has no support estimator"),
+        (dict(method="red", disc_kwargs={"ent_coef": 0.0}), "red has no discriminator"),
+        (dict(disc_kwargs={"lr": 0.1}), "Discriminator takes no argument 'lr'"),
+        (dict(red_kwargs={"sigmaa": 1.0}), "SupportEstimator takes no argument 'sigmaa'"),
+        (dict(support_inputs="action"), "Unknown support_inputs"),
+        (dict(absorbing_state="end"), "Unknown absorbing_state"),
+        (dict(method="sail-x"), "sail-x"),
+    ],
+)
+def test_settings_are_checked_before_anything_is_built(settings, message, random_box_demos, pendulum_env):
+    """What sb3-sail train refuses before a run starts is what the reward model itself would refuse."""
+    with pytest.raises(ValueError, match=message):
+        SAILReward.check_settings(**settings)
+    with pytest.raises(ValueError, match=message):
+        SAILReward(pendulum_env.observation_space, pendulum_env.action_space, random_box_demos, **settings)
+    SAILReward.check_settings("sail-b", disc_kwargs={"learning_rate": 1e-4}, red_kwargs={"sigma": 1.0})

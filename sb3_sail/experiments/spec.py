@@ -18,13 +18,12 @@ from typing import Any
 
 import yaml
 
-from sb3_sail.absorbing import check_absorbing_state
 from sb3_sail.experiments.choices import ALL_METHODS, VARIANTS
 from sb3_sail.experiments.hyperparams import OFF_POLICY, algo_class, off_policy_kwargs, task_defaults
+from sb3_sail.keywords import check_keywords
 from sb3_sail.recipe import EXPERT_ACTIONS, Recipe
-from sb3_sail.rewards.discriminator import Discriminator
 from sb3_sail.rewards.methods import PAPER_METHODS, REWARD_METHODS
-from sb3_sail.rewards.support import SupportEstimator
+from sb3_sail.rewards.model import SAILReward
 
 __all__ = [
     "ALL_METHODS",
@@ -255,7 +254,8 @@ class RunSpec:
                 raise ValueError(f"{name} must be a mapping, e.g. {name}={{key: value}}, got {getattr(self, name)!r}.")
         if self.method not in ALL_METHODS:
             raise ValueError(f"Unknown method {self.method!r}; expected one of {', '.join(ALL_METHODS)}.")
-        known_reward = ("red_kwargs", "disc_kwargs", "absorbing_pairs", "absorbing_state", "support_inputs")
+        # the reward model's own checks (SAILReward.check_settings), on the settings a spec can give it
+        known_reward = [name for name in inspect.signature(SAILReward.check_settings).parameters if name != "method"]
         unknown_reward = set(self.reward_kwargs) - set(known_reward)
         if unknown_reward:
             raise ValueError(
@@ -264,11 +264,17 @@ class RunSpec:
         if self.algo not in ALGOS:
             raise ValueError(f"Unknown algo {self.algo!r}; expected one of {', '.join(ALGOS)}.")
         # refuses, saying what to install, an algorithm this install lacks (not for a finished run's spec)
-        self._check_keyword_arguments(algo_class(self.algo) if _CHECK_INSTALLED.get() else None)
-        if not uses_support(self.method) and self.reward_kwargs.get("red_kwargs"):
-            raise ValueError(f"reward_kwargs: red_kwargs given, but {self.method} has no support estimator.")
-        if not uses_discriminator(self.method) and self.reward_kwargs.get("disc_kwargs"):
-            raise ValueError(f"reward_kwargs: disc_kwargs given, but {self.method} has no discriminator.")
+        if _CHECK_INSTALLED.get():
+            check_keywords("algo_kwargs", self.algo_kwargs, algo_class(self.algo))
+        if self.method == "bc":  # a grid's reward settings are every method's: BC ignores those it may
+            networks = [name for name in ("red_kwargs", "disc_kwargs") if self.reward_kwargs.get(name)]
+            if networks:
+                raise ValueError(f"reward_kwargs: {networks[0]} given, but bc has no learned reward.")
+        else:
+            try:
+                SAILReward.check_settings(self.method, **self.reward_kwargs)
+            except ValueError as error:
+                raise ValueError(f"reward_kwargs: {error}") from None
         for name in _COUNT_FIELDS:
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}.")
@@ -321,7 +327,6 @@ class RunSpec:
                 f"not to {'BC' if self.method == 'bc' else 'the no-terminal variant'}."
             )
         if "absorbing_state" in self.reward_kwargs:
-            check_absorbing_state(self.reward_kwargs["absorbing_state"])
             if not self.absorbing:
                 raise ValueError("reward_kwargs: absorbing_state given, but the run has no absorbing states (absorbing).")
             if self.off_policy and self.reward_kwargs["absorbing_state"] != "zeros":
@@ -343,34 +348,6 @@ class RunSpec:
                 "would make no policy or discriminator update. Give more steps, or fewer random ones first "
                 "(--set 'algo_kwargs={learning_starts: N}')."
             )
-
-    def _check_keyword_arguments(self, algo_cls: type | None) -> None:
-        """
-        Refuse a key the algorithm, discriminator or support estimator would not take, before anything is written.
-
-        :param algo_cls: the algorithm's class; ``None``: not checked
-        """
-        targets: list[tuple[str, Any, Any]] = [("algo_kwargs", self.algo_kwargs, algo_cls)]
-        for name, target in (("disc_kwargs", Discriminator), ("red_kwargs", SupportEstimator)):
-            value = self.reward_kwargs.get(name) or {}
-            if not isinstance(value, dict):
-                raise ValueError(f"reward_kwargs: {name} must be a mapping, got {value!r}.")
-            targets.append((f"reward_kwargs: {name}", value, target))
-        for where, kwargs, target in targets:
-            if target is None:
-                continue
-            parameters = inspect.signature(target.__init__).parameters
-            if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters.values()):
-                continue
-            known = [p for p in parameters if p not in ("self", "input_dim", "obs_dim", "act_dim", "policy", "env")]
-            unknown = sorted(str(key) for key in kwargs if key not in known)
-            if unknown:
-                one_key = any(":" in key for key in unknown)
-                hint = " (YAML reads key:value without a space as one key: write key: value)" if one_key else ""
-                raise ValueError(
-                    f"{where}: {target.__name__} takes no argument {', '.join(map(repr, unknown))}{hint}; "
-                    f"it takes {', '.join(known)}."
-                )
 
     @classmethod
     def for_task(cls, task: str, method: str, seed: int = 0, **overrides: Any) -> RunSpec:

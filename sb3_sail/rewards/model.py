@@ -15,6 +15,7 @@ from gymnasium import spaces
 
 from sb3_sail.absorbing import ABSORBING_PAIRS, check_absorbing_state, is_absorbing, pad_absorbing
 from sb3_sail.demos.demonstrations import Demonstrations
+from sb3_sail.keywords import check_keywords
 from sb3_sail.rewards.discriminator import Discriminator
 from sb3_sail.rewards.methods import METHODS, RewardMethod, get_method
 from sb3_sail.rewards.preprocessing import action_dim, check_spaces, obs_dim, pair_features
@@ -136,16 +137,8 @@ class SAILReward:
         absorbing_state: str = "zeros",
         _fit: bool = True,
     ) -> None:
+        self.check_settings(method, disc_kwargs, red_kwargs, absorbing_pairs, support_inputs, absorbing_state)
         spec = get_method(method)
-        if support_inputs not in SUPPORT_INPUTS:
-            raise ValueError(f"Unknown support_inputs {support_inputs!r}; expected one of {', '.join(SUPPORT_INPUTS)}.")
-        if red_kwargs and not spec.uses_support:
-            raise ValueError(f"red_kwargs given, but {method} has no support estimator.")
-        if disc_kwargs and not spec.uses_discriminator:
-            raise ValueError(f"disc_kwargs given, but {method} has no discriminator.")
-        if absorbing_pairs not in ABSORBING_PAIRS:
-            raise ValueError(f"Unknown absorbing_pairs {absorbing_pairs!r}; expected one of {', '.join(ABSORBING_PAIRS)}.")
-        check_absorbing_state(absorbing_state)
         check_spaces(observation_space, action_space)
         self.absorbing, self.max_episode_steps, self.absorbing_pairs = absorbing, max_episode_steps, absorbing_pairs
         self.absorbing_state = absorbing_state
@@ -186,6 +179,35 @@ class SAILReward:
         self.n_disc_updates = 0
         # rollouts the callback has seen: saved, so a resumed run keeps the n_G phase
         self.n_rollouts = 0
+
+    @staticmethod
+    def check_settings(
+        method: str = "sail-b",
+        disc_kwargs: dict[str, Any] | None = None,
+        red_kwargs: dict[str, Any] | None = None,
+        absorbing_pairs: str = "time-limit",
+        support_inputs: str = "state-action",
+        absorbing_state: str = "zeros",
+    ) -> None:
+        """
+        Refuse settings the reward model would not take, before anything is built: what the
+        constructor checks besides the spaces and the demonstrations (``sb3-sail train`` checks a
+        run's settings with it before the run starts). The parameters are the constructor's.
+
+        :raises ValueError: naming the setting and what it takes
+        """
+        spec = get_method(method)
+        if support_inputs not in SUPPORT_INPUTS:
+            raise ValueError(f"Unknown support_inputs {support_inputs!r}; expected one of {', '.join(SUPPORT_INPUTS)}.")
+        if red_kwargs and not spec.uses_support:
+            raise ValueError(f"red_kwargs given, but {method} has no support estimator.")
+        if disc_kwargs and not spec.uses_discriminator:
+            raise ValueError(f"disc_kwargs given, but {method} has no discriminator.")
+        if absorbing_pairs not in ABSORBING_PAIRS:
+            raise ValueError(f"Unknown absorbing_pairs {absorbing_pairs!r}; expected one of {', '.join(ABSORBING_PAIRS)}.")
+        check_absorbing_state(absorbing_state)
+        check_keywords("disc_kwargs", disc_kwargs or {}, Discriminator)
+        check_keywords("red_kwargs", red_kwargs or {}, SupportEstimator)
 
     @property
     def records_each_absorbing_pair(self) -> bool:
