@@ -276,10 +276,7 @@ class SAILReward:
         :param acts: actions the environment received, shape ``(N, *act_shape)``
         :return: the learned reward, float32 of shape ``(N,)``
         """
-        x = self.features(obs, acts)
-        logits = self.disc(x) if self.disc is not None else None
-        r_red = self.red(x[:, : self._red_dim]) if self.red is not None else None
-        return self.reward_method.torch(logits, r_red).numpy().astype(np.float32, copy=False)
+        return self.components(obs, acts)["reward"].astype(np.float32, copy=False)  # the one forward pass
 
     def train_discriminator(
         self, obs: np.ndarray, acts: np.ndarray, batch_size: int | None = None, epochs: int = 1
