@@ -35,7 +35,7 @@ def write_runs(results: list[dict], root: Path) -> Path:
     """Each result in its run folder under ``root``, as a benchmark leaves them; :return: ``root``"""
     for r in results:
         spec = RunSpec.from_dict(r["spec"])
-        folder = root / f"{spec.task_label}-{spec.algo}" / spec.method_label / f"seed_{spec.seed}"
+        folder = root / f"{spec.task_label}-{spec.algo.name}" / spec.method_label / f"seed_{spec.seed}"
         folder.mkdir(parents=True, exist_ok=True)
         (folder / "result.json").write_text(json.dumps(r))
     return root

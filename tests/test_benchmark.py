@@ -56,7 +56,7 @@ def test_grid_is_seed_major_with_task_defaults():
         "Ant-v4/gail/seed_0",
         "Ant-v4/sail-b/seed_0",
     ]
-    assert {s.disc_lr for s in specs if s.task == "Ant-v4"} == {1e-4} and {s.total_steps for s in specs} == {10}
+    assert {s.reward.disc_lr for s in specs if s.task.id == "Ant-v4"} == {1e-4} and {s.run.total_steps for s in specs} == {10}
     with pytest.raises(ValueError, match="share a task, method and seed"):
         run_benchmark(specs + specs[:1], "unused")
 
@@ -94,10 +94,10 @@ def test_config_grids_make_a_union_that_the_command_line_overrides():
     }
     specs = grid_from_config(config)
     assert [s.name for s in specs[:3]] == ["LunarLander/red/seed_0", "LunarLander/gail/seed_0", "LunarLander/gail+as/seed_0"]
-    assert len(specs) == 6 and {s.name: s.total_steps for s in specs}["LunarLander/gail+as/seed_1"] == 200
+    assert len(specs) == 6 and {s.name: s.run.total_steps for s in specs}["LunarLander/gail+as/seed_1"] == 200
     overridden = grid_from_config(config, {"seeds": [3], "total_steps": 50})
     assert [s.name for s in overridden] == ["LunarLander/red/seed_3", "LunarLander/gail/seed_3", "LunarLander/gail+as/seed_3"]
-    assert {s.total_steps for s in overridden} == {50}
+    assert {s.run.total_steps for s in overridden} == {50}
     with pytest.raises(ValueError, match="different settings"):
         grid_from_config({"tasks": ["LunarLander"], "grids": [{"methods": ["red"]}, {"methods": ["red"], "gamma": 0.9}]})
     with pytest.raises(ValueError, match="list of mappings"):
@@ -120,7 +120,7 @@ def test_the_papers_benchmark_configs_expand_to_valid_grids():
         specs = grid_from_config(load_yaml(path))
         assert len({s.name for s in specs}) == len(specs) > 0
         for s in specs:
-            load_demos(s.demos)  # the shipped files are found from any directory
+            load_demos(s.demos.path)  # the shipped files are found from any directory
     assert len(grid_from_config(load_yaml(root / "benchmarks" / "paper" / "hopper.yaml"))) == 18
     # the list: 4 adversarial methods x 3 variants, + AS on 2 variants, BC and RED on default and no-terminal
     variants = grid_from_config(load_yaml(root / "benchmarks" / "paper" / "lunar_lander_variants.yaml"))

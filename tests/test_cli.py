@@ -4,6 +4,7 @@ import sys
 from pathlib import Path
 
 from sb3_sail.experiments.cli import main
+from sb3_sail.experiments.spec import run_settings
 
 
 def train_args(demos, out, method="gail", *extra):
@@ -33,7 +34,7 @@ def test_train_evaluate_report(cartpole_demos, tmp_path, capsys):
     assert "CartPole-v1/gail-b/seed_0: best policy" in out
     # what the run learns from, said before it trains: 2 of the 6 trajectories, every 5th pair
     assert "CartPole-v1/gail-b/seed_0: 200 expert pairs of 3,000 (2 of 6 trajectories, subsampled every 5)" in out
-    assert json.loads((run / "spec.json").read_text())["n_envs"] == 2
+    assert run_settings(json.loads((run / "spec.json").read_text()))["n_envs"] == 2
 
     assert main(["evaluate", str(run), "--episodes", "3", "--which", "final"]) == 0
     saved = json.loads((run / "evaluation_final_3ep_seed0.json").read_text())
@@ -72,10 +73,8 @@ def test_yaml_config_and_benchmark(cartpole_demos, tmp_path, capsys):
     )
     assert main(["benchmark", "--config", str(config), "--out", str(tmp_path / "b"), "--workers", "1", "--no-progress"]) == 0
     assert "2 of 2 runs finished" in capsys.readouterr().out
-    assert (
-        json.loads((tmp_path / "b" / "CartPole-v1" / "red" / "seed_1" / "result.json").read_text())["spec"]["total_steps"]
-        == 1024
-    )
+    result = json.loads((tmp_path / "b" / "CartPole-v1" / "red" / "seed_1" / "result.json").read_text())
+    assert run_settings(result["spec"])["total_steps"] == 1024
     assert main(["status", str(tmp_path / "b")]) == 0
     assert "CartPole-v1/red/seed_0  finished" in capsys.readouterr().out
     # the command line wins over the file: one more seed, with its own budget
@@ -98,10 +97,8 @@ def test_yaml_config_and_benchmark(cartpole_demos, tmp_path, capsys):
         )
         == 0
     )
-    assert (
-        json.loads((tmp_path / "b" / "CartPole-v1" / "red" / "seed_2" / "result.json").read_text())["spec"]["total_steps"]
-        == 512
-    )
+    result = json.loads((tmp_path / "b" / "CartPole-v1" / "red" / "seed_2" / "result.json").read_text())
+    assert run_settings(result["spec"])["total_steps"] == 512
     assert main(["status", str(tmp_path)]) == 2  # not a benchmark folder
 
 
@@ -191,7 +188,7 @@ def test_train_finds_the_shipped_demonstrations_from_any_directory(tmp_path):
         [sys.executable, "-m", "sb3_sail", *command], cwd=tmp_path, capture_output=True, text=True, env=env, timeout=300
     )
     assert out.returncode == 0, out.stderr
-    assert json.loads((tmp_path / "run" / "spec.json").read_text())["demos"] == "shipped:LunarLander"
+    assert run_settings(json.loads((tmp_path / "run" / "spec.json").read_text()))["demos"] == "shipped:LunarLander"
     assert "LunarLander" in out.stdout and "best policy" in out.stdout
 
 

@@ -94,7 +94,7 @@ def test_lunar_lander_script_trains_with_its_cloning_pull_and_evaluates(tmp_path
 
 def test_the_own_task_script_records_trains_and_evaluates_with_one_environment():
     out = run_example("own_task_ppo.py", "--steps", "2048", "--episodes", "1", "--eval-episodes", "1")
-    assert "1 expert episodes, 200 pairs" in out and "PPO on the learned reward:" in out and "the expert:" in out
+    assert "1 expert episodes, 200 pairs" in out and "PPO on the learned reward:" in out and "(expert -" in out
 
 
 def test_the_save_and_resume_script_goes_on_from_the_saved_reward_and_policy(tmp_path):

@@ -20,7 +20,7 @@ def test_training_episodes_over_the_last_quarter(cartpole_demos, tmp_path):
     cartpole_demos.save(demos)  # 500-step episodes
     results = three_runs()
     for result, lengths in zip(results, ([100, 200, 300, 400], [100, 200, 500, 600], None), strict=True):
-        result["spec"]["demos"] = str(demos)
+        result["spec"]["demos"]["path"] = str(demos)
         if lengths is not None:
             result["train_episodes"] = [[1000 * (i + 1), length, 2.0 * length] for i, length in enumerate(lengths)]
     # the last quarter of 4000 steps: rows at 3000 and 4000 steps; seeds 350 and 550
@@ -28,7 +28,7 @@ def test_training_episodes_over_the_last_quarter(cartpole_demos, tmp_path):
         "Hopper-v4": {"gail": (pytest.approx(450.0), pytest.approx(100.0), pytest.approx(900.0))}
     }
     for r in results:
-        folder = tmp_path / "bench" / r["spec"]["task"] / r["spec"]["method"] / f"seed_{r['spec']['seed']}"
+        folder = tmp_path / "bench" / r["spec"]["task"]["id"] / r["spec"]["method"] / f"seed_{r['spec']['seed']}"
         folder.mkdir(parents=True)
         (folder / "result.json").write_text(json.dumps(r))
     text = write_report(tmp_path / "bench", tmp_path / "out", reps=200).read_text()

@@ -275,7 +275,7 @@ def test_the_settings_line_names_each_off_policy_algorithm_and_its_discriminator
 
     for algo, name in (("sac", "SAC"), ("crossq", "CrossQ"), ("sbx-crossq", "SBX's CrossQ"), ("sbx-sac", "SBX's SAC")):
         result = fake_result("sail-b", 0, [1.0], [1.0], [1.0], algo="sac", train_freq=10)
-        result["spec"]["algo"] = algo  # as an SBX run's result.json holds it, where SBX may not be installed
+        result["spec"]["algo"]["name"] = algo  # as an SBX run's result.json holds it, where SBX may not be installed
         line = describe_setup(result)
         assert line.startswith(f"{name}, 4 expert trajectories"), line
         assert "discriminator: one gradient step every 10 environment steps, gradient penalty 10, no cloned start" in line

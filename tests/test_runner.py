@@ -12,7 +12,7 @@ from sb3_sail import Demonstrations, SAILReward, VecSAILWrapper
 from sb3_sail.experiments.environments import env_maker
 from sb3_sail.experiments.evaluation import evaluate
 from sb3_sail.experiments.runner import load_run_policy, machine, read_result, train
-from sb3_sail.experiments.spec import ALL_METHODS, RunSpec
+from sb3_sail.experiments.spec import ALL_METHODS, RunSpec, run_settings
 
 
 def tensorboard_scalars(folder) -> dict[str, list[tuple[int, float]]]:
@@ -237,7 +237,7 @@ def test_absorbing_from_the_command_line_reaches_the_run(lunar_demos, tmp_path):
         )
         == 0
     )
-    assert json.loads((run / "spec.json").read_text())["absorbing"] is True
+    assert run_settings(json.loads((run / "spec.json").read_text()))["absorbing"] is True
 
 
 def test_demo_seed_holds_the_demonstrations_fixed_while_the_seed_varies(demos_file):
@@ -275,11 +275,11 @@ def test_bc_reg_clones_after_each_policy_update_but_the_first_rollout(demos_file
     fits.clear()
     train(tiny_spec(demos_file, "gail", **cloned, pull_fade=1024), tmp_path / "faded")
     assert fits == [1000]  # the pull's learning rate reached 0 at the second rollout's 1024 steps
-    with pytest.raises(ValueError, match="pull_fade must be >= 0 and needs pull_steps > 0"):
+    with pytest.raises(ValueError, match="pull_fade needs pull_steps > 0"):
         tiny_spec(demos_file, "gail", pull_fade=1000)
     with pytest.raises(ValueError, match="not BC or off-policy"):
         tiny_spec(demos_file, "bc", pull_steps=10)
-    with pytest.raises(ValueError, match="pull_steps must be >= 0"):
+    with pytest.raises(ValueError, match="pull_steps must be an integer >= 0"):
         tiny_spec(demos_file, "gail", pull_steps=-1)
 
 
@@ -308,7 +308,7 @@ def pendulum_demos_file(pendulum_demos, tmp_path):
 
 def test_off_policy_run_resumes_with_its_replay_buffer_and_reward(pendulum_demos_file, tmp_path, capsys):
     spec = tiny_sac_spec(pendulum_demos_file, "sail-b")
-    assert (spec.n_envs, spec.normalize, spec.clone_steps) == (1, False, 0)  # DAC's setting, not TRPO's
+    assert (spec.algo.n_envs, spec.algo.normalize, spec.recipe.clone_steps) == (1, False, 0)  # DAC's setting, not TRPO's
     whole = train(spec, tmp_path / "whole")
     assert train(spec, tmp_path / "cut", checkpoint_every_steps=300, callback=StopAt(300)) is None
     assert (tmp_path / "cut" / "checkpoint" / "replay_buffer.pkl").exists()
@@ -320,7 +320,7 @@ def test_off_policy_run_resumes_with_its_replay_buffer_and_reward(pendulum_demos
     # SB3 stops before it stores or trains on the step that returned False: that one step is lost
     assert resumed["policy_updates"] == whole["policy_updates"] - 1 == 499
     assert resumed["steps"] == 600 and [p[0] for p in resumed["curve"]] == [300, 600]
-    assert whole["spec"]["algo"] == "sac"
+    assert whole["spec"]["algo"]["name"] == "sac"
     # a row of training episodes per ended episode (Pendulum's last 200 steps), not per step
     assert [row[0] for row in whole["train_episodes"]] == [200, 400, 600]
 
@@ -348,7 +348,7 @@ def test_off_policy_refuses_cloning(pendulum_demos_file):
 
 
 def test_off_policy_discriminator_steps_every_train_freq_environment_steps(pendulum_demos_file, tmp_path):
-    assert tiny_sac_spec(pendulum_demos_file, "gail").train_freq == 1  # DAC's, whatever the task's on-policy n_G
+    assert tiny_sac_spec(pendulum_demos_file, "gail").reward.train_freq == 1  # DAC's, whatever the task's on-policy n_G
     result = train(tiny_sac_spec(pendulum_demos_file, "gail", train_freq=4), tmp_path / "run")
     # steps 101..600 after learning_starts=100; a discriminator step on every 4th
     assert result["disc_updates"] == 125 and result["policy_updates"] == 500
@@ -359,7 +359,7 @@ def test_crossq_runs_where_sb3_contrib_has_it_and_is_refused_in_one_line_where_n
 
     if "crossq" in hyperparams.ALGO_CLASSES:  # sb3-contrib >= 2.6: CI's newest stage
         result = train(tiny_sac_spec(pendulum_demos_file, "gail", algo="crossq"), tmp_path / "run")
-        assert result["spec"]["algo"] == "crossq" and result["steps"] == 600 and result["disc_updates"] == 500
+        assert result["spec"]["algo"]["name"] == "crossq" and result["steps"] == 600 and result["disc_updates"] == 500
         assert (tmp_path / "run" / "best" / "model.zip").exists()
         monkeypatch.delitem(hyperparams.ALGO_CLASSES, "crossq")
     with pytest.raises(ValueError, match=r"CrossQ, in sb3-contrib >= 2.6.*pip install \"sb3-contrib>=2.6\""):
@@ -379,7 +379,7 @@ def test_sbx_crossq_trains_and_resumes_where_sbx_is_installed_and_is_refused_in_
     spec = tiny_sac_spec(pendulum_demos_file, "sail-b", algo=algo)
     assert train(spec, tmp_path / "run", checkpoint_every_steps=300, callback=StopAt(300)) is None
     result = train(spec, tmp_path / "run")  # resumed, its replay buffer and reward model with it
-    assert result["spec"]["algo"] == algo and result["steps"] == 600
+    assert result["spec"]["algo"]["name"] == algo and result["steps"] == 600
     assert result["disc_updates"] == 500  # a discriminator step per environment step from learning_starts
     assert type(sbx.CrossQ.load(tmp_path / "run" / "best" / "model.zip")).__module__.startswith("sbx")
     returns = evaluate(env_maker(RunSpec.from_dict(result["spec"])), load_run_policy(tmp_path / "run", "final"), 2, seed=0)
@@ -485,12 +485,12 @@ def test_a_task_without_a_paper_setting_learns_from_every_pair_it_was_given(pend
     path = tmp_path / "mine.npz"
     pendulum_demos.save(path)
     spec = RunSpec.for_task("Pendulum-v1", "sail-b", 0, demos=str(path))
-    assert (spec.n_trajectories, spec.subsample) == (0, 1)  # not the paper's 4 trajectories, every 20th pair
+    assert (spec.demos.n_trajectories, spec.demos.subsample) == (0, 1)  # not the paper's 4 trajectories, every 20th pair
     demos, used = training_demos(spec)
     assert len(used) == len(demos) == 2000
     # the paper's protocol stays on the paper's tasks
     hopper = RunSpec.for_task("Hopper-v4", "sail-b", 0)
-    assert (hopper.n_trajectories, hopper.subsample) == (4, 20)
+    assert (hopper.demos.n_trajectories, hopper.demos.subsample) == (4, 20)
     with pytest.raises(ValueError, match="n_trajectories must be >= 0"):
         RunSpec.for_task("Pendulum-v1", "sail-b", 0, demos=str(path), n_trajectories=-1)
 

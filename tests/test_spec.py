@@ -1,3 +1,6 @@
+import dataclasses
+from pathlib import Path
+
 import pytest
 
 from sb3_sail.experiments.spec import RunSpec, load_yaml, migrate, parse_overrides
@@ -5,13 +8,22 @@ from sb3_sail.experiments.spec import RunSpec, load_yaml, migrate, parse_overrid
 
 def test_for_task_takes_the_papers_defaults_then_overrides():
     spec = RunSpec.for_task("Ant-v4", "sail-b", seed=3, total_steps=1000)
-    assert (spec.disc_lr, spec.train_freq, spec.n_trajectories, spec.subsample, spec.total_steps) == (1e-4, 3, 4, 20, 1000)
-    assert spec.rollouts == 3 and spec.clone_steps == 1000  # every rollout since the last update; BC init
-    assert RunSpec.for_task("Ant-v4", "bc").clone_steps == 0 and RunSpec.for_task("Humanoid-v4", "gail").rollouts == 5
+    assert (
+        spec.reward.disc_lr,
+        spec.reward.train_freq,
+        spec.demos.n_trajectories,
+        spec.demos.subsample,
+        spec.run.total_steps,
+    ) == (1e-4, 3, 4, 20, 1000)
+    assert spec.reward.rollouts == 3 and spec.recipe.clone_steps == 1000  # every rollout since the last update; BC init
+    assert (
+        RunSpec.for_task("Ant-v4", "bc").recipe.clone_steps == 0
+        and RunSpec.for_task("Humanoid-v4", "gail").reward.rollouts == 5
+    )
     # another train_freq: the discriminator still trains on every rollout since its last update
-    assert RunSpec.for_task("Ant-v4", "gail", train_freq=2).rollouts == 2
-    assert RunSpec.for_task("Ant-v4", "gail", train_freq=2, rollouts=1).rollouts == 1
-    assert spec.demos == "shipped:Ant-v4" and spec.name == "Ant-v4/sail-b/seed_3"
+    assert RunSpec.for_task("Ant-v4", "gail", train_freq=2).reward.rollouts == 2
+    assert RunSpec.for_task("Ant-v4", "gail", train_freq=2, rollouts=1).reward.rollouts == 1
+    assert spec.demos.path == "shipped:Ant-v4" and spec.name == "Ant-v4/sail-b/seed_3"
     # runs of another algorithm get their own folder, never one beside the TRPO seeds
     assert RunSpec.for_task("Ant-v4", "sail-b", seed=3, algo="sac").name == "Ant-v4/sail-b-sac/seed_3"
     assert spec.eval_interval == 50 and RunSpec.for_task("Ant-v4", "gail", eval_every=7).eval_interval == 7
@@ -20,26 +32,26 @@ def test_for_task_takes_the_papers_defaults_then_overrides():
 def test_runs_with_a_cloned_start_on_mujoco_are_pulled_back_to_the_clone_until_200k_steps():
     for method in ("sail-b", "gail", "red"):
         spec = RunSpec.for_task("Walker2d-v4", method)
-        assert (spec.clone_steps, spec.pull_steps, spec.pull_fade) == (1000, 10, 200_000)
-    assert RunSpec.for_task("Hopper-v4", "sail-b", pull_steps=3).pull_fade == 200_000
+        assert (spec.recipe.clone_steps, spec.recipe.pull_steps, spec.recipe.pull_fade) == (1000, 10, 200_000)
+    assert RunSpec.for_task("Hopper-v4", "sail-b", pull_steps=3).recipe.pull_fade == 200_000
     # taking the pull out, or the clone it keeps, leaves a valid spec with neither
-    assert RunSpec.for_task("Hopper-v4", "sail-b", pull_steps=0).pull_fade == 0
-    assert RunSpec.for_task("Hopper-v4", "sail-b", clone_steps=0).pull_steps == 0
-    assert RunSpec.for_task("Hopper-v4", "sail-b", pull_fade=0).pull_steps == 10  # a pull that stays
+    assert RunSpec.for_task("Hopper-v4", "sail-b", pull_steps=0).recipe.pull_fade == 0
+    assert RunSpec.for_task("Hopper-v4", "sail-b", clone_steps=0).recipe.pull_steps == 0
+    assert RunSpec.for_task("Hopper-v4", "sail-b", pull_fade=0).recipe.pull_steps == 10  # a pull that stays
     # on LunarLander a pull that stays (its studies' setting); not where there is no clone to keep
     lander = RunSpec.for_task("LunarLander-v3", "sail-b")
-    assert (lander.clone_steps, lander.pull_steps, lander.pull_fade) == (1000, 10, 0)
-    assert RunSpec.for_task("Pendulum-v1", "sail-b", demos="x.npz").pull_steps == 0
-    assert RunSpec.for_task("Hopper-v4", "bc").pull_steps == 0
-    assert RunSpec.for_task("Hopper-v4", "sail-b", algo="sac").pull_steps == 0
+    assert (lander.recipe.clone_steps, lander.recipe.pull_steps, lander.recipe.pull_fade) == (1000, 10, 0)
+    assert RunSpec.for_task("Pendulum-v1", "sail-b", demos="x.npz").recipe.pull_steps == 0
+    assert RunSpec.for_task("Hopper-v4", "bc").recipe.pull_steps == 0
+    assert RunSpec.for_task("Hopper-v4", "sail-b", algo="sac").recipe.pull_steps == 0
     # a spec written before the default reads as what it ran with
-    assert RunSpec.from_dict({"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz"}).pull_steps == 0
+    assert RunSpec.from_dict({"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz"}).recipe.pull_steps == 0
 
 
 def test_round_trip_through_json_types():
     spec = RunSpec.for_task("Hopper-v4", "sail", reward_kwargs={"red_kwargs": {"target_arch": (8, 8)}})
     again = RunSpec.from_dict(spec.to_dict())
-    assert again.to_dict() == spec.to_dict() and again.reward_kwargs == {"red_kwargs": {"target_arch": [8, 8]}}
+    assert again.to_dict() == spec.to_dict() and again.reward.kwargs == {"red_kwargs": {"target_arch": [8, 8]}}
 
 
 @pytest.mark.parametrize(
@@ -69,7 +81,7 @@ def test_overrides_and_yaml(tmp_path):
         "algo_kwargs": {"target_kl": 0.02},
         "normalize": False,
     }
-    assert RunSpec.for_task("Hopper-v4", "gail", **parse_overrides(["total_steps=2e5"])).total_steps == 200_000
+    assert RunSpec.for_task("Hopper-v4", "gail", **parse_overrides(["total_steps=2e5"])).run.total_steps == 200_000
     # YAML 1.1's 1e-4 is a string at any depth: a nested one reached the discriminator as text
     nested = parse_overrides(["reward_kwargs={disc_kwargs: {learning_rate: 1e-4}, red_kwargs: {sizes: [1e2]}}"])
     assert nested == {"reward_kwargs": {"disc_kwargs": {"learning_rate": 1e-4}, "red_kwargs": {"sizes": [100.0]}}}
@@ -113,7 +125,7 @@ def test_yaml_reads_2e5_as_a_number_as_the_command_line_does(tmp_path):
     path.write_text("total_steps: 2e5\ndisc_lr: 1e-4\ntask: Hopper-v4\n")
     settings = load_yaml(path)
     assert settings == {"total_steps": 200000.0, "disc_lr": 1e-4, "task": "Hopper-v4"}
-    assert RunSpec.for_task("Hopper-v4", "gail", total_steps=settings["total_steps"]).total_steps == 200_000
+    assert RunSpec.for_task("Hopper-v4", "gail", total_steps=settings["total_steps"]).run.total_steps == 200_000
 
 
 def test_raw_actions_are_refused_where_no_on_policy_reward_samples_them():
@@ -124,26 +136,29 @@ def test_raw_actions_are_refused_where_no_on_policy_reward_samples_them():
 
 
 def test_the_expert_actions_are_seen_as_executed_by_default_and_as_recorded_on_request():
-    assert RunSpec.for_task("Hopper-v4", "sail-b").expert_actions == "executed"
-    assert RunSpec.for_task("Hopper-v4", "sail-b", expert_actions="recorded").expert_actions == "recorded"
+    assert RunSpec.for_task("Hopper-v4", "sail-b").recipe.expert_actions == "executed"
+    assert RunSpec.for_task("Hopper-v4", "sail-b", expert_actions="recorded").recipe.expert_actions == "recorded"
     # a spec written before the field ran with the file's actions
-    assert RunSpec.from_dict({"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz"}).expert_actions == "recorded"
+    assert RunSpec.from_dict({"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz"}).recipe.expert_actions == "recorded"
     with pytest.raises(ValueError, match="expert_actions must be one of executed, recorded, got 'clipped'"):
         RunSpec.for_task("Hopper-v4", "sail-b", expert_actions="clipped")
 
 
 def test_support_rewards_see_the_sampled_actions_on_the_mujoco_tasks_by_default():
     # version 0.5: the paper's action path where it was measured; a spec without the field is 0.4's
-    assert all(RunSpec.for_task(task, "sail-b").sampled_actions for task in ("Hopper-v4", "Ant-v4", "Walker2d-v5"))
-    assert RunSpec.for_task("Hopper-v4", "sail").sampled_actions and RunSpec.for_task("Hopper-v4", "red").sampled_actions
-    assert not RunSpec.for_task("Hopper-v4", "gail").sampled_actions  # the discriminator alone did worse with them
-    assert not RunSpec.for_task("Hopper-v4", "gail-b").sampled_actions
-    assert not RunSpec.for_task("Hopper-v4", "bc").sampled_actions  # no learned reward
-    assert not RunSpec.for_task("Hopper-v4", "sail-b", algo="sac").sampled_actions  # SAC squashes its actions
-    assert not RunSpec.for_task("LunarLander-v3", "sail-b").sampled_actions  # Discrete actions
-    assert not RunSpec.for_task("Pendulum-v1", "sail-b", demos="x.npz").sampled_actions  # not measured
-    assert not RunSpec.for_task("Hopper-v4", "sail-b", sampled_actions=False).sampled_actions
-    assert not RunSpec.from_dict({"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz"}).sampled_actions
+    assert all(RunSpec.for_task(task, "sail-b").recipe.sampled_actions for task in ("Hopper-v4", "Ant-v4", "Walker2d-v5"))
+    assert (
+        RunSpec.for_task("Hopper-v4", "sail").recipe.sampled_actions
+        and RunSpec.for_task("Hopper-v4", "red").recipe.sampled_actions
+    )
+    assert not RunSpec.for_task("Hopper-v4", "gail").recipe.sampled_actions  # the discriminator alone did worse with them
+    assert not RunSpec.for_task("Hopper-v4", "gail-b").recipe.sampled_actions
+    assert not RunSpec.for_task("Hopper-v4", "bc").recipe.sampled_actions  # no learned reward
+    assert not RunSpec.for_task("Hopper-v4", "sail-b", algo="sac").recipe.sampled_actions  # SAC squashes its actions
+    assert not RunSpec.for_task("LunarLander-v3", "sail-b").recipe.sampled_actions  # Discrete actions
+    assert not RunSpec.for_task("Pendulum-v1", "sail-b", demos="x.npz").recipe.sampled_actions  # not measured
+    assert not RunSpec.for_task("Hopper-v4", "sail-b", sampled_actions=False).recipe.sampled_actions
+    assert not RunSpec.from_dict({"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz"}).recipe.sampled_actions
 
 
 def test_keyword_arguments_are_checked_against_what_takes_them():
@@ -162,11 +177,12 @@ def test_a_finished_runs_spec_reads_where_its_algorithm_is_not_installed(monkeyp
 
     monkeypatch.setitem(__import__("sys").modules, "sbx", None)  # as if not installed
     monkeypatch.delitem(hyperparams.ALGO_CLASSES, "sbx-crossq", raising=False)
-    data = RunSpec.for_task("Pendulum-v1", "gail", demos="x.npz", algo="sac").to_dict() | {"algo": "sbx-crossq"}
+    data = RunSpec.for_task("Pendulum-v1", "gail", demos="x.npz", algo="sac").to_dict()
+    data["algo"]["name"] = "sbx-crossq"
     with pytest.raises(ValueError, match="pip install sbx-rl"):
         RunSpec.from_dict(data)
     spec = RunSpec.from_dict(data, installed=False)
-    assert spec.algo == "sbx-crossq" and spec.name == "Pendulum-v1/gail-sbx-crossq/seed_0"
+    assert spec.algo.name == "sbx-crossq" and spec.name == "Pendulum-v1/gail-sbx-crossq/seed_0"
     with pytest.raises(ValueError, match="pip install sbx-rl"):
         RunSpec.from_dict(data)  # the check is back for the next spec
 
@@ -183,18 +199,75 @@ def test_specs_written_under_the_runners_earlier_names_read_as_they_ran():
     old = {"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz", "n_g": 5, "disc_rollouts": 2, "disc_every": 1}
     old.update(bc_init=1000, bc_reg=10, bc_reg_decay=200_000, raw_actions=True, demo_actions="executed")
     spec = RunSpec.from_dict(old)
-    assert (spec.train_freq, spec.rollouts, spec.clone_steps, spec.pull_steps, spec.pull_fade) == (5, 2, 1000, 10, 200_000)
-    assert spec.sampled_actions and spec.expert_actions == "executed"
+    assert (
+        spec.reward.train_freq,
+        spec.reward.rollouts,
+        spec.recipe.clone_steps,
+        spec.recipe.pull_steps,
+        spec.recipe.pull_fade,
+    ) == (5, 2, 1000, 10, 200_000)
+    assert spec.recipe.sampled_actions and spec.recipe.expert_actions == "executed"
     # off-policy, the discriminator's schedule was disc_every (1 where a spec lacks it), not n_g
     sac = {"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz", "algo": "sac", "n_g": 3, "n_envs": 1}
-    assert RunSpec.from_dict({**sac, "disc_every": 10}).train_freq == 10
-    assert RunSpec.from_dict(sac).train_freq == 1
+    assert RunSpec.from_dict({**sac, "disc_every": 10}).reward.train_freq == 10
+    assert RunSpec.from_dict(sac).reward.train_freq == 1
     assert migrate({"task": "Hopper-v4", "train_freq": 4, "n_g": 3}) == {"task": "Hopper-v4", "train_freq": 4}
 
 
 def test_an_earlier_name_in_a_new_setting_says_the_new_one_in_one_line():
     with pytest.warns(UserWarning, match=r"^bc_init is now clone_steps, the plug-in's name: set clone_steps\.$"):
         spec = RunSpec.for_task("Hopper-v4", "sail-b", bc_init=0)
-    assert spec.clone_steps == 0 and spec.pull_steps == 0
+    assert spec.recipe.clone_steps == 0 and spec.recipe.pull_steps == 0
     with pytest.warns(UserWarning, match="disc_every is now train_freq"):
-        assert RunSpec.for_task("Hopper-v4", "sail-b", algo="sac", disc_every=5).train_freq == 5
+        assert RunSpec.for_task("Hopper-v4", "sail-b", algo="sac", disc_every=5).reward.train_freq == 5
+
+
+def test_a_spec_is_a_few_groups_that_take_every_setting_by_its_one_name():
+    from sb3_sail import Recipe
+    from sb3_sail.experiments.spec import SETTINGS, AlgoSpec, RunSettings, TaskSpec
+
+    assert len(dataclasses.fields(RunSpec)) <= 12
+    spec = RunSpec.for_task("Ant-v4", "sail-b", env_kwargs={"use_contact_forces": True}, total_steps=2e5, n_envs=4)
+    assert spec.task == TaskSpec("Ant-v4", {"use_contact_forces": True})
+    assert spec.run == RunSettings(total_steps=200_000) and isinstance(spec.run.total_steps, int)
+    assert spec.algo == AlgoSpec(n_envs=4) and spec.recipe == Recipe.for_task("Ant-v4", "sail-b")
+    settings = spec.settings()
+    assert set(settings) == set(SETTINGS) and settings["total_steps"] == 200_000 and settings["disc_lr"] == 1e-4
+    assert RunSpec.from_settings(settings) == spec == RunSpec.from_dict(spec.to_dict())
+    assert spec.with_settings(seed=3, clone_steps=0).settings() == {**settings, "seed": 3, "clone_steps": 0}
+    assert spec.to_dict()["recipe"]["clone_steps"] == 1000  # the groups, as spec.json stores them
+
+
+@pytest.mark.parametrize(
+    "data, message",
+    [
+        ({"task": {"id": "Hopper-v4"}, "method": "sail-b", "demos": {"path": "x.npz"}, "runs": {}}, "unknown field"),
+        ({"task": {"id": "Hopper-v4"}, "method": "sail-b", "demos": {"file": "x.npz"}}, "demos must be a mapping of"),
+        ({"task": {"env_kwargs": {}}, "method": "sail-b", "demos": {"path": "x.npz"}}, "Not a run spec"),
+        ({"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz", "total_stepz": 1}, "Unknown setting"),
+    ],
+)
+def test_a_mapping_that_is_not_a_spec_is_refused_in_one_line(data, message):
+    with pytest.raises(ValueError, match=message):
+        RunSpec.from_dict(data)
+
+
+def test_a_flat_spec_from_before_the_groups_reads_as_its_run_ran():
+    """Before the recipe, a spec that said nothing of it had none; off-policy, the runner gave DAC's penalty."""
+    flat = {"task": "Hopper-v4", "method": "sail-b", "demos": "x.npz", "total_steps": 1000, "n_g": 3}
+    old = RunSpec.from_dict(flat)
+    assert (old.recipe.clone_steps, old.recipe.sampled_actions, old.recipe.expert_actions) == (0, False, "recorded")
+    assert old.recipe.grad_penalty == 0.0 and old.reward.rollouts == 1  # one discriminator step, the paper's
+    sac = RunSpec.from_dict({**flat, "algo": "sac", "n_envs": 1, "normalize": False})
+    assert sac.recipe.grad_penalty == 10.0 and sac.reward.train_freq == 1
+
+
+@pytest.mark.parametrize("config", sorted(Path(__file__).parents[1].glob("benchmarks/studies/*.yaml")), ids=lambda p: p.stem)
+def test_every_study_config_still_makes_its_specs(config):
+    from sb3_sail.experiments.benchmark import grid_from_config
+
+    settings = load_yaml(config)
+    if "sbx" in str(settings.get("algo", "")):
+        pytest.importorskip("sbx")
+    specs = grid_from_config(settings, {"tasks": settings.get("tasks") or ["Hopper-v4"]})  # tasks from the command line
+    assert specs and all(RunSpec.from_dict(spec.to_dict(), installed=False) == spec for spec in specs)

@@ -94,11 +94,9 @@ def episode_error(row: Mapping[str, Any]) -> float | None:
     score = normalised_score(row)
     if score is None or not np.isfinite(score):
         return None
-    import dataclasses
+    from sb3_sail.experiments.spec import RunSettings
 
-    from sb3_sail.experiments.spec import RunSpec
-
-    default: Any = next(f.default for f in dataclasses.fields(RunSpec) if f.name == "final_episodes")
+    default: Any = RunSettings.final_episodes
     episodes = row.get("final_episodes") or default
     scale = float(row["expert_mean"]) - float(row["random_mean"])
     return float(row["final_std"]) / float(np.sqrt(float(episodes))) / scale

@@ -18,22 +18,22 @@ __all__ = ["make_algo"]
 
 
 def make_algo(spec: RunSpec, env: Any, tensorboard_log: str) -> BaseAlgorithm:
-    if spec.algo == "trpo":
-        kwargs = paper_trpo_kwargs(spec.n_envs, spec.gamma)
+    if spec.algo.name == "trpo":
+        kwargs = paper_trpo_kwargs(spec.algo.n_envs, spec.algo.gamma)
     elif spec.off_policy:
-        kwargs = off_policy_kwargs(spec.algo, spec.total_steps)
+        kwargs = off_policy_kwargs(spec.algo.name, spec.run.total_steps)
         kwargs.update(
-            gamma=spec.gamma,
+            gamma=spec.algo.gamma,
             replay_buffer_class=SAILReplayBuffer,
-            replay_buffer_kwargs=dict(absorbing=spec.absorbing),
+            replay_buffer_kwargs=dict(absorbing=spec.reward.absorbing),
         )
-        if spec.algo == "td3":
+        if spec.algo.name == "td3":
             n_actions = int(np.prod(env.action_space.shape))
             kwargs["action_noise"] = NormalActionNoise(np.zeros(n_actions), 0.1 * np.ones(n_actions))
     else:
         policy_kwargs = dict(net_arch=dict(pi=PAPER_NET_ARCH, vf=PAPER_NET_ARCH), activation_fn=th.nn.Tanh)
-        kwargs = dict(n_steps=max(2048 // spec.n_envs, 1), gamma=spec.gamma, policy_kwargs=policy_kwargs)
-    kwargs.update(copy.deepcopy(spec.algo_kwargs))  # some algorithms (SBX's CrossQ) add to their policy_kwargs
-    return algo_class(spec.algo)(
+        kwargs = dict(n_steps=max(2048 // spec.algo.n_envs, 1), gamma=spec.algo.gamma, policy_kwargs=policy_kwargs)
+    kwargs.update(copy.deepcopy(spec.algo.kwargs))  # some algorithms (SBX's CrossQ) add to their policy_kwargs
+    return algo_class(spec.algo.name)(
         "MlpPolicy", env, seed=spec.seed, device="cpu", tensorboard_log=tensorboard_log, verbose=0, **kwargs
     )

@@ -186,7 +186,7 @@ def _run_one(spec_dict: dict[str, Any], folder: str, checkpoint_every_s: float, 
     path.mkdir(parents=True, exist_ok=True)
     (path / "error.txt").unlink(missing_ok=True)
     start = time.monotonic()
-    steps = ProgressFileCallback(path, spec.total_steps) if spec.method != "bc" else None
+    steps = ProgressFileCallback(path, spec.run.total_steps) if spec.method != "bc" else None
     with open(path / "log.txt", "a") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
         try:
             result = train(spec, path, checkpoint_every_s=checkpoint_every_s, callback=steps, threads=threads)
@@ -386,9 +386,9 @@ def grid_status(root: str | Path) -> list[tuple[str, str]]:
         elif steps is not None and steps["running"]:
             status = f"running on {steps['host']}: at {steps['num_timesteps']:,} of {steps['total_steps']:,} steps"
         elif state is not None and "bc_batches" in state:
-            status = f"at {state['bc_batches']:,} of {spec.bc_batches:,} batches"
+            status = f"at {state['bc_batches']:,} of {spec.algo.bc_batches:,} batches"
         elif state is not None:
-            status = f"at {state['num_timesteps']:,} of {spec.total_steps:,} steps" + collapse_note(state.get("collapse"))
+            status = f"at {state['num_timesteps']:,} of {spec.run.total_steps:,} steps" + collapse_note(state.get("collapse"))
         elif (folder / "spec.json").exists():
             status = "started, no checkpoint yet"
         else:

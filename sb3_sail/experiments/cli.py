@@ -8,7 +8,8 @@ The ``sb3-sail`` command (also ``python -m sb3_sail``)::
     sb3-sail report runs/bench --out docs/results/bench
 
 Settings: the paper's defaults per task (``sb3_sail.experiments.hyperparams``), then a YAML file
-(``--config``), then the explicit options, then ``--set key=value`` (any ``RunSpec`` field).
+(``--config``), then the explicit options, then ``--set key=value`` (any setting of
+:data:`~sb3_sail.experiments.spec.SETTINGS`).
 """
 
 from __future__ import annotations
@@ -69,7 +70,7 @@ def _command_line_settings(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _add_settings(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--config", type=Path, help="YAML file of settings (RunSpec fields)")
+    parser.add_argument("--config", type=Path, help="YAML file of settings (by the names --set takes)")
     parser.add_argument("--steps", type=int, help="environment steps per run (default: the paper's for the task)")
     # extend: a repeated --set adds its settings instead of replacing the earlier ones
     parser.add_argument(
@@ -78,7 +79,7 @@ def _add_settings(parser: argparse.ArgumentParser) -> None:
         action="extend",
         default=[],
         metavar="KEY=VALUE",
-        help="any RunSpec field, e.g. n_envs=4 disc_lr=1e-4 (may be repeated)",
+        help="any setting, e.g. n_envs=4 disc_lr=1e-4 (docs/reproduce.md lists them; may be repeated)",
     )
     parser.add_argument(
         "--checkpoint-every", type=float, default=600.0, help="seconds between checkpoints (default: %(default)s)"

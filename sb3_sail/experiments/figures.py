@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from sb3_sail.data import SHIPPED_PREFIX, shipped_demos
-from sb3_sail.experiments.spec import RunSpec
+from sb3_sail.experiments.spec import RunSpec, run_settings
 from sb3_sail.experiments.study import METHOD_LABELS, METHOD_ORDER, row_label, run_label
 from sb3_sail.experiments.tables import MethodSummary
 
@@ -167,7 +167,7 @@ def expert_episode_length(result: Mapping[str, Any]) -> float | None:
     from sb3_sail.demos.demonstrations import load_demos
     from sb3_sail.experiments.run_demos import demos_source
 
-    source = demos_source(result["spec"]["demos"])
+    source = demos_source(run_settings(result["spec"])["demos"])
     if source.startswith(SHIPPED_PREFIX):
         source = str(shipped_demos(source))
     path = Path(source)

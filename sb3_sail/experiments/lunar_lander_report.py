@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from sb3_sail.experiments.figures import figure, save_figure
-from sb3_sail.experiments.spec import RunSpec
+from sb3_sail.experiments.spec import RunSpec, run_settings
 from sb3_sail.experiments.study import run_label
 from sb3_sail.experiments.tables import METHOD_LABELS, METHOD_ORDER, PAPER_RESULTS, MethodSummary
 
@@ -126,7 +126,7 @@ def goal_rewards(summaries: Mapping[str, Mapping[str, MethodSummary]], results: 
             if not snapshot.exists():
                 continue  # no reward model kept
             try:
-                demos = load_demos(demos_source(top["spec"]["demos"]))
+                demos = load_demos(demos_source(run_settings(top["spec"])["demos"]))
             except (FileNotFoundError, ValueError):
                 continue  # the demonstrations are elsewhere (report from the repository root)
             rewards = goal_state_rewards(SAILReward.load(snapshot), demos).tolist()

@@ -40,7 +40,7 @@ from sb3_sail.experiments.lunar_lander_report import (
     variant_section,
     write_goal_rewards,
 )
-from sb3_sail.experiments.spec import RunSpec, migrate, uses_discriminator
+from sb3_sail.experiments.spec import RunSpec, run_settings, uses_discriminator
 from sb3_sail.experiments.study import (
     Study,
     algo_label,
@@ -104,7 +104,7 @@ def _kwargs_text(kwargs: Mapping[str, Any]) -> str:
 
 def describe_setup(result: Mapping[str, Any]) -> str:
     """:return: the settings of one run in words, for its task's section of the report"""
-    spec = migrate(result["spec"])  # a run made under the runner's earlier names reads as it ran
+    spec = run_settings(result["spec"])  # a run made under earlier names or before the groups reads as it ran
     return (
         f"{algo_label(spec['algo'])}"
         + (f" on {spec['task']} with {_kwargs_text(spec['env_kwargs'])}" if spec.get("env_kwargs") else "")
@@ -129,12 +129,12 @@ def study_from_runs(results: Sequence[Mapping[str, Any]], title: str, intro: str
     tasks = [run_label(result) for result in results]
     algos: dict[tuple[str, str], set[str]] = {}
     for task, spec in zip(tasks, specs, strict=True):
-        algos.setdefault((task, spec.method_label), set()).add(spec.algo)
+        algos.setdefault((task, spec.method_label), set()).add(spec.algo.name)
     by_task: dict[str, dict[str, str]] = {}
     for result, task, spec in zip(results, tasks, specs, strict=True):
         label = METHOD_LABELS.get(spec.method_label, spec.method_label)
         if len(algos[task, spec.method_label]) > 1:
-            label += f" ({algo_label(spec.algo)})"
+            label += f" ({algo_label(spec.algo.name)})"
         by_task.setdefault(task, {}).setdefault(label, describe_setup(result))
     setup = {task: _setup_text(by_method) for task, by_method in sorted(by_task.items())}
     return Study(rows=results_rows(results), curves=curve_rows(results), title=title, intro=intro, setup=setup)
@@ -157,10 +157,10 @@ def _check_poolable(results: Sequence[Mapping[str, Any]], specs: Sequence[RunSpe
         repeated = sorted({seed for seed in seeds if seeds.count(seed) > 1})
         if repeated:
             raise ValueError(f"Two runs of {what} have seed {repeated[0]}: report each set of runs from its own folder.")
-        first = group[0].to_dict()
+        first = group[0].settings()
         ignored = ("seed", "demo_seed", "total_steps") if algo == "bc" else ("seed", "demo_seed")  # BC takes no steps
         for spec in group[1:]:
-            other = spec.to_dict()
+            other = spec.settings()
             differ = [f"{k} ({first[k]!r} and {other[k]!r})" for k in first if k not in ignored and first[k] != other[k]]
             if differ:
                 raise ValueError(

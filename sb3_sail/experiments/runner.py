@@ -52,9 +52,10 @@ from sb3_sail.experiments.checkpoint import (
     save_checkpoint,
 )
 from sb3_sail.experiments.environments import (
-    check_environment,
+    TaskSpaces,
     env_maker,
     on_evaluation_env,
+    task_spaces,
     training_env_id,
     training_env_maker,
     wrap_for_training,
@@ -70,7 +71,7 @@ from sb3_sail.experiments.evaluation import (
 from sb3_sail.experiments.hyperparams import algo_class
 from sb3_sail.experiments.lock import run_folder_lock
 from sb3_sail.experiments.run_demos import expert_return, training_demos
-from sb3_sail.experiments.spec import RunSpec, uses_discriminator
+from sb3_sail.experiments.spec import RunSpec, run_settings, uses_discriminator
 from sb3_sail.experiments.threads import DEFAULT_THREADS, torch_threads
 from sb3_sail.rewards.model import SAILReward
 
@@ -96,7 +97,7 @@ def changed_settings(folder: str | Path, spec: RunSpec) -> list[str]:
     if not spec_file.exists():
         return []
     # Through RunSpec, so settings added in later versions take their defaults.
-    saved, wanted = RunSpec.from_dict(read_json(spec_file)).to_dict(), spec.to_dict()
+    saved, wanted = run_settings(read_json(spec_file)), run_settings(spec.to_dict())  # both as JSON gives them
     return sorted(k for k in set(saved) | set(wanted) if saved.get(k) != wanted.get(k))
 
 
@@ -149,7 +150,7 @@ def train(
     one; a finished run (``result.json``) is returned as it is, not recomputed.
 
     At the end, the final policy and the best one (by the periodic evaluation) are each
-    evaluated over ``spec.final_episodes`` deterministic episodes; so is a uniform random policy
+    evaluated over ``spec.run.final_episodes`` deterministic episodes; so is a uniform random policy
     (the zero of the normalised score).
 
     :param spec: the run
@@ -164,7 +165,7 @@ def train(
     :return: the result, also in ``folder/result.json``; ``None`` if stopped early
     """
     folder = Path(folder)
-    check_environment(spec)  # a bad id or a missing dependency: stopped before anything is written
+    task = task_spaces(spec)  # a bad id or a missing dependency: stopped before anything is written
     spec.check_budget()
     if folder.exists() and not folder.is_dir():
         raise NotADirectoryError(f"{folder} is a file, not a run folder: give another folder.")
@@ -173,11 +174,12 @@ def train(
             f"{folder} is a symbolic link to {os.readlink(folder)}, which does not exist: create it, or give another folder."
         )
     with torch_threads(threads), run_folder_lock(folder):
-        return _train(spec, folder, progress_bar, checkpoint_every_s, checkpoint_every_steps, callback)
+        return _train(spec, task, folder, progress_bar, checkpoint_every_s, checkpoint_every_steps, callback)
 
 
 def _train(
     spec: RunSpec,
+    task: TaskSpaces,
     folder: Path,
     progress_bar: bool,
     checkpoint_every_s: float,
@@ -190,24 +192,25 @@ def _train(
     finished = read_result(folder)
     if finished is not None:
         return finished
-    demos, used = training_demos(spec)  # checked whole, before any is cut or clipped
+    demos, used = training_demos(spec, task)  # checked whole, before any is cut or clipped
     print(
         f"{spec.name}: {len(used):,} expert pairs of {len(demos):,} ({used.n_trajectories} of {demos.n_trajectories} "
-        f"trajectories" + (f", subsampled every {spec.subsample}" if spec.subsample > 1 else "") + f") from {spec.demos}"
+        f"trajectories"
+        + (f", subsampled every {spec.demos.subsample}" if spec.demos.subsample > 1 else "")
+        + f") from {spec.demos.path}"
     )
     # Known before training, so a file without returns cannot fail the run at its end.
     expert = expert_return(demos)
     if expert["mean"] is None:
-        print(f"{spec.demos} has no returns: the expert's score is unknown, results are not normalised")
+        print(f"{spec.demos.path} has no returns: the expert's score is unknown, results are not normalised")
     make_env = env_maker(spec)
-    with make_env() as probe:  # the task's own bounds (UnclippedActions declares a wider space)
-        action_space = probe.unwrapped.action_space
-    # Before training too: the collapse monitor scores the policy's evaluations with it.
-    random = _summary(evaluate(make_env, random_policy(action_space, spec.seed), 10, _RANDOM_SEED + spec.seed))
+    # Before training too: the collapse monitor scores the policy's evaluations with it (in the task's own bounds).
+    random_actions = random_policy(task.real_action_space, spec.seed)
+    random = _summary(evaluate(make_env, random_actions, 10, _RANDOM_SEED + spec.seed))
     start = time.monotonic()
     outcome: dict[str, Any] | None
     if spec.method == "bc":
-        outcome = _train_bc(spec, folder, used)
+        outcome = _train_bc(spec, task, folder, used)
     else:
         scale = (expert["mean"], random["mean"])
         outcome = _train_rl(spec, folder, used, scale, progress_bar, checkpoint_every_s, checkpoint_every_steps, callback)
@@ -215,13 +218,15 @@ def _train(
         return None
     result = {
         "spec": spec.to_dict(),
-        "env_id": resolve_env_id(spec.task),
+        "env_id": resolve_env_id(spec.task.id),
         "train_env_id": training_env_id(spec),
         "demo_pairs": len(used),
         "expert": expert,
         "random": random,
-        "final": _summary(evaluate(make_env, load_run_policy(folder, "final"), spec.final_episodes, FINAL_SEED + spec.seed)),
-        "best": _summary(evaluate(make_env, load_run_policy(folder, "best"), spec.final_episodes, FINAL_SEED + spec.seed)),
+        "final": _summary(
+            evaluate(make_env, load_run_policy(folder, "final"), spec.run.final_episodes, FINAL_SEED + spec.seed)
+        ),
+        "best": _summary(evaluate(make_env, load_run_policy(folder, "best"), spec.run.final_episodes, FINAL_SEED + spec.seed)),
         "versions": package_versions(),
         "machine": machine(),
         **outcome,
@@ -246,10 +251,10 @@ def _train_rl(
     """:param scale: the returns of the expert (``None``: unknown) and of a random policy, which score the run"""
     venv = make_vec_env(
         training_env_id(spec),
-        n_envs=spec.n_envs,
+        n_envs=spec.algo.n_envs,
         seed=spec.seed,
         vec_env_cls=DummyVecEnv,
-        env_kwargs=spec.env_kwargs,
+        env_kwargs=spec.task.env_kwargs,
         wrapper_class=lambda env: wrap_for_training(spec, env),
     )
     checkpoint = folder / CHECKPOINT
@@ -260,28 +265,30 @@ def _train_rl(
     loaded = SAILReward.load(checkpoint / REWARD) if state is not None else None
     sail: VecSAILWrapper | None = None
     if loaded is not None and not spec.off_policy:
-        sail = VecSAILWrapper(venv, reward_model=loaded, absorbing=spec.absorbing, sampled_actions=spec.sampled_actions)
+        sail = VecSAILWrapper(
+            venv, reward_model=loaded, absorbing=spec.reward.absorbing, sampled_actions=spec.recipe.sampled_actions
+        )
     elif not spec.off_policy:
         sail = VecSAILWrapper(
             venv,
             used,
             spec.method,
             seed=spec.seed,
-            sampled_actions=spec.sampled_actions,
-            expert_actions=spec.expert_actions,
+            sampled_actions=spec.recipe.sampled_actions,
+            expert_actions=spec.recipe.expert_actions,
             **_reward_kwargs(spec),
         )
     inner: Any = venv if sail is None else sail
-    env: Any = VecNormalize(inner, norm_obs=True, norm_reward=False, gamma=spec.gamma) if spec.normalize else inner
+    env: Any = VecNormalize(inner, norm_obs=True, norm_reward=False, gamma=spec.algo.gamma) if spec.algo.normalize else inner
     tb = str(folder / "tb")
-    model, state = resume_or_create(checkpoint, algo_class(spec.algo), env, lambda: make_algo(spec, env, tb), tb)
+    model, state = resume_or_create(checkpoint, algo_class(spec.algo.name), env, lambda: make_algo(spec, env, tb), tb)
     if state is not None:
         print(f"resuming {spec.name} from {model.num_timesteps} steps")
         if spec.off_policy:
             assert isinstance(model, OffPolicyAlgorithm)
             model.load_replay_buffer(checkpoint / REPLAY_BUFFER)
-    elif spec.clone_steps:  # the wrapper's callback clones when training starts
-        print(f"{spec.name}: the policy starts from a clone of the demonstrations ({spec.clone_steps} steps)")
+    elif spec.recipe.clone_steps:  # the wrapper's callback clones when training starts
+        print(f"{spec.name}: the policy starts from a clone of the demonstrations ({spec.recipe.clone_steps} steps)")
     state = state or {"curve": [], "best": None, "best_at": None, "train_wall_s": 0.0}
     episodes = TrainingEpisodesCallback(state.get("episodes"))
 
@@ -309,13 +316,13 @@ def _train_rl(
     evaluations = EvalCurveCallback(
         env_maker(spec),
         spec.eval_interval,
-        spec.eval_episodes,
+        spec.run.eval_episodes,
         CURVE_SEED + spec.seed,
         on_best,
         curve=state["curve"],
         best=state["best"] if state["best"] is not None else -np.inf,
         verbose=1,
-        obs_transform=ordinary_observation if spec.absorbing else None,
+        obs_transform=ordinary_observation if spec.reward.absorbing else None,
         on_evaluation=monitor.evaluation,
     )
     started, wall_before = time.monotonic(), state["train_wall_s"]
@@ -336,22 +343,22 @@ def _train_rl(
     if sail is None:
         reward_kwargs = {**_reward_kwargs(spec), "seed": spec.seed}
         made: dict[str, Any] = {"expert_demos": used, "method": spec.method, "reward_kwargs": reward_kwargs}
-        replay = SAILReplayCallback(loaded, train_freq=spec.train_freq, collapse=monitor, **({} if loaded else made))
+        replay = SAILReplayCallback(loaded, train_freq=spec.reward.train_freq, collapse=monitor, **({} if loaded else made))
         sail_callback: BaseCallback = replay
     else:
         sail_callback = sail.callback(
-            train_freq=spec.train_freq,
-            rollouts=spec.rollouts,
+            train_freq=spec.reward.train_freq,
+            rollouts=spec.reward.rollouts,
             collapse=monitor,
-            clone_steps=spec.clone_steps,
-            pull_steps=spec.pull_steps,
-            pull_fade=spec.pull_fade,
+            clone_steps=spec.recipe.clone_steps,
+            pull_steps=spec.recipe.pull_steps,
+            pull_fade=spec.recipe.pull_fade,
             seed=spec.seed,
         )
     # evaluations first: the one at the end of training comes before the SAIL callback's judgement of it
     callbacks: list[BaseCallback] = [evaluations, sail_callback, episodes, checkpoints]
     callbacks += [callback] if callback is not None else []
-    finished = learn_remaining(model, spec.total_steps, callbacks, progress_bar, tb_log_name=spec.method)
+    finished = learn_remaining(model, spec.run.total_steps, callbacks, progress_bar, tb_log_name=spec.method)
     env.close()
     if not finished:
         return None
@@ -375,29 +382,28 @@ def _train_rl(
 
 def _reward_kwargs(spec: RunSpec) -> dict[str, Any]:
     """:return: the keyword arguments of a new run's reward model besides demonstrations, method and seed"""
-    reward_kwargs: dict[str, Any] = dict(spec.reward_kwargs, absorbing=spec.absorbing)
-    if uses_discriminator(spec.method):
-        reward_kwargs["disc_kwargs"] = {"learning_rate": spec.disc_lr, **reward_kwargs.get("disc_kwargs", {})}
+    reward_kwargs: dict[str, Any] = dict(spec.reward.kwargs, absorbing=spec.reward.absorbing)
+    if uses_discriminator(spec.method):  # the spec's learning rate and the recipe's penalty, under what was given
+        disc_kwargs = {"learning_rate": spec.reward.disc_lr, "grad_penalty": spec.recipe.grad_penalty}
+        reward_kwargs["disc_kwargs"] = {**disc_kwargs, **reward_kwargs.get("disc_kwargs", {})}
     return reward_kwargs
 
 
-def _train_bc(spec: RunSpec, folder: Path, used: Demonstrations) -> dict[str, Any]:
+def _train_bc(spec: RunSpec, task: TaskSpaces, folder: Path, used: Demonstrations) -> dict[str, Any]:
     from sb3_sail.experiments.bc import make_bc_trainer
 
     make_env = env_maker(spec)
-    with make_env() as probe:
-        observation_space, action_space = probe.observation_space, probe.action_space
     started = time.monotonic()
-    trainer = make_bc_trainer(used, observation_space, action_space, seed=spec.seed)
-    chunk = max(1, spec.bc_batches // 10)  # 10 evaluations: BC's training curve and best policy
+    trainer = make_bc_trainer(used, task.observation_space, task.action_space, seed=spec.seed)
+    chunk = max(1, spec.algo.bc_batches // 10)  # 10 evaluations: BC's training curve and best policy
     curve: list[list[float]] = []
     best, best_at = -np.inf, 0
-    for done in range(chunk, spec.bc_batches + 1, chunk):
+    for done in range(chunk, spec.algo.bc_batches + 1, chunk):
         with warnings.catch_warnings():
             # imitation's BC logs a tensor that requires grad as a float: a harmless warning per batch
             warnings.filterwarnings("ignore", message="Converting a tensor with requires_grad=True", category=UserWarning)
             trainer.train(n_batches=chunk, progress_bar=False)
-        returns = evaluate(make_env, model_policy(trainer.policy), spec.eval_episodes, CURVE_SEED + spec.seed)
+        returns = evaluate(make_env, model_policy(trainer.policy), spec.run.eval_episodes, CURVE_SEED + spec.seed)
         curve.append([done, float(np.mean(returns)), float(np.std(returns))])
         if curve[-1][1] > best:
             best, best_at = curve[-1][1], done
@@ -436,7 +442,7 @@ def load_run_policy(folder: str | Path, which: str = "best") -> Policy:
     sub = folder / (BEST if which == "best" else CHECKPOINT)
     make_env = env_maker(spec)
     if spec.method != "bc":
-        return on_evaluation_env(spec, load_policy(sub, algo_class(spec.algo), training_env_maker(spec)))
+        return on_evaluation_env(spec, load_policy(sub, algo_class(spec.algo.name), training_env_maker(spec)))
     from sb3_sail.experiments.bc import make_bc_policy
 
     with make_env() as probe:

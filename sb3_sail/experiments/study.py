@@ -25,7 +25,7 @@ from sb3_sail.collapse import COLLAPSE_KINDS
 from sb3_sail.data import SHIPPED_PREFIX
 from sb3_sail.experiments.checkpoint import atomic_text, read_json
 from sb3_sail.experiments.spec import METHOD_LABELS as RUN_METHOD_LABELS
-from sb3_sail.experiments.spec import RunSpec, task_label
+from sb3_sail.experiments.spec import RunSpec, run_settings, task_label
 
 __all__ = [
     "CURVE_COLUMNS",
@@ -95,10 +95,10 @@ def _key(result: Mapping[str, Any]) -> dict[str, Any]:
     spec = RunSpec.from_dict(result["spec"], installed=False)
     bc = spec.method == "bc"
     # runs on other demonstrations are another task of the study: their own table, their own rliable task
-    variant = spec.variant
-    if other := demos_variant(spec.demos):
+    variant = spec.task.variant
+    if other := demos_variant(spec.demos.path):
         variant = other if variant == "default" else f"{variant}-{other}"
-    return {"task": spec.task, "variant": variant, "method": spec.method_label, "algo": "bc" if bc else spec.algo,
+    return {"task": spec.task.id, "variant": variant, "method": spec.method_label, "algo": "bc" if bc else spec.algo.name,
             "seed": spec.seed}  # fmt: skip
 
 
@@ -112,7 +112,7 @@ def results_rows(results: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     rows = []
     for result in results:
         row = _key(result)
-        row["total_steps"] = 0 if row["algo"] == "bc" else int(result["spec"]["total_steps"])
+        row["total_steps"] = 0 if row["algo"] == "bc" else int(run_settings(result["spec"])["total_steps"])
         row.update(
             final_mean=result["final"]["mean"], final_std=result["final"]["std"],
             best_mean=result["best"]["mean"], best_std=result["best"]["std"],
