@@ -50,3 +50,17 @@ def test_seed_table_counts_the_seeds_at_the_experts_level():
 )
 def test_a_task_label_finds_the_papers_numbers(task, key):
     assert paper_key(task) == key
+
+
+def test_a_run_scores_in_the_tables_as_sb3_sail_status_scores_it():
+    """Each run on its own expert and random returns: the report's seed table and status give one number."""
+    from sb3_sail.experiments.benchmark import score_note
+
+    runs = [fake_result("gail", 0, [1000.0], [1000.0], []), fake_result("gail", 1, [1000.0], [1000.0], [])]
+    runs[0]["random"]["mean"], runs[1]["random"]["mean"] = -1243.0, -1000.0  # a random policy's returns vary by seed
+    gail = summarize(results_rows(runs))["Hopper-v4"]["GAIL"]
+    for run, score in zip(runs, gail.normalized_seeds, strict=True):
+        assert f"final policy {score:.2f} of the expert" in score_note(run)
+    assert gail.normalized_seeds == pytest.approx([2243 / 4243, 2000 / 4000]) and gail.normalized == pytest.approx(
+        (2243 / 4243 + 0.5) / 2
+    )

@@ -145,6 +145,7 @@ def summarize(rows: Sequence[Mapping[str, Any]]) -> dict[str, dict[str, MethodSu
         experts = [r["expert_mean"] for r in runs]
         expert = None if any(e is None for e in experts) else float(np.mean(experts))
         random = float(np.mean([r["random_mean"] for r in runs]))
+        scores = [normalise(float(r["final_mean"]), r["expert_mean"], float(r["random_mean"])) for r in runs]
         out.setdefault(key[0], {})[names[key]] = MethodSummary(
             task=key[0],
             method=key[1],
@@ -158,8 +159,9 @@ def summarize(rows: Sequence[Mapping[str, Any]]) -> dict[str, dict[str, MethodSu
             seeds_best=(float(best_means.mean()), float(best_means.std())),
             seeds_final=(float(finals.mean()), float(finals.std())),
             finals=[float(f) for f in finals],
-            normalized=normalise(float(finals.mean()), expert, random),
-            normalized_seeds=[normalise(float(f), expert, random) for f in finals],
+            # each run scored on its own expert and random returns, as sb3-sail status and the IQM score it
+            normalized=float(np.mean(scores)),
+            normalized_seeds=scores,
             expert=expert,
             random=random,
             collapsed=[int(r["seed"]) for r in runs if r.get("collapse")],
