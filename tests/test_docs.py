@@ -51,9 +51,13 @@ def test_each_results_page_shows_its_datas_tables(folder):
     assert seed_table(summaries) in page
 
 
-def test_every_results_page_is_in_the_sites_table_of_contents():
-    index = (ROOT / "docs" / "index.md").read_text()
-    assert all(f"results/{p.name}/README" in index for p in STUDIES) and "results/history" in index
+def test_every_results_page_is_in_the_sites_table_of_contents_under_one_results_entry():
+    home = (ROOT / "docs" / "index.md").read_text()
+    results = (ROOT / "docs" / "results" / "index.md").read_text()
+    assert all(f"\n{p.name}/README\n" in results for p in STUDIES) and "\nhistory\n" in results
+    assert "results/index" in home and "results/mujoco" not in home  # one entry in the navigation
+    # the home page installs and shows the shortest path
+    assert "pip install sb3-sail" in home and "venv.callback()" in home
 
 
 def test_the_api_page_documents_everything_the_package_exports():
