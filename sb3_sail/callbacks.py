@@ -323,6 +323,7 @@ class SAILCallback(BaseCallback):
             self.wrapper = find_reward_wrapper(self.training_env)
             self.reward_model = self.wrapper.reward_model
         if _contains(self.training_env, self.wrapper):
+            _seed_from_algorithm(self.reward_model, self.model)
             self._watch.start(self.reward_model)
             self._start_policy()
             self.wrapper.start_recording()
@@ -456,6 +457,12 @@ class SAILCallback(BaseCallback):
             )
 
 
+def _seed_from_algorithm(reward_model: SAILReward, model: Any) -> None:
+    """A reward model made without a seed, not trained yet, takes the algorithm's: one seed makes the run."""
+    if reward_model.seed is None and model.seed is not None and not (reward_model.n_disc_updates or reward_model.n_rollouts):
+        reward_model.seed_from(int(model.seed))
+
+
 class SAILReplayCallback(BaseCallback):
     """
     Attach a reward model to the algorithm's :class:`~sb3_sail.SAILReplayBuffer` and, every
@@ -556,6 +563,7 @@ class SAILReplayCallback(BaseCallback):
             )
         if not hasattr(self, "reward_model"):
             self.reward_model = self._make_reward_model(buffer.absorbing)
+        _seed_from_algorithm(self.reward_model, self.model)
         expected = self.reward_model.observation_space.shape
         if buffer.obs_shape != expected:
             hint = " (absorbing states add one feature: wrap the env in AbsorbingIndicatorWrapper)" if buffer.absorbing else ""

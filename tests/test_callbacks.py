@@ -637,3 +637,22 @@ def test_bad_recipe_arguments_are_refused(cartpole_demos):
     for bad in ({"clone_steps": -1}, {"pull_steps": 1.5}, {"pull_fade": True}):
         with pytest.raises(ValueError, match="integer >= 0"):
             SAILCallback(**bad)
+
+
+def test_a_reward_model_made_without_a_seed_takes_the_algorithms(cartpole_demos):
+    """One seed, the algorithm's, makes the whole run: the reward model's networks and draws included."""
+
+    def run(**reward_seed):
+        venv = VecSAILWrapper(
+            make_vec_env("CartPole-v1", n_envs=2, seed=0), cartpole_demos, red_kwargs=FAST_RED, **reward_seed
+        )
+        PPO("MlpPolicy", venv, n_steps=64, seed=7).learn(128, callback=venv.callback())
+        return venv.reward_model
+
+    first, second = run(), run()
+    assert first.seed == second.seed == 7 and first.sigma == second.sigma
+    for a, b in zip(first.disc.parameters(), second.disc.parameters(), strict=True):
+        assert th.equal(a, b)
+    assert run(seed=3).seed == 3  # a seed given is kept
+    with pytest.raises(ValueError, match="made without a seed"):
+        first.seed_from(1)

@@ -85,7 +85,8 @@ class SAILWrapper(PairRecorder, gym.Wrapper):
     :param expert_actions: with sampled actions, the expert's actions the reward sees: ``"executed"``
         (the default, clipped to the bounds) or ``"recorded"``
     :param reward_kwargs: passed to :class:`~sb3_sail.SAILReward`: ``disc_kwargs``,
-        ``red_kwargs``, ``seed``
+        ``red_kwargs``, ``seed`` (without it, the algorithm's when training starts: the callback
+        makes the reward model again under that seed)
     """
 
     def __init__(

@@ -160,25 +160,43 @@ class SAILReward:
         in_obs, in_act = obs_dim(observation_space), action_dim(action_space)
         # the support estimate reads the pairs' first `_red_dim` features: (s, a) as the paper, or s alone
         self.support_inputs, self._red_dim = support_inputs, in_obs + (in_act if support_inputs == "state-action" else 0)
-        # A forked RNG gives reproducible initialisation without touching the user's global seed.
-        with th.random.fork_rng():
-            if seed is not None:
-                th.manual_seed(seed)
-            self.red = SupportEstimator(self._red_dim, **self.red_kwargs) if spec.uses_support else None
-            self.disc = Discriminator(in_obs, in_act, **self.disc_kwargs) if spec.uses_discriminator else None
-            if self.red is not None and _fit:
-                ordinary = ~is_absorbing(expert_demos.obs) if absorbing else None
-                continuous = isinstance(action_space, spaces.Box) and support_inputs == "state-action"
-                self.red.fit(
-                    self.expert_inputs[:, : self._red_dim],
-                    seed=seed,
-                    lengths=expert_demos.lengths,
-                    calibrate_on=ordinary,
-                    action_inputs=in_act if continuous else 0,
-                )
+        self._build_networks(_fit)
         self.n_disc_updates = 0
         # rollouts the callback has seen: saved, so a resumed run keeps the n_G phase
         self.n_rollouts = 0
+
+    def _build_networks(self, fit: bool) -> None:
+        """Make the support estimator (fitted to the expert pairs where ``fit``) and the discriminator, under ``seed``."""
+        in_obs, in_act = obs_dim(self.observation_space), action_dim(self.action_space)
+        # A forked RNG gives reproducible initialisation without touching the user's global seed.
+        with th.random.fork_rng():
+            if self.seed is not None:
+                th.manual_seed(self.seed)
+            self.red = SupportEstimator(self._red_dim, **self.red_kwargs) if self.reward_method.uses_support else None
+            self.disc = Discriminator(in_obs, in_act, **self.disc_kwargs) if self.reward_method.uses_discriminator else None
+            if self.red is not None and fit:
+                ordinary = ~is_absorbing(self.expert_demos.obs) if self.absorbing else None
+                continuous = isinstance(self.action_space, spaces.Box) and self.support_inputs == "state-action"
+                self.red.fit(
+                    self.expert_inputs[:, : self._red_dim],
+                    seed=self.seed,
+                    lengths=self.expert_demos.lengths,
+                    calibrate_on=ordinary,
+                    action_inputs=in_act if continuous else 0,
+                )
+
+    def seed_from(self, seed: int) -> None:
+        """
+        Give a reward model made without a seed, and not trained yet, the seed ``seed``: it is made
+        again under it (its support estimator fitted again), as if made with ``seed=seed``. The
+        callbacks do this with the algorithm's seed when training starts.
+
+        :raises ValueError: the model has a seed, or has been trained
+        """
+        if self.seed is not None or self.n_disc_updates or self.n_rollouts:
+            raise ValueError("seed_from seeds a reward model made without a seed that has not been trained.")
+        self.seed, self.rng = seed, np.random.default_rng(seed)
+        self._build_networks(fit=True)
 
     @staticmethod
     def check_settings(
