@@ -18,11 +18,11 @@ APPENDIX = {
 @pytest.mark.parametrize("task", sorted(APPENDIX))
 def test_defaults_equal_the_papers_appendix(task):
     steps, trajectories, gamma, disc_lr, train_freq = APPENDIX[task]
-    defaults = RunSpec.for_task(task, "sail-b")
-    assert (defaults.total_steps, defaults.gamma, defaults.disc_lr, defaults.train_freq) == (steps, gamma, disc_lr, train_freq)
+    defaults = RunSpec.for_task(task, "sail-b").settings()
+    assert [defaults[k] for k in ("total_steps", "gamma", "disc_lr", "train_freq")] == [steps, gamma, disc_lr, train_freq]
     # Reacher's 4 trajectories of 1000 pairs are 80 episodes of 50 steps
-    assert defaults.n_trajectories == (80 if task == "Reacher-v4" else trajectories)
-    assert defaults.subsample == 20 and defaults.normalize and defaults.rollouts == train_freq
+    assert defaults["n_trajectories"] == (80 if task == "Reacher-v4" else trajectories)
+    assert defaults["subsample"] == 20 and defaults["normalize"] and defaults["rollouts"] == train_freq
 
 
 def test_trpo_is_openai_baselines():
@@ -39,7 +39,7 @@ def test_lunar_lander_any_version_and_unknown_tasks():
 
 def test_v5_tasks_take_the_v4_settings_and_demonstrations():
     assert task_defaults("Hopper-v5") == TASKS["Hopper-v4"]
-    assert RunSpec.for_task("Ant-v5", "sail-b").demos == "shipped:Ant-v4"
+    assert RunSpec.for_task("Ant-v5", "sail-b").demos.path == "shipped:Ant-v4"
 
 
 def test_demonstrations_of_other_spaces_are_refused_before_training(tmp_path):

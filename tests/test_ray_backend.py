@@ -13,6 +13,7 @@ import yaml
 from test_runner import tiny_spec
 
 from sb3_sail.experiments.benchmark import grid_status, run_benchmark
+from sb3_sail.experiments.spec import run_settings
 from sb3_sail.experiments.study import load_results, results_rows
 
 ray = pytest.importorskip("ray")
@@ -90,7 +91,7 @@ def test_a_node_that_does_not_see_the_folder_fails_its_runs_with_a_message(local
 
 def test_a_killed_driver_started_again_keeps_the_finished_runs(local_ray, demos_file, tmp_path):
     config = tmp_path / "grid.yaml"
-    settings = tiny_spec(demos_file, "red").to_dict()
+    settings = run_settings(tiny_spec(demos_file, "red").to_dict())  # as JSON gives them
     settings = {
         k: settings[k]
         for k in ("demos", "n_trajectories", "subsample", "n_envs", "eval_every", "eval_episodes", "reward_kwargs")
