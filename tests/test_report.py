@@ -279,6 +279,13 @@ def test_the_settings_line_names_each_off_policy_algorithm_and_its_discriminator
         line = describe_setup(result)
         assert line.startswith(f"{name}, 4 expert trajectories"), line
         assert "discriminator: one gradient step every 10 environment steps, gradient penalty 10, no cloned start" in line
+    # the penalty the run had: the recipe's setting, or its disc_kwargs'
+    unpenalised = describe_setup(fake_result("gail", 0, [1.0], [1.0], [1.0], algo="sac", grad_penalty=0.0))
+    assert "environment step (DAC's schedule), no cloned start" in unpenalised
+    given = {"disc_kwargs": {"grad_penalty": 5.0}}
+    assert "every 3 iterations, gradient penalty 5;" in describe_setup(
+        fake_result("gail", 0, [1.0], [1.0], [1.0], reward_kwargs=given)
+    )
 
 
 def test_runs_of_several_budgets_get_an_iqm_each_and_a_header_that_lists_them(tmp_path):

@@ -62,20 +62,16 @@ from sb3_sail.experiments.tables import (
     seed_table,
     summarize,
 )
-from sb3_sail.recipe import replay_reward_kwargs
 
 __all__ = ["describe_setup", "merge_studies", "study_from_runs", "write_report"]
 
 
 def _schedule(spec: Mapping[str, Any]) -> str:
     """:return: the discriminator schedule and the cloning settings the run had"""
-    reward_kwargs = dict(spec.get("reward_kwargs") or {})
-    if uses_discriminator(spec["method"]):
-        reward_kwargs.setdefault("disc_kwargs", {})
+    disc_kwargs = dict((spec.get("reward_kwargs") or {}).get("disc_kwargs") or {})
+    # the runner gives the recipe's penalty under the run's disc_kwargs
+    penalty = disc_kwargs.get("grad_penalty", spec["grad_penalty"]) if uses_discriminator(spec["method"]) else None
     off_policy = spec.get("algo") in OFF_POLICY
-    if off_policy:  # what SAILReplayCallback adds for an off-policy run
-        reward_kwargs = replay_reward_kwargs(spec["method"], reward_kwargs)
-    penalty = (reward_kwargs.get("disc_kwargs") or {}).get("grad_penalty")
     penalised = f", gradient penalty {penalty:g}" if penalty else ""
     if off_policy:
         every = spec.get("train_freq", 1)
